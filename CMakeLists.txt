@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.18)
+project(es VERSION 0.1.0 LANGUAGES CXX)
+
+# es: event-camera SLAM research toolchain. One library per concern, dependencies in one direction:
+# core <- io <- accumulator, sim, eval <- vio <- sweep <- tools.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# Bit-identical results across runs and machines of one kind: no -ffast-math, no -march=native.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video calib3d features2d)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+option(ES_BUILD_TESTS "Build the GoogleTest suite" ON)
+if(ES_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+include(cmake/es_helpers.cmake)
+
+foreach(module core io accumulator eval sim vio sweep)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
+    add_subdirectory(lib/${module})
+  endif()
+endforeach()
+add_subdirectory(tools)
+if(ES_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,31 @@
+#pragma once
+// YAML loading with errors that name the file and the line, as every other input error does.
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+namespace es::io {
+
+/// Loads a YAML file; a missing file or a syntax error becomes an InputError with file and line.
+YAML::Node load_yaml_file(const std::filesystem::path& path);
+
+/// Throws InputError at the node's line: "FILE:LINE: expected EXPECTED, got "TEXT"".
+[[noreturn]] void yaml_fail(const std::string& file, const YAML::Node& node, const std::string& key,
+                            const std::string& expected);
+
+/// Reads map[key] as T, or throws InputError naming the key. `required` = false returns fallback.
+template <typename T>
+T yaml_get(const std::string& file, const YAML::Node& map, const std::string& key);
+template <typename T>
+T yaml_get_or(const std::string& file, const YAML::Node& map, const std::string& key, const T& fallback);
+
+/// Throws InputError naming the first key of `map` that is not in `allowed`.
+void yaml_check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
+                     const std::string& section);
+
+/// Copies `overrides` over `base` key by key (recursively for maps), returning a new node.
+YAML::Node yaml_merge(const YAML::Node& base, const YAML::Node& overrides);
+
+}  // namespace es::io

@@ -1,0 +1,110 @@
+#include "es/io/catalog.hpp"
+
+#include "es/core/error.hpp"
+#include "es/core/paths.hpp"
+#include "es/io/yaml.hpp"
+
+namespace es::io {
+namespace {
+
+SensorInfo parse_sensor(const std::string& file, const std::string& name, const YAML::Node& node) {
+  SensorInfo s;
+  s.name = name;
+  s.width = yaml_get<int>(file, node, "width");
+  s.height = yaml_get<int>(file, node, "height");
+  if (s.width <= 0 || s.height <= 0) yaml_fail(file, node["width"], "width", "a positive sensor size");
+  if (const YAML::Node cam = node["camera"]) {
+    PinholeRadtan c;
+    c.width = s.width;
+    c.height = s.height;
+    c.fx = yaml_get<double>(file, cam, "fx");
+    c.fy = yaml_get<double>(file, cam, "fy");
+    c.cx = yaml_get<double>(file, cam, "cx");
+    c.cy = yaml_get<double>(file, cam, "cy");
+    c.k1 = yaml_get_or<double>(file, cam, "k1", 0.0);
+    c.k2 = yaml_get_or<double>(file, cam, "k2", 0.0);
+    c.p1 = yaml_get_or<double>(file, cam, "p1", 0.0);
+    c.p2 = yaml_get_or<double>(file, cam, "p2", 0.0);
+    c.k3 = yaml_get_or<double>(file, cam, "k3", 0.0);
+    s.camera = c;
+  }
+  if (node["body_T_cam"]) {
+    const auto m = yaml_get<std::vector<double>>(file, node, "body_T_cam");
+    if (m.size() != 16) yaml_fail(file, node["body_T_cam"], "body_T_cam", "16 numbers (row-major 4x4)");
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) s.body_T_cam(r, c) = m[static_cast<std::size_t>(4 * r + c)];
+  }
+  if (const YAML::Node imu = node["imu"]) {
+    s.imu.rate_hz = yaml_get_or<double>(file, imu, "rate_hz", s.imu.rate_hz);
+    s.imu.acc_n = yaml_get_or<double>(file, imu, "acc_n", s.imu.acc_n);
+    s.imu.gyr_n = yaml_get_or<double>(file, imu, "gyr_n", s.imu.gyr_n);
+    s.imu.acc_w = yaml_get_or<double>(file, imu, "acc_w", s.imu.acc_w);
+    s.imu.gyr_w = yaml_get_or<double>(file, imu, "gyr_w", s.imu.gyr_w);
+    s.imu.g_norm = yaml_get_or<double>(file, imu, "g_norm", s.imu.g_norm);
+  }
+  s.td_s = yaml_get_or<double>(file, node, "td", 0.0);
+  s.estimate_td = yaml_get_or<bool>(file, node, "estimate_td", false);
+  s.groundtruth_rate_hz = yaml_get_or<double>(file, node, "groundtruth_rate_hz", s.groundtruth_rate_hz);
+  s.aps_rate_hz = yaml_get_or<double>(file, node, "aps_rate_hz", s.aps_rate_hz);
+  return s;
+}
+
+PaperResult parse_result(const std::string& file, const YAML::Node& node, const std::string& key) {
+  const YAML::Node r = node[key];
+  if (!r) yaml_fail(file, node, key, "a Table 1 entry {position_pct, yaw_deg_per_m}");
+  return {yaml_get<double>(file, r, "position_pct"), yaml_get<double>(file, r, "yaw_deg_per_m")};
+}
+
+}  // namespace
+
+Catalog Catalog::load(const std::filesystem::path& path) {
+  Catalog c;
+  c.file_ = path;
+  const std::string file = path.string();
+  c.root_ = load_yaml_file(path);
+  const YAML::Node sensors = c.root_["sensors"];
+  if (!sensors || !sensors.IsMap()) yaml_fail(file, c.root_, "sensors", "a map of sensors");
+  for (const auto& entry : sensors) {
+    c.sensors_.push_back(parse_sensor(file, entry.first.as<std::string>(), entry.second));
+  }
+  c.estimator_ = c.root_["estimator"];
+  c.evaluation_ = c.root_["evaluation"];
+  const YAML::Node defaults = c.root_["accumulator_defaults"];
+  const YAML::Node sequences = c.root_["sequences"];
+  if (!sequences || !sequences.IsMap()) yaml_fail(file, c.root_, "sequences", "a map of sequences");
+  for (const auto& entry : sequences) {
+    const YAML::Node& node = entry.second;
+    SequenceEntry s;
+    s.name = entry.first.as<std::string>();
+    s.sensor = yaml_get<std::string>(file, node, "sensor");
+    c.sensor(s.sensor);  // must exist
+    s.scene = yaml_get_or<std::string>(file, node, "scene", "");
+    s.motion = yaml_get_or<std::string>(file, node, "motion", "");
+    s.url = yaml_get_or<std::string>(file, node, "url", "");
+    const std::string twin = yaml_get_or<std::string>(file, node, "sim_twin", "");
+    if (!twin.empty()) s.sim_twin = path.parent_path() / twin;
+    s.accumulator = yaml_merge(defaults, node["accumulator"]);
+    const YAML::Node table1 = node["table1"];
+    if (!table1) yaml_fail(file, node, "table1", "the sequence's Table 1 results");
+    s.proposed = parse_result(file, table1, "proposed");
+    s.state_of_the_art = parse_result(file, table1, "state_of_the_art");
+    c.sequences_.push_back(std::move(s));
+  }
+  return c;
+}
+
+Catalog Catalog::load_default() { return load(default_sequences_yaml()); }
+
+const SequenceEntry* Catalog::find(std::string_view name) const {
+  for (const auto& s : sequences_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const SensorInfo& Catalog::sensor(std::string_view name) const {
+  for (const auto& s : sensors_)
+    if (s.name == name) return s;
+  throw InputError(file_.string(), "no sensor named '" + std::string(name) + "' under 'sensors'");
+}
+
+}  // namespace es::io

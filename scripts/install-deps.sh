@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package es needs. Idempotent; stops at the first failure.
+#   scripts/install-deps.sh            build, test and plot dependencies
+#   scripts/install-deps.sh --cluster  also GNU parallel, Slurm and munge (for cluster sweeps)
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config
+  libeigen3-dev libceres-dev libopencv-dev
+  libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev
+  python3 python3-matplotlib python3-numpy
+)
+if [[ "${1:-}" == "--cluster" ]]; then
+  packages+=(parallel slurm-wlm munge)
+fi
+
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then
+  command -v sudo >/dev/null || { echo "install-deps: run as root or install sudo" >&2; exit 1; }
+  sudo="sudo"
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+$sudo apt-get update -q
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+echo "install-deps: done"

@@ -1,0 +1,38 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "es/core/error.hpp"
+#include "es/io/catalog.hpp"
+
+TEST(Catalog, HoldsThePapersTenSequencesWithTable1And2) {
+  const auto catalog = es::io::Catalog::load_default();
+  ASSERT_EQ(catalog.sequences().size(), 10u);
+  const auto* boxes = catalog.find("boxes_6dof");
+  ASSERT_NE(boxes, nullptr);
+  EXPECT_DOUBLE_EQ(boxes->proposed.position_pct, 0.29);
+  EXPECT_DOUBLE_EQ(boxes->state_of_the_art.yaw_deg_per_m, 0.11);
+  EXPECT_EQ(boxes->accumulator["event_window_size"].as<int>(), 15000);
+  EXPECT_EQ(boxes->accumulator["slice_method"].as<std::string>(), "time_and_number");
+  EXPECT_DOUBLE_EQ(catalog.find("poster_translation")->accumulator["event_contribution"].as<double>(), 0.33);
+  const auto& sensor = catalog.sensor("DAVIS240C");
+  EXPECT_EQ(sensor.width, 240);
+  ASSERT_TRUE(sensor.camera.has_value());
+  EXPECT_DOUBLE_EQ(sensor.camera->fx, 200.9354865692783);
+  EXPECT_DOUBLE_EQ(sensor.body_T_cam(2, 3), 0.02987307);
+  EXPECT_DOUBLE_EQ(sensor.imu.g_norm, 9.81007);
+  EXPECT_EQ(catalog.estimator()["max_cnt"].as<int>(), 100);
+}
+
+TEST(Catalog, SyntaxErrorNamesFileAndLine) {
+  const auto path = std::filesystem::temp_directory_path() / "es_test_bad_catalog.yaml";
+  std::ofstream(path) << "sensors:\n  a: [1, 2\n";
+  try {
+    es::io::Catalog::load(path);
+    FAIL();
+  } catch (const es::InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_GT(e.line(), 0u);
+  }
+}
