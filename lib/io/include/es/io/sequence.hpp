@@ -1,0 +1,68 @@
+#pragma once
+// One dataset interface for ECD-layout sequence directories (as Basalt has one per format):
+//   events.txt       t x y p               (t seconds, up to 9 decimals; x in [0,W), y in [0,H); p 0/1)
+//   imu.txt          t ax ay az gx gy gz   (m/s^2, rad/s)
+//   groundtruth.txt  t px py pz qx qy qz qw
+//   images.txt       t images/frame_00000000.png
+//   calib.txt        fx fy cx cy k1 k2 p1 p2 k3
+// Every file is optional to the reader; a tool that needs one asks for it in ReadOptions and gets an
+// InputError when it is missing. Bad lines are InputErrors naming file, line, text and expectation.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "es/core/camera.hpp"
+#include "es/core/types.hpp"
+
+namespace es::io {
+
+struct ImageEntry {
+  Nanoseconds t;
+  std::filesystem::path path;  ///< absolute (resolved against the sequence directory)
+};
+
+struct ReadOptions {
+  int width = 240;   ///< sensor size; events outside it are errors
+  int height = 180;
+  bool load_events = true;
+  bool use_cache = true;              ///< read/write the binary event cache
+  std::filesystem::path cache_dir;    ///< empty: user_cache_dir()/events
+  bool require_events = false;
+  bool require_imu = false;
+  bool require_groundtruth = false;
+  bool require_images = false;
+  bool require_calib = false;
+};
+
+struct Sequence {
+  std::filesystem::path dir;
+  int width = 0;
+  int height = 0;
+  Events events;
+  ImuSamples imu;
+  Trajectory groundtruth;
+  std::vector<ImageEntry> images;
+  std::optional<PinholeRadtan> calib;
+  bool has_events = false, has_imu = false, has_groundtruth = false, has_images = false;
+  std::vector<std::string> missing_files;  ///< files of the layout that are absent, for reporting
+};
+
+/// Reads an ECD-layout directory. Throws InputError on bad or missing-but-required input.
+Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& options = {});
+
+/// Reads events.txt (or its cache). Sensor size bounds x and y.
+Events read_events(const std::filesystem::path& events_txt, const ReadOptions& options);
+ImuSamples read_imu(const std::filesystem::path& imu_txt);
+std::vector<ImageEntry> read_images(const std::filesystem::path& images_txt);
+PinholeRadtan read_calib(const std::filesystem::path& calib_txt, int width, int height);
+/// groundtruth.txt is TUM layout: see tum.hpp (read_tum).
+
+/// Writers of the same layout (es-sim). Each writes atomically and fast enough for 10^8 events.
+void write_events(const std::filesystem::path& events_txt, const Events& events);
+void write_imu(const std::filesystem::path& imu_txt, const ImuSamples& imu);
+void write_images_txt(const std::filesystem::path& images_txt, const std::vector<ImageEntry>& images,
+                      const std::filesystem::path& sequence_dir);
+void write_calib(const std::filesystem::path& calib_txt, const PinholeRadtan& camera);
+
+}  // namespace es::io

@@ -1,0 +1,73 @@
+#pragma once
+// The estimator's entry point for tools and sweeps: frames in memory (from the accumulator or the
+// sequence's images) plus the IMU stream in, a trajectory and run statistics out. Offline and
+// deterministic: a fixed number of solver iterations, single-threaded, no wall-clock limits.
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "es/core/camera.hpp"
+#include "es/core/types.hpp"
+#include "es/io/catalog.hpp"
+
+namespace es::vio {
+
+/// Estimator settings, VINS-Mono names. Defaults from sequences.yaml (sensor + estimator blocks).
+struct VioConfig {
+  PinholeRadtan camera;
+  Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();
+  int max_cnt = 100;
+  double min_dist = 10;
+  double F_threshold = 1.0;
+  bool flow_back = true;
+  double keyframe_parallax = 10;
+  int max_num_iterations = 10;
+  int window_size = 10;
+  double acc_n = 0.1, gyr_n = 0.05, acc_w = 0.002, gyr_w = 4e-5, g_norm = 9.81007;
+  bool estimate_td = true;
+  double td = 0.0025;  ///< seconds, t_imu = t_cam + td
+  double frame_rate_hz = 30;
+};
+
+/// Builds a VioConfig from sequences.yaml defaults for `sensor`, then applies `overrides` (a map of
+/// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
+VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
+                          const std::string& overrides_file);
+
+struct FrameInput {
+  Nanoseconds t;
+  cv::Mat gray;  ///< CV_8UC1, raw (distorted) sensor pixels
+};
+
+/// Pulls frames in time order; returns false at the end.
+using FrameSource = std::function<bool(FrameInput&)>;
+
+struct VioRunStats {
+  std::size_t frames = 0;
+  std::size_t keyframes = 0;
+  double wall_s = 0;
+  double sequence_s = 0;
+  double realtime_factor = 0;     ///< sequence_s / wall_s
+  double initialized_at_s = -1;   ///< seconds after the first frame; -1 if never
+  int reinitializations = 0;
+  std::vector<std::string> failures;          ///< one line per detected failure (time and reason)
+  std::map<std::string, double> stage_ms;     ///< mean ms per frame: tracking, preintegration, optimization, marginalization
+};
+
+struct VioRunResult {
+  Trajectory camera_trajectory;  ///< world_T_cam per frame after initialization (ECD convention)
+  Trajectory body_trajectory;    ///< world_T_body, same stamps
+  VioRunStats stats;
+};
+
+using ProgressCallback = std::function<void(double done_fraction)>;
+
+VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
+                     const ProgressCallback& progress = {});
+
+}  // namespace es::vio

@@ -1,0 +1,10 @@
+# One test binary per test_*.cpp file; files named test_e2e_*.cpp get the e2e label.
+file(GLOB ES_VIO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${ES_VIO_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  if(name MATCHES "^test_e2e_")
+    es_add_test(vio_${name} SOURCES ${src} DEPS es_vio LABELS e2e)
+  else()
+    es_add_test(vio_${name} SOURCES ${src} DEPS es_vio)
+  endif()
+endforeach()

@@ -1,0 +1,11 @@
+# Benchmark programs: they print figures (events/s, MB/s, real-time factor); nothing is asserted.
+macro(es_bench_if name lib)
+  if(TARGET ${lib} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+    es_add_tool(${name} SOURCES ${name}.cpp DEPS ${lib} ${ARGN})
+  endif()
+endmacro()
+
+es_bench_if(es-bench-io es_io)
+es_bench_if(es-bench-accumulator es_accumulator)
+es_bench_if(es-bench-sim es_sim)
+es_bench_if(es-bench-vio es_vio)
