@@ -1,0 +1,45 @@
+#pragma once
+// The VINS-Mono front end: Shi-Tomasi corners up to max_cnt with a min_dist mask, pyramidal KLT
+// from frame to frame with a backward check (flow_back), outliers removed by fundamental-matrix
+// RANSAC at F_threshold px on undistorted points, feature ids, track lengths and velocities.
+#include <map>
+#include <memory>
+
+#include <opencv2/core.hpp>
+
+#include "es/core/camera.hpp"
+#include "es/vio/feature_frame.hpp"
+
+namespace es::vio {
+
+struct TrackerOptions {
+  int max_cnt = 100;
+  double min_dist = 10;      ///< px between corners
+  double F_threshold = 1.0;  ///< px, RANSAC on undistorted points projected with fx, fy
+  bool flow_back = true;
+  int pyramid_levels = 3;
+  int window_px = 21;
+  double flow_back_max_px = 0.5;
+};
+
+class FeatureTracker {
+ public:
+  FeatureTracker(const PinholeRadtan& camera, const TrackerOptions& options);
+
+  /// Tracks the previous frame's features into `gray` (CV_8UC1, raw pixels), removes outliers,
+  /// tops up with new corners, and returns this frame's features sorted by id.
+  FeatureFrame track(Nanoseconds t, const cv::Mat& gray);
+
+  /// Mean milliseconds per call of track(), for run statistics.
+  double mean_ms() const;
+
+ private:
+  PinholeRadtan camera_;
+  TrackerOptions options_;
+  // Implementation state (previous image, points, ids, track lengths, next id...) lives in the .cpp
+  // via this opaque holder, so the header stays stable while the front end evolves.
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
+}  // namespace es::vio

@@ -1,0 +1,38 @@
+#pragma once
+// Vision-only structure from motion over the sliding window, the first step of VINS-Mono's
+// initialization: pick a reference frame l with enough parallax to the newest frame, relative pose
+// by the five-point algorithm, triangulation, PnP for the other frames, then bundle adjustment.
+// The result is up to scale, in the reference camera frame.
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "es/vio/feature_frame.hpp"
+
+namespace es::vio {
+
+struct SfmOptions {
+  double min_parallax_px = 30;    ///< mean parallax between l and the newest frame, in px at focal_px
+  int min_correspondences = 20;   ///< shared features between l and the newest frame
+  double focal_px = 460;          ///< virtual focal length turning normalized units into px
+  int ba_max_iterations = 50;     ///< fixed count: deterministic
+};
+
+struct SfmResult {
+  bool success = false;
+  std::string failure;  ///< why it failed, when it did
+  int reference_index = -1;  ///< l: its camera frame is the SfM frame (identity pose)
+  /// Per window frame: orientation and position of the camera in the reference frame.
+  std::vector<Eigen::Quaterniond> q_ref_cam;
+  std::vector<Eigen::Vector3d> p_ref_cam;
+  /// Triangulated feature positions in the reference frame, by feature id.
+  std::map<int, Eigen::Vector3d> points;
+};
+
+/// `window` holds the frames in time order (oldest first), as the tracker produced them.
+SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options);
+
+}  // namespace es::vio
