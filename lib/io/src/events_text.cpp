@@ -1,0 +1,186 @@
+#include "es/io/events_text.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+#include "es/core/error.hpp"
+#include "es/core/text_file.hpp"
+
+namespace es::io {
+namespace {
+
+constexpr std::int64_t kPow10[10] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000, 1000000000};
+// Beyond this many whole-second digits the fast path defers to parse_seconds' overflow checks.
+constexpr int kMaxFastWholeDigits = 10;
+constexpr std::int64_t kMaxWholeSeconds = std::numeric_limits<std::int64_t>::max() / kNanosecondsPerSecond - 1;
+
+inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+// The common ECD line "S.F X Y P\n" (optionally "\r\n"), with S.F as parse_seconds reads it.
+// Returns the position after the newline, or nullptr when the line needs the strict path. Never
+// reads past the line's '\n': every test stops at a character that is not the expected one.
+inline const char* parse_fast_line(const char* p, int width, int height, Event& out) {
+  std::int64_t whole = 0;
+  const char* start = p;
+  while (is_digit(*p)) whole = whole * 10 + (*p++ - '0');
+  const auto whole_digits = p - start;
+  if (whole_digits == 0 || whole_digits > kMaxFastWholeDigits || whole > kMaxWholeSeconds || *p != '.') return nullptr;
+  ++p;
+  std::int64_t fraction = 0;
+  start = p;
+  while (is_digit(*p)) fraction = fraction * 10 + (*p++ - '0');
+  const auto fraction_digits = p - start;
+  if (fraction_digits == 0 || fraction_digits > 9 || *p != ' ') return nullptr;
+  ++p;
+  unsigned x = 0;
+  start = p;
+  while (is_digit(*p)) x = x * 10 + static_cast<unsigned>(*p++ - '0');
+  if (p == start || p - start > 5 || *p != ' ' || x >= static_cast<unsigned>(width)) return nullptr;
+  ++p;
+  unsigned y = 0;
+  start = p;
+  while (is_digit(*p)) y = y * 10 + static_cast<unsigned>(*p++ - '0');
+  if (p == start || p - start > 5 || *p != ' ' || y >= static_cast<unsigned>(height)) return nullptr;
+  ++p;
+  const char polarity = *p++;
+  if (polarity != '0' && polarity != '1') return nullptr;
+  if (*p == '\r') ++p;
+  if (*p != '\n') return nullptr;
+  out.t = whole * kNanosecondsPerSecond + fraction * kPow10[9 - fraction_digits];
+  out.x = static_cast<std::uint16_t>(x);
+  out.y = static_cast<std::uint16_t>(y);
+  out.polarity = static_cast<std::uint8_t>(polarity - '0');
+  return p + 1;
+}
+
+// The strict path for one line the fast path declined: accepts every form parse_seconds and
+// split_fields accept, skips blank and comment lines (returns false), throws on anything else.
+bool parse_strict_line(std::string_view line, const std::string& file, std::size_t line_number, int width,
+                       int height, bool last_without_newline, Nanoseconds previous_t, bool has_previous,
+                       Event& out) {
+  const std::size_t first = line.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos || line[first] == '#') return false;
+  const auto fields = split_fields(line);
+  if (fields.size() != 4 && last_without_newline) {
+    std::string_view text = line;
+    while (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    throw InputError(file, line_number, std::string(text),
+                     "4 fields 't x y p' (the last line has no newline: the file looks truncated)");
+  }
+  FieldLine f(file, line_number, line, 4, "'t x y p'");
+  const Nanoseconds t = f.seconds(0, "t");
+  const std::int64_t x = f.integer(1, "x");
+  if (x < 0 || x >= width) f.fail(1, "an integer x in [0, " + std::to_string(width) + ") (sensor width)");
+  const std::int64_t y = f.integer(2, "y");
+  if (y < 0 || y >= height) f.fail(2, "an integer y in [0, " + std::to_string(height) + ") (sensor height)");
+  const std::string_view p = f.field(3);
+  if (p != "0" && p != "1") f.fail(3, "polarity 0 or 1");
+  if (has_previous && t < previous_t) {
+    f.fail(0, "a time not before the previous event's " + format_seconds(previous_t) + " (events must be sorted)");
+  }
+  out = Event{t, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), static_cast<std::uint8_t>(p[0] - '0')};
+  return true;
+}
+
+// Parses lines in [p, end), where end[-1] == '\n'. Appends to events, advances line_number.
+void parse_block(const char* p, const char* end, const std::string& file, int width, int height,
+                 bool last_without_newline, std::size_t& line_number, Events& events) {
+  Nanoseconds previous_t = events.empty() ? std::numeric_limits<Nanoseconds>::min() : events.back().t;
+  while (p < end) {
+    ++line_number;
+    Event event;
+    const char* next = parse_fast_line(p, width, height, event);
+    if (next != nullptr && event.t >= previous_t) {
+      events.push_back(event);
+      previous_t = event.t;
+      p = next;
+      continue;
+    }
+    const char* newline = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const std::string_view line(p, static_cast<std::size_t>(newline - p));
+    if (parse_strict_line(line, file, line_number, width, height, last_without_newline, previous_t, !events.empty(),
+                          event)) {
+      events.push_back(event);
+      previous_t = event.t;
+    }
+    p = newline + 1;
+  }
+}
+
+char* write_unsigned(char* out, std::uint64_t value) {
+  char digits[20];
+  int n = 0;
+  do {
+    digits[n++] = static_cast<char>('0' + value % 10);
+    value /= 10;
+  } while (value != 0);
+  while (n > 0) *out++ = digits[--n];
+  return out;
+}
+
+}  // namespace
+
+Events parse_events_text(std::string_view text, const std::string& file, int width, int height) {
+  Events events;
+  // One event per line at most: counting newlines is far cheaper than regrowing a GB vector.
+  events.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  const std::size_t last_newline = text.rfind('\n');
+  const std::size_t body_size = last_newline == std::string_view::npos ? 0 : last_newline + 1;
+  std::size_t line_number = 0;
+  parse_block(text.data(), text.data() + body_size, file, width, height, false, line_number, events);
+  if (body_size < text.size()) {
+    // The last line lacks its newline; give it one in a copy so the block parser applies unchanged.
+    std::string tail(text.substr(body_size));
+    tail.push_back('\n');
+    parse_block(tail.data(), tail.data() + tail.size(), file, width, height, true, line_number, events);
+  }
+  if (events.empty()) throw InputError(file, "no events (the file is empty or holds only comments)");
+  return events;
+}
+
+void append_events_text(std::string& out, const Event* events, std::size_t count) {
+  // The longest line: 20 digits, '.', 9 decimals, two 5-digit coordinates, the polarity, spaces.
+  constexpr std::size_t kMaxLine = 48;
+  const std::size_t start = out.size();
+  out.resize(start + count * kMaxLine);
+  char* p = out.data() + start;
+  // Whole seconds change rarely: format them once per change.
+  char whole_text[24];
+  std::size_t whole_size = 0;
+  std::int64_t whole_cached = -1;
+  for (std::size_t i = 0; i < count; ++i) {
+    const Event& e = events[i];
+    std::uint64_t magnitude;
+    if (e.t < 0) {
+      *p++ = '-';
+      magnitude = static_cast<std::uint64_t>(-(e.t + 1)) + 1;
+    } else {
+      magnitude = static_cast<std::uint64_t>(e.t);
+    }
+    const auto whole = static_cast<std::int64_t>(magnitude / kNanosecondsPerSecond);
+    auto fraction = static_cast<std::uint32_t>(magnitude % kNanosecondsPerSecond);
+    if (whole != whole_cached) {
+      whole_size = static_cast<std::size_t>(write_unsigned(whole_text, static_cast<std::uint64_t>(whole)) - whole_text);
+      whole_cached = whole;
+    }
+    std::memcpy(p, whole_text, whole_size);
+    p += whole_size;
+    *p++ = '.';
+    for (int d = 8; d >= 0; --d) {
+      p[d] = static_cast<char>('0' + fraction % 10);
+      fraction /= 10;
+    }
+    p += 9;
+    *p++ = ' ';
+    p = write_unsigned(p, e.x);
+    *p++ = ' ';
+    p = write_unsigned(p, e.y);
+    *p++ = ' ';
+    *p++ = static_cast<char>('0' + e.polarity);
+    *p++ = '\n';
+  }
+  out.resize(static_cast<std::size_t>(p - out.data()));
+}
+
+}  // namespace es::io
