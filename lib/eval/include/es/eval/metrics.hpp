@@ -1,0 +1,50 @@
+#pragma once
+// The error measures of the paper's protocol (absolute, after alignment) and rpg-style relative
+// errors over sub-trajectories of given lengths.
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "es/core/types.hpp"
+#include "es/eval/alignment.hpp"
+
+namespace es::eval {
+
+/// Sum of the distances between consecutive positions, metres.
+double path_length(const Trajectory& trajectory);
+
+/// The errors of one associated pair after the estimate has been aligned.
+struct PairError {
+  Nanoseconds t_groundtruth = 0;
+  Nanoseconds t_estimate = 0;
+  double position_m = 0;      ///< |p_gt - (s R p_est + t)|
+  double yaw_deg = 0;         ///< |yaw_zyx(R R_est R_gt^T)|
+  double rotation_deg = 0;    ///< rotation angle of R R_est R_gt^T
+};
+
+PairError pair_error(const StampedPose& groundtruth, const StampedPose& estimate, const Alignment& alignment);
+
+/// Relative error statistics over every sub-trajectory of one length.
+struct RelativeErrorStats {
+  double length_m = 0;              ///< the sub-trajectory length asked for
+  int count = 0;                    ///< number of sub-trajectories found
+  double mean_translation_m = 0;    ///< of |t_est_ij - t_gt_ij| in the start frame (see below)
+  double median_translation_m = 0;
+  double mean_translation_pct = 0;  ///< 100 * mean_translation_m / length_m
+  double mean_yaw_deg = 0;
+  double median_yaw_deg = 0;
+  double mean_rotation_deg = 0;
+};
+
+/// For each start pair i, the sub-trajectory ends at the first pair j > i whose ground-truth
+/// distance travelled from i (along the matched ground-truth poses) reaches length_m. The error is
+/// E = (T_gt_i^-1 T_gt_j)^-1 (T_est_i^-1 T_est_j), with the estimate's positions scaled by the
+/// alignment's s (a rigid alignment cancels out of relative poses): translation |t_E|, yaw
+/// |yaw_zyx(R_E)|, rotation angle of R_E. Sub-trajectories that would run past the end are not
+/// counted; a length with none gives count 0 and zero statistics.
+/// `groundtruth` and `estimate` are the associated poses, index-aligned.
+RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
+                                  double length_m);
+
+}  // namespace es::eval

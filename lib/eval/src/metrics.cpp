@@ -1,0 +1,88 @@
+#include "es/eval/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "es/core/so3.hpp"
+
+namespace es::eval {
+
+namespace {
+
+constexpr double kDegPerRad = 180.0 / M_PI;
+
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const std::size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid), values.end());
+  const double upper = values[mid];
+  if (values.size() % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(mid));
+  return 0.5 * (lower + upper);
+}
+
+double mean_of(const std::vector<double>& values) {
+  if (values.empty()) return 0;
+  return std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+}
+
+}  // namespace
+
+double path_length(const Trajectory& trajectory) {
+  double length = 0;
+  for (std::size_t i = 1; i < trajectory.size(); ++i) length += (trajectory[i].p - trajectory[i - 1].p).norm();
+  return length;
+}
+
+PairError pair_error(const StampedPose& groundtruth, const StampedPose& estimate, const Alignment& alignment) {
+  PairError e;
+  e.t_groundtruth = groundtruth.t;
+  e.t_estimate = estimate.t;
+  e.position_m = (groundtruth.p - alignment.apply(estimate.p)).norm();
+  // The aligned estimate's orientation against ground truth, in the world frame.
+  const Eigen::Matrix3d error = alignment.R * estimate.q.toRotationMatrix() * groundtruth.q.toRotationMatrix().transpose();
+  e.yaw_deg = std::abs(yaw_zyx(error)) * kDegPerRad;
+  e.rotation_deg = rotation_angle(error) * kDegPerRad;
+  return e;
+}
+
+RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
+                                  double length_m) {
+  RelativeErrorStats stats;
+  stats.length_m = length_m;
+  const std::size_t n = std::min(groundtruth.size(), estimate.size());
+  std::vector<double> travelled(n, 0.0);
+  for (std::size_t i = 1; i < n; ++i) travelled[i] = travelled[i - 1] + (groundtruth[i].p - groundtruth[i - 1].p).norm();
+
+  std::vector<double> translation, yaw, rotation;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    // travelled is non-decreasing, so the end index only moves forward.
+    j = std::max(j, i + 1);
+    while (j < n && travelled[j] - travelled[i] < length_m) ++j;
+    if (j >= n) break;
+    const Eigen::Matrix3d Rgi = groundtruth[i].q.toRotationMatrix(), Rgj = groundtruth[j].q.toRotationMatrix();
+    const Eigen::Matrix3d Rei = estimate[i].q.toRotationMatrix(), Rej = estimate[j].q.toRotationMatrix();
+    const Eigen::Matrix3d dR_gt = Rgi.transpose() * Rgj;
+    const Eigen::Vector3d dp_gt = Rgi.transpose() * (groundtruth[j].p - groundtruth[i].p);
+    const Eigen::Matrix3d dR_est = Rei.transpose() * Rej;
+    const Eigen::Vector3d dp_est = scale * (Rei.transpose() * (estimate[j].p - estimate[i].p));
+    // E = dT_gt^-1 dT_est: R_E = dR_gt^T dR_est, t_E = dR_gt^T (dp_est - dp_gt).
+    const Eigen::Matrix3d R_error = dR_gt.transpose() * dR_est;
+    translation.push_back((dp_est - dp_gt).norm());
+    yaw.push_back(std::abs(yaw_zyx(R_error)) * kDegPerRad);
+    rotation.push_back(rotation_angle(R_error) * kDegPerRad);
+  }
+  stats.count = static_cast<int>(translation.size());
+  if (stats.count == 0) return stats;
+  stats.mean_translation_m = mean_of(translation);
+  stats.median_translation_m = median_of(translation);
+  stats.mean_translation_pct = length_m > 0 ? 100.0 * stats.mean_translation_m / length_m : 0.0;
+  stats.mean_yaw_deg = mean_of(yaw);
+  stats.median_yaw_deg = median_of(yaw);
+  stats.mean_rotation_deg = mean_of(rotation);
+  return stats;
+}
+
+}  // namespace es::eval

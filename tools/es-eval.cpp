@@ -1,0 +1,129 @@
+// es-eval: scores an estimated trajectory against ground truth with the paper's protocol, and
+// renders the paper's Tables 1 and 2. One mode per run; each mode is one library call and printing.
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "es/core/error.hpp"
+#include "es/core/paths.hpp"
+#include "es/core/tool.hpp"
+#include "es/eval/evaluate.hpp"
+#include "es/eval/tables.hpp"
+#include "es/io/catalog.hpp"
+#include "es/io/tum.hpp"
+
+namespace {
+
+struct PairFlags {
+  std::string groundtruth, estimate;
+  std::vector<double> window;
+  int first_frames = 0;
+  std::string align;
+  double max_dt_s = 0;
+  std::vector<double> relative_lengths;
+  bool json = false, csv = false, pairs = false;
+};
+
+void print_human(const es::eval::EvalResult& r) {
+  std::printf("matched poses:            %d (alignment on %d, %s)\n", r.matched_poses, r.aligned_poses,
+              es::eval::to_string(r.method).c_str());
+  std::printf("trajectory length:        %.3f m\n", r.trajectory_length_m);
+  std::printf("mean position error:      %.4f %%  (%.4f m)\n", r.mean_position_error_pct, r.mean_position_error_m);
+  std::printf("mean yaw error:           %.4f deg/m  (%.4f deg)\n", r.mean_yaw_error_deg_per_m, r.mean_yaw_error_deg);
+  std::printf("ATE RMSE:                 %.4f m\n", r.ate_rmse_m);
+  std::printf("mean rotation error:      %.4f deg\n", r.mean_rotation_error_deg);
+  const auto& a = r.alignment;
+  std::printf("alignment: s = %.6f, t = [%.6f %.6f %.6f]\n", a.s, a.t.x(), a.t.y(), a.t.z());
+  for (int row = 0; row < 3; ++row) std::printf("  R = [% .6f % .6f % .6f]\n", a.R(row, 0), a.R(row, 1), a.R(row, 2));
+  std::printf("relative errors:\n  length_m  count  mean_m  median_m  mean_pct  mean_yaw_deg\n");
+  for (const auto& s : r.relative) {
+    std::printf("  %8.3f  %5d  %.4f  %.4f  %.4f  %.4f\n", s.length_m, s.count, s.mean_translation_m,
+                s.median_translation_m, s.mean_translation_pct, s.mean_yaw_deg);
+  }
+}
+
+int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
+  if (f.groundtruth.empty() || f.estimate.empty()) {
+    throw es::InputError("command line", "--groundtruth and --estimate are both required (or use --table1/--table2)");
+  }
+  es::eval::EvalOptions options = es::eval::options_from_catalog(catalog);
+  if (!f.window.empty()) {
+    options.subset = es::eval::EvalOptions::Subset::Window;
+    options.window_start_s = f.window[0];
+    options.window_end_s = f.window[1];
+  }
+  if (f.first_frames > 0) {
+    options.subset = es::eval::EvalOptions::Subset::FirstFrames;
+    options.first_frames = f.first_frames;
+  }
+  if (!f.align.empty()) options.method = es::eval::parse_align_method(f.align);
+  if (f.max_dt_s > 0) options.max_dt_s = f.max_dt_s;
+  options.relative_lengths_m = f.relative_lengths;
+  options.keep_pair_errors = f.pairs;
+
+  const es::Trajectory groundtruth = es::io::read_tum(f.groundtruth);
+  const es::Trajectory estimate = es::io::read_tum(f.estimate);
+  const es::eval::EvalResult result = es::eval::evaluate(groundtruth, estimate, options);
+  if (f.json) {
+    std::cout << es::eval::to_json(result).dump(2) << "\n";
+  } else if (f.csv) {
+    std::cout << es::eval::csv_header() << "\n" << es::eval::csv_row(result) << "\n";
+  } else {
+    print_human(result);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Score a TUM trajectory against ground truth (the paper's protocol), or print Tables 1 and 2"};
+  PairFlags pair;
+  std::string sequences_yaml = es::default_sequences_yaml().string();
+  std::string table1_csv;
+  bool table2 = false, markdown = false, csv_table = false;
+
+  app.add_option("--groundtruth,-g", pair.groundtruth, "ground-truth TUM file");
+  app.add_option("--estimate,-e", pair.estimate, "estimated TUM file");
+  auto* window = app.add_option("--align-window", pair.window,
+                                "align on pairs T0..T1 s after the first ground-truth stamp (default from "
+                                "sequences.yaml: 3 8)")
+                     ->expected(2);
+  auto* first = app.add_option("--align-first-frames", pair.first_frames, "align on the first N pairs instead")
+                    ->check(CLI::PositiveNumber);
+  window->excludes(first);
+  app.add_option("--align", pair.align, "se3 (default), sim3, posyaw or none")
+      ->check(CLI::IsMember({"se3", "sim3", "posyaw", "none"}));
+  app.add_option("--max-dt", pair.max_dt_s, "association tolerance, s (default 0.02)")->check(CLI::PositiveNumber);
+  app.add_option("--relative-lengths", pair.relative_lengths,
+                 "sub-trajectory lengths (m) for relative errors (default 10..50% of the length)")
+      ->delimiter(',');
+  app.add_flag("--json", pair.json, "print JSON");
+  app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");
+  app.add_option("--sequences", sequences_yaml, "the catalog (sequences.yaml)");
+  app.add_option("--table1", table1_csv,
+                 "print Table 1 from a results CSV (sequence,mean_position_error_pct,mean_yaw_error_deg_per_m)");
+  app.add_flag("--table2", table2, "print Table 2 (accumulator settings) from the catalog");
+  app.add_flag("--markdown", markdown, "tables as Markdown (default)");
+  app.add_flag("--csv", csv_table, "CSV output: one header and row for a pair, or the table as CSV");
+  CLI11_PARSE(app, argc, argv);
+
+  return es::run_tool("es-eval", [&] {
+    const es::io::Catalog catalog = es::io::Catalog::load(sequences_yaml);
+    const bool as_csv = csv_table && !markdown;
+    if (!table1_csv.empty()) {
+      const auto scores = es::eval::read_scores_csv(table1_csv, catalog);
+      std::cout << (as_csv ? es::eval::table1_csv(scores, catalog) : es::eval::table1_markdown(scores, catalog));
+      return 0;
+    }
+    if (table2) {
+      std::cout << (as_csv ? es::eval::table2_csv(catalog) : es::eval::table2_markdown(catalog));
+      return 0;
+    }
+    pair.csv = csv_table;
+    return run_pair(pair, catalog);
+  });
+}
