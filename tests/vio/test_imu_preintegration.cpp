@@ -1,0 +1,113 @@
+// Pre-integration against the analytic trajectory (dense truth) and its bias Jacobians against
+// re-integration at perturbed biases (central differences).
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "es/core/so3.hpp"
+#include "es/vio/imu_preintegration.hpp"
+#include "imu_test_trajectory.hpp"
+
+namespace es::vio {
+namespace {
+
+using testing::AnalyticImuTrajectory;
+
+ImuPreintegration integrate(const AnalyticImuTrajectory& traj, double t0, double t1, double dt,
+                            const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                            const Eigen::Vector3d& true_ba = Eigen::Vector3d::Zero(),
+                            const Eigen::Vector3d& true_bg = Eigen::Vector3d::Zero()) {
+  ImuPreintegration pre(traj.accel(t0) + true_ba, traj.gyro(t0) + true_bg, ba, bg, ImuNoiseParams{});
+  const int n = static_cast<int>(std::lround((t1 - t0) / dt));
+  for (int k = 1; k <= n; ++k) {
+    const double t = t0 + k * dt;
+    pre.push_back(dt, traj.accel(t) + true_ba, traj.gyro(t) + true_bg);
+  }
+  return pre;
+}
+
+TEST(ImuPreintegration, GyroRateMatchesNumericDerivativeOfOrientation) {
+  const AnalyticImuTrajectory traj;
+  const double t = 1.234, h = 1e-5;
+  const Eigen::Matrix3d dR = traj.orientation(t - h).toRotationMatrix().transpose() *
+                             traj.orientation(t + h).toRotationMatrix();
+  EXPECT_LT((so3_log(dR) / (2 * h) - traj.gyro(t)).norm(), 1e-8);
+}
+
+TEST(ImuPreintegration, DeltasMatchTheTrueMotion) {
+  const AnalyticImuTrajectory traj;
+  const double t0 = 2.0, t1 = 2.034;
+  const ImuPreintegration pre = integrate(traj, t0, t1, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(pre.sum_dt, t1 - t0, 1e-12);
+  const Vector15d r = pre.evaluate(traj.position(t0), traj.orientation(t0), traj.velocity(t0), Eigen::Vector3d::Zero(),
+                                   Eigen::Vector3d::Zero(), traj.position(t1), traj.orientation(t1),
+                                   traj.velocity(t1), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                   traj.g_world);
+  EXPECT_LT(r.segment<3>(kP).norm(), 1e-7);
+  EXPECT_LT(r.segment<3>(kR).norm(), 1e-7);
+  EXPECT_LT(r.segment<3>(kV).norm(), 1e-6);
+  // A finer step converges: the midpoint rule is second order.
+  const ImuPreintegration fine = integrate(traj, t0, t1, 1e-4, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const Vector15d rf = fine.evaluate(traj.position(t0), traj.orientation(t0), traj.velocity(t0),
+                                     Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), traj.position(t1),
+                                     traj.orientation(t1), traj.velocity(t1), Eigen::Vector3d::Zero(),
+                                     Eigen::Vector3d::Zero(), traj.g_world);
+  EXPECT_LT(rf.norm(), 0.05 * r.norm() + 1e-12);
+}
+
+TEST(ImuPreintegration, BiasJacobiansMatchReintegration) {
+  const AnalyticImuTrajectory traj;
+  const Eigen::Vector3d ba(0.05, -0.03, 0.02), bg(0.004, -0.006, 0.003);
+  ImuPreintegration pre = integrate(traj, 1.0, 1.1, 1e-3, ba, bg);
+  const double h = 1e-5;
+  for (int axis = 0; axis < 6; ++axis) {
+    Eigen::Matrix<double, 6, 1> d = Eigen::Matrix<double, 6, 1>::Zero();
+    d(axis) = h;
+    ImuPreintegration plus = pre, minus = pre;
+    plus.repropagate(ba + d.head<3>(), bg + d.tail<3>());
+    minus.repropagate(ba - d.head<3>(), bg - d.tail<3>());
+    const int col = axis < 3 ? kBa + axis : kBg + axis - 3;
+    const Eigen::Vector3d dp = (plus.delta_p - minus.delta_p) / (2 * h);
+    const Eigen::Vector3d dv = (plus.delta_v - minus.delta_v) / (2 * h);
+    const Eigen::Vector3d dq = so3_log((minus.delta_q.inverse() * plus.delta_q).toRotationMatrix()) / (2 * h);
+    EXPECT_LT((pre.jacobian.block<3, 1>(kP, col) - dp).norm(), 1e-6) << "axis " << axis;
+    EXPECT_LT((pre.jacobian.block<3, 1>(kV, col) - dv).norm(), 1e-5) << "axis " << axis;
+    // The rotation block is first order in the per-step rotation (-I dt for -Jr dt), as in VINS.
+    EXPECT_LT((pre.jacobian.block<3, 1>(kR, col) - dq).norm(), 3e-5) << "axis " << axis;
+  }
+}
+
+TEST(ImuPreintegration, FirstOrderCorrectionApproximatesReintegration) {
+  const AnalyticImuTrajectory traj;
+  const Eigen::Vector3d ba(0.02, 0.01, -0.02), bg(0.001, 0.002, -0.001);
+  const Eigen::Vector3d dba(0.01, -0.02, 0.01), dbg(0.002, -0.001, 0.001);
+  const ImuPreintegration pre = integrate(traj, 0.5, 0.534, 1e-3, ba, bg);
+  ImuPreintegration re = pre;
+  re.repropagate(ba + dba, bg + dbg);
+  EXPECT_LT((pre.corrected_delta_p(ba + dba, bg + dbg) - re.delta_p).norm(), 1e-7);
+  EXPECT_LT((pre.corrected_delta_v(ba + dba, bg + dbg) - re.delta_v).norm(), 1e-6);
+  EXPECT_LT(rotation_angle((pre.corrected_delta_q(bg + dbg).inverse() * re.delta_q).toRotationMatrix()), 1e-7);
+}
+
+TEST(ImuPreintegration, TrueBiasesGiveZeroResidualWhenPassedAsLinearizationPoint) {
+  const AnalyticImuTrajectory traj;
+  const Eigen::Vector3d ba(0.1, -0.05, 0.08), bg(0.01, -0.02, 0.015);
+  const double t0 = 3.0, t1 = 3.034;
+  const ImuPreintegration pre = integrate(traj, t0, t1, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), ba, bg);
+  const Vector15d r = pre.evaluate(traj.position(t0), traj.orientation(t0), traj.velocity(t0), ba, bg,
+                                   traj.position(t1), traj.orientation(t1), traj.velocity(t1), ba, bg, traj.g_world);
+  EXPECT_LT(r.head<9>().norm(), 1e-5);
+}
+
+TEST(ImuPreintegration, CovarianceIsSymmetricPositiveAndGrowsWithTime) {
+  const AnalyticImuTrajectory traj;
+  const ImuPreintegration short_pre = integrate(traj, 0, 0.02, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const ImuPreintegration long_pre = integrate(traj, 0, 0.2, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  EXPECT_LT((long_pre.covariance - long_pre.covariance.transpose()).norm(), 1e-15);
+  Eigen::SelfAdjointEigenSolver<Matrix15d> eig(long_pre.covariance);
+  EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+  EXPECT_GT(long_pre.covariance.trace(), short_pre.covariance.trace());
+}
+
+}  // namespace
+}  // namespace es::vio
