@@ -1,0 +1,82 @@
+#pragma once
+// Slicing the event stream into frames (dv-processing's EventStreamSlicer + Accumulator, pulled one
+// frame at a time so the estimator never holds the whole sequence's frames):
+//   time_and_number  frames at t_k = t_0 + k/f (k >= 1); frame k is the N latest events before t_k
+//                    (all of them while fewer than N exist), taken from the whole event vector.
+//   time             frame k is the events in [t_{k-1}, t_k), i.e. [t_k - 1/f, t_k) with the frame
+//                    times rounded to whole ns, so every event belongs to exactly one slice.
+//   number           a frame every N events from t_0 on, stamped with its last event's time;
+//                    a trailing group of fewer than N events makes no frame.
+// t_k = t_0 + round(k * 1e9 / f) ns; frames are produced while t_k <= t_end.
+// No motion: when fewer than no_motion_threshold events arrived since the previous frame, the frame
+// repeats the previous image and is marked repeated (the first frame is never a repeat).
+// Step decay starts each frame from neutral (the frame shows its slice). none, linear and
+// exponential keep the potentials; each frame adds the events of its slice not added before.
+#include <cstddef>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "es/accumulator/accumulator.hpp"
+#include "es/accumulator/settings.hpp"
+#include "es/core/types.hpp"
+
+namespace es::accumulator {
+
+struct Frame {
+  Nanoseconds t = 0;
+  cv::Mat image;                     ///< CV_8UC1, raw (distorted) sensor pixels, owned by this frame
+  bool repeated = false;             ///< no motion: a copy of the previous frame's image
+  std::size_t events_in_slice = 0;   ///< events the image shows (0 for a repeated frame)
+  std::size_t events_in_interval = 0;  ///< events since the previous frame (what no motion tests)
+};
+
+class FrameGenerator {
+ public:
+  /// `events` must stay alive and unchanged while the generator is used; they must be in
+  /// non-decreasing time with x < width, y < height and polarity 0 or 1 (std::invalid_argument
+  /// otherwise). t_0 = t_start.
+  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+                 Nanoseconds t_start, Nanoseconds t_end);
+  /// The whole stream: t_0 is the first event's time, t_end the last's. No events, no frames.
+  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height);
+
+  /// The next frame; false once there are no more.
+  bool next(Frame& out);
+
+  /// Distinct events that appeared in at least one frame so far.
+  std::size_t events_used() const { return events_used_; }
+
+ private:
+  std::size_t lower_bound_from(std::size_t from, Nanoseconds t) const;
+  Nanoseconds frame_time(long long k) const;
+
+  AccumulatorSettings settings_;
+  const Events& events_;
+  Accumulator accumulator_;
+  Nanoseconds t_start_, t_end_;
+  long long k_ = 0;                 ///< frames produced so far
+  std::size_t start_index_ = 0;     ///< first event at or after t_start
+  std::size_t interval_begin_ = 0;  ///< first event at or after the previous frame time
+  std::size_t added_end_ = 0;       ///< events before this index are in the potentials (non-step)
+  std::size_t used_end_ = 0;        ///< events before this index were counted in events_used_
+  std::size_t events_used_ = 0;
+  cv::Mat previous_image_;
+};
+
+/// Counts over a run of frames, for stats.json and sweep logs.
+struct FrameStatistics {
+  std::size_t frames = 0;
+  std::size_t repeated_frames = 0;
+  std::size_t events_used = 0;
+  /// events_in_slice over frames that are not repeated; 0 when there are none.
+  std::size_t events_per_frame_min = 0;
+  double events_per_frame_median = 0;
+  std::size_t events_per_frame_max = 0;
+};
+
+/// Statistics of frames described by their repeated flags and events_in_slice.
+FrameStatistics frame_statistics(const std::vector<bool>& repeated, const std::vector<std::size_t>& events_in_slice,
+                                 std::size_t events_used);
+
+}  // namespace es::accumulator

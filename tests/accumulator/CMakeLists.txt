@@ -1,0 +1,4 @@
+if(TARGET es_accumulator)
+  es_add_test(test_accumulator SOURCES test_settings.cpp test_accumulator.cpp test_frame_generator.cpp test_compare.cpp
+    DEPS es_accumulator)
+endif()

@@ -1,0 +1,210 @@
+// Slicing against frames computed by hand or by brute force on tiny streams.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "es/accumulator/frame_generator.hpp"
+#include "event_helpers.hpp"
+
+namespace es::accumulator {
+namespace {
+
+using test::ev;
+using test::kMs;
+
+std::vector<Frame> all_frames(FrameGenerator& generator) {
+  std::vector<Frame> frames;
+  Frame f;
+  while (generator.next(f)) frames.push_back(f);
+  return frames;
+}
+
+int px(const Frame& f, int x, int y) { return f.image.at<std::uint8_t>(y, x); }
+
+// Events every 10 ms, each at its own pixel (x = i % 16, y = i / 16), starting at t = 5 ms.
+Events spread_events(int count) {
+  Events events;
+  for (int i = 0; i < count; ++i) events.push_back(ev(5 * kMs + i * 10 * kMs, i % 16, i / 16, 1));
+  return events;
+}
+
+TEST(FrameGenerator, TimeAndNumberFramesAreRegularWithTheLatestNEvents) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.5);
+  s.frame_rate_hz = 20;  // 50 ms
+  s.event_window_size = 7;
+  const Events events = spread_events(40);  // 5 ms .. 395 ms
+  FrameGenerator generator(s, events, 16, 3);
+  const std::vector<Frame> frames = all_frames(generator);
+  const Nanoseconds t0 = events.front().t;
+  ASSERT_EQ(frames.size(), 7u);  // t_k = 5 ms + k 50 ms <= 395 ms
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const Nanoseconds tk = t0 + static_cast<Nanoseconds>(k + 1) * 50 * kMs;
+    EXPECT_EQ(frames[k].t, tk);
+    // Brute force: the events strictly before t_k, the last 7 of them.
+    std::vector<int> before;
+    for (int i = 0; i < static_cast<int>(events.size()); ++i) {
+      if (events[static_cast<std::size_t>(i)].t < tk) before.push_back(i);
+    }
+    std::set<int> lit(before.size() > 7 ? before.end() - 7 : before.begin(), before.end());
+    EXPECT_EQ(frames[k].events_in_slice, lit.size());
+    for (int i = 0; i < static_cast<int>(events.size()); ++i) {
+      EXPECT_EQ(px(frames[k], i % 16, i / 16), lit.count(i) ? 128 : 0) << "frame " << k << " event " << i;
+    }
+  }
+  EXPECT_EQ(frames[0].events_in_slice, 5u);  // fewer than N exist: all of them
+  EXPECT_EQ(frames[1].events_in_slice, 7u);
+  EXPECT_EQ(generator.events_used(), 35u);  // every event before the last frame time, 355 ms
+}
+
+TEST(FrameGenerator, TimeSlicesAreDisjointIntervals) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.5);
+  s.frame_rate_hz = 10;
+  // t_0 = 0; frames at 100, 200, 300 ms. An event exactly at 100 ms belongs to the second slice.
+  const Events events = {ev(0, 0, 0, 1), ev(99 * kMs, 1, 0, 1), ev(100 * kMs, 2, 0, 1), ev(250 * kMs, 3, 0, 0),
+                         ev(300 * kMs, 0, 1, 1)};
+  FrameGenerator generator(s, events, 4, 2);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[0].t, 100 * kMs);
+  EXPECT_EQ(frames[2].t, 300 * kMs);
+  EXPECT_EQ(frames[0].events_in_slice, 2u);
+  EXPECT_EQ(frames[1].events_in_slice, 1u);
+  EXPECT_EQ(frames[2].events_in_slice, 1u);
+  // Step decay: each frame shows its slice only.
+  EXPECT_EQ(px(frames[0], 0, 0), 128);
+  EXPECT_EQ(px(frames[0], 1, 0), 128);
+  EXPECT_EQ(px(frames[0], 2, 0), 0);
+  EXPECT_EQ(px(frames[1], 0, 0), 0);
+  EXPECT_EQ(px(frames[1], 2, 0), 128);
+  EXPECT_EQ(px(frames[2], 3, 0), 128);
+  EXPECT_EQ(px(frames[2], 2, 0), 0);
+}
+
+TEST(FrameGenerator, NumberSlicesAreStampedWithTheirLastEvent) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::number, 0.5);
+  s.event_window_size = 3;
+  const Events events = {ev(10, 0, 0, 1), ev(20, 0, 0, 1), ev(35, 1, 0, 1), ev(36, 1, 0, 1),
+                         ev(80, 2, 0, 1), ev(900, 2, 0, 1), ev(901, 3, 0, 1)};
+  FrameGenerator generator(s, events, 4, 1);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 2u);  // the 7th event alone makes no frame
+  EXPECT_EQ(frames[0].t, 35);
+  EXPECT_EQ(frames[1].t, 900);
+  EXPECT_EQ(px(frames[0], 0, 0), 255);
+  EXPECT_EQ(px(frames[0], 1, 0), 128);
+  EXPECT_EQ(px(frames[1], 0, 0), 0);
+  EXPECT_EQ(px(frames[1], 1, 0), 128);
+  EXPECT_EQ(px(frames[1], 2, 0), 255);
+  EXPECT_EQ(generator.events_used(), 6u);
+}
+
+TEST(FrameGenerator, NoMotionRepeatsThePreviousFrame) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.5);
+  s.frame_rate_hz = 10;
+  s.no_motion_threshold = 3;
+  // Intervals [0,100) 4 events, [100,200) 1 event, [200,300) 3 events; t_end 300 ms.
+  const Events events = {ev(0, 0, 0, 1),        ev(10 * kMs, 1, 0, 1),  ev(20 * kMs, 2, 0, 1),
+                         ev(30 * kMs, 3, 0, 1), ev(150 * kMs, 0, 1, 1), ev(210 * kMs, 1, 1, 1),
+                         ev(220 * kMs, 2, 1, 1), ev(230 * kMs, 3, 1, 1), ev(300 * kMs, 3, 1, 1)};
+  FrameGenerator generator(s, events, 4, 2);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_FALSE(frames[0].repeated);
+  EXPECT_TRUE(frames[1].repeated);
+  EXPECT_FALSE(frames[2].repeated);
+  EXPECT_EQ(frames[1].events_in_interval, 1u);
+  EXPECT_EQ(frames[1].events_in_slice, 0u);
+  EXPECT_EQ(frames[1].t, 200 * kMs);
+  EXPECT_EQ(cv::countNonZero(frames[0].image != frames[1].image), 0);
+  EXPECT_EQ(px(frames[1], 0, 1), 0);  // the lone event is not shown
+  EXPECT_EQ(px(frames[2], 1, 1), 128);
+  EXPECT_EQ(px(frames[2], 0, 0), 0);
+  EXPECT_EQ(generator.events_used(), 7u);
+}
+
+TEST(FrameGenerator, KeepCancelsAReversingEdgeWhereRectifyShowsIt) {
+  // The paper's Figure 7: an edge passes a pixel and comes back, so the pixel sees ON then OFF.
+  // keep (neutral mid-grey) sums them to neutral and the edge disappears; rectify shows it.
+  AccumulatorSettings rectify = test::plain_settings(SliceMethod::number, 0.25);
+  rectify.event_window_size = 4;
+  AccumulatorSettings keep = rectify;
+  keep.polarity = PolarityMode::keep;
+  keep.neutral_potential = 0.5;
+  const Events events = {ev(1, 1, 0, 1), ev(2, 2, 0, 1), ev(3, 2, 0, 0), ev(4, 1, 0, 0)};
+  FrameGenerator r(rectify, events, 4, 1), k(keep, events, 4, 1);
+  Frame fr, fk;
+  ASSERT_TRUE(r.next(fr));
+  ASSERT_TRUE(k.next(fk));
+  EXPECT_EQ(px(fr, 1, 0), 128);  // 0.5
+  EXPECT_EQ(px(fr, 0, 0), 0);    // background
+  EXPECT_EQ(px(fk, 1, 0), px(fk, 0, 0));  // edge pixel equals the background
+  EXPECT_EQ(px(fk, 2, 0), 128);
+}
+
+TEST(FrameGenerator, NonStepDecayAddsEachEventOnce) {
+  // time_and_number windows overlap when few events arrive; without step decay an event already in
+  // the potentials must not be added again by the next frame.
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.25);
+  s.decay_function = DecayFunction::none;
+  s.frame_rate_hz = 10;
+  s.event_window_size = 100;
+  const Events events = {ev(0, 0, 0, 1), ev(50 * kMs, 1, 0, 1), ev(150 * kMs, 1, 0, 1), ev(250 * kMs, 2, 0, 1)};
+  FrameGenerator generator(s, events, 4, 1);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[1].events_in_slice, 3u);
+  EXPECT_EQ(px(frames[1], 0, 0), 64);   // 0.25, once
+  EXPECT_EQ(px(frames[1], 1, 0), 128);  // 0.5
+}
+
+TEST(FrameGenerator, ExponentialDecayCarriesAcrossFrames) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.8);
+  s.decay_function = DecayFunction::exponential;
+  s.decay_param = 0.1;
+  s.frame_rate_hz = 10;
+  const Events events = {ev(0, 0, 0, 1), ev(200 * kMs, 1, 0, 1)};
+  FrameGenerator generator(s, events, 2, 1);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(px(frames[0], 0, 0), static_cast<int>(std::lround(255 * 0.8 * std::exp(-1.0))));
+  EXPECT_EQ(px(frames[1], 0, 0), static_cast<int>(std::lround(255 * 0.8 * std::exp(-2.0))));
+  EXPECT_EQ(px(frames[1], 1, 0), 0);  // at 200 ms: the next slice
+}
+
+TEST(FrameGenerator, ExplicitRangeStartsFramesAtTStart) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.5);
+  s.frame_rate_hz = 10;
+  s.event_window_size = 2;
+  const Events events = spread_events(40);
+  FrameGenerator generator(s, events, 16, 3, 100 * kMs, 300 * kMs);
+  const std::vector<Frame> frames = all_frames(generator);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].t, 200 * kMs);
+  EXPECT_EQ(frames[1].t, 300 * kMs);
+  EXPECT_EQ(frames[0].events_in_slice, 2u);
+}
+
+TEST(FrameGenerator, RejectsEventsItCannotPlace) {
+  const AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.5);
+  EXPECT_THROW(FrameGenerator(s, Events{ev(0, 4, 0, 1)}, 4, 1), std::invalid_argument);
+  EXPECT_THROW(FrameGenerator(s, Events{ev(0, 0, 1, 1)}, 4, 1), std::invalid_argument);
+  EXPECT_THROW(FrameGenerator(s, Events{ev(0, 0, 0, 2)}, 4, 1), std::invalid_argument);
+  EXPECT_THROW(FrameGenerator(s, Events{ev(5, 0, 0, 1), ev(4, 0, 0, 1)}, 4, 1), std::invalid_argument);
+  const Events none;
+  FrameGenerator empty(s, none, 4, 1);
+  Frame f;
+  EXPECT_FALSE(empty.next(f));
+}
+
+TEST(FrameStatistics, CountsAndMedian) {
+  const FrameStatistics s = frame_statistics({false, true, false, false, false}, {4, 0, 10, 2, 7}, 23);
+  EXPECT_EQ(s.frames, 5u);
+  EXPECT_EQ(s.repeated_frames, 1u);
+  EXPECT_EQ(s.events_used, 23u);
+  EXPECT_EQ(s.events_per_frame_min, 2u);
+  EXPECT_EQ(s.events_per_frame_max, 10u);
+  EXPECT_EQ(s.events_per_frame_median, 5.5);
+}
+
+}  // namespace
+}  // namespace es::accumulator
