@@ -4,6 +4,7 @@
 // RANSAC at F_threshold px on undistorted points, feature ids, track lengths and velocities.
 #include <map>
 #include <memory>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -20,6 +21,11 @@ struct TrackerOptions {
   int pyramid_levels = 3;
   int window_px = 21;
   double flow_back_max_px = 0.5;
+  double quality_level = 0.01;  ///< Shi-Tomasi: minimum corner response relative to the strongest
+  int block_size = 3;           ///< Shi-Tomasi: neighbourhood of the structure tensor, px
+  /// Gaussian blur before corners and KLT (0 = off): widens the thin edges of event frames so that
+  /// KLT has a gradient to follow over more than a pixel.
+  double blur_sigma_px = 0;
 };
 
 class FeatureTracker {
@@ -34,8 +40,18 @@ class FeatureTracker {
   double mean_ms() const;
 
  private:
+  cv::Mat preprocess(const cv::Mat& gray) const;
+  /// Drops tracks whose motion disagrees with the frame's fundamental matrix (RANSAC, fixed seed).
+  void reject_with_fundamental_matrix(std::vector<Eigen::Vector2d>& previous_normalized);
+  /// Keeps tracks at least min_dist apart, longest first, and leaves the free area in mask_.
+  void keep_longest_tracks_apart(const cv::Size& size);
+  bool far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const;
+  /// Tops the tracks up to max_cnt with Shi-Tomasi corners inside mask_.
+  void add_new_corners(const cv::Mat& image);
+
   PinholeRadtan camera_;
   TrackerOptions options_;
+  cv::Mat mask_;
   // Implementation state (previous image, points, ids, track lengths, next id...) lives in the .cpp
   // via this opaque holder, so the header stays stable while the front end evolves.
   struct State;

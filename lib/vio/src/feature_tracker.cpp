@@ -1,0 +1,233 @@
+#include "es/vio/feature_tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace es::vio {
+
+namespace {
+
+// OpenCV's RANSAC draws from cv::theRNG(); resetting it before each call makes the outlier set a
+// function of the input alone.
+constexpr std::uint64_t kRansacSeed = 0x5eed'f00d'1234'5678ULL;
+
+bool in_border(const cv::Point2f& p, const cv::Size& size, float border) {
+  return p.x >= border && p.y >= border && p.x < size.width - border && p.y < size.height - border;
+}
+
+template <typename T>
+void keep_where(std::vector<T>& values, const std::vector<unsigned char>& keep) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (keep[i]) values[out++] = values[i];
+  values.resize(out);
+}
+
+}  // namespace
+
+struct FeatureTracker::State {
+  cv::Mat previous_image;  // after pre-processing
+  Nanoseconds previous_t = 0;
+  bool has_previous = false;
+  // Parallel arrays, one entry per live track.
+  std::vector<cv::Point2f> pixels;
+  std::vector<int> ids;
+  std::vector<int> track_lengths;
+  std::vector<Eigen::Vector2d> normalized;
+  std::vector<Eigen::Vector2d> velocities;
+  int next_id = 0;
+  double total_ms = 0;
+  std::size_t calls = 0;
+
+  void keep(const std::vector<unsigned char>& mask) {
+    keep_where(pixels, mask);
+    keep_where(ids, mask);
+    keep_where(track_lengths, mask);
+    keep_where(normalized, mask);
+    keep_where(velocities, mask);
+  }
+};
+
+FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions& options)
+    : camera_(camera), options_(options), state_(std::make_shared<State>()) {
+  if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
+      options_.window_px < 3 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
+      options_.block_size < 1 || options_.blur_sigma_px < 0)
+    throw std::invalid_argument("FeatureTracker: invalid TrackerOptions");
+  // Single-threaded numerics: results must not depend on how OpenCV splits its work.
+  cv::setNumThreads(1);
+}
+
+cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
+  if (options_.blur_sigma_px <= 0) return gray.clone();
+  cv::Mat blurred;
+  cv::GaussianBlur(gray, blurred, cv::Size(0, 0), options_.blur_sigma_px, options_.blur_sigma_px,
+                   cv::BORDER_REPLICATE);
+  return blurred;
+}
+
+FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
+  const auto start = std::chrono::steady_clock::now();
+  if (gray.empty() || gray.type() != CV_8UC1)
+    throw std::invalid_argument("FeatureTracker::track: expected a non-empty CV_8UC1 image");
+  State& s = *state_;
+  if (s.has_previous) {
+    if (t <= s.previous_t)
+      throw std::invalid_argument("FeatureTracker::track: frame times must increase, got " + std::to_string(t) +
+                                  " after " + std::to_string(s.previous_t));
+    if (gray.size() != s.previous_image.size())
+      throw std::invalid_argument("FeatureTracker::track: image size changed between frames");
+  }
+  const cv::Mat image = preprocess(gray);
+  const cv::Size window(options_.window_px, options_.window_px);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+
+  if (s.has_previous && !s.pixels.empty()) {
+    std::vector<cv::Point2f> tracked;
+    std::vector<unsigned char> status;
+    std::vector<float> error;
+    cv::calcOpticalFlowPyrLK(s.previous_image, image, s.pixels, tracked, status, error, window,
+                             options_.pyramid_levels, criteria);
+    if (options_.flow_back) {
+      // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
+      std::vector<cv::Point2f> back = s.pixels;
+      std::vector<unsigned char> back_status;
+      cv::calcOpticalFlowPyrLK(image, s.previous_image, tracked, back, back_status, error, window,
+                               options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+      for (std::size_t i = 0; i < status.size(); ++i)
+        status[i] = status[i] && back_status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
+    }
+    for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && in_border(tracked[i], image.size(), 1.0f);
+    s.pixels = tracked;
+    std::vector<Eigen::Vector2d> previous_normalized = s.normalized;
+    s.keep(status);
+    keep_where(previous_normalized, status);
+    for (std::size_t i = 0; i < s.pixels.size(); ++i)
+      s.normalized[i] = camera_.pixel_to_normalized(Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y));
+    reject_with_fundamental_matrix(previous_normalized);
+    const double dt = to_seconds(t - s.previous_t);
+    for (std::size_t i = 0; i < s.ids.size(); ++i) {
+      s.velocities[i] = (s.normalized[i] - previous_normalized[i]) / dt;
+      ++s.track_lengths[i];
+    }
+  }
+
+  keep_longest_tracks_apart(image.size());
+  add_new_corners(image);
+
+  FeatureFrame frame;
+  frame.t = t;
+  frame.features.reserve(s.ids.size());
+  for (std::size_t i = 0; i < s.ids.size(); ++i) {
+    FeatureObservation obs;
+    obs.id = s.ids[i];
+    obs.point = Eigen::Vector3d(s.normalized[i].x(), s.normalized[i].y(), 1.0);
+    obs.pixel = Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y);
+    obs.track_length = s.track_lengths[i];
+    obs.velocity = s.velocities[i];
+    frame.features.push_back(obs);
+  }
+  std::sort(frame.features.begin(), frame.features.end(),
+            [](const FeatureObservation& a, const FeatureObservation& b) { return a.id < b.id; });
+
+  s.previous_image = image;
+  s.previous_t = t;
+  s.has_previous = true;
+  s.total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++s.calls;
+  return frame;
+}
+
+void FeatureTracker::reject_with_fundamental_matrix(std::vector<Eigen::Vector2d>& previous_normalized) {
+  State& s = *state_;
+  if (s.pixels.size() < 8) return;
+  // RANSAC on undistorted points, expressed in pixels of an ideal camera so that F_threshold is px.
+  std::vector<cv::Point2f> from, to;
+  from.reserve(s.pixels.size());
+  to.reserve(s.pixels.size());
+  for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+    const Eigen::Vector2d a = camera_.normalized_to_ideal_pixel(previous_normalized[i]);
+    const Eigen::Vector2d b = camera_.normalized_to_ideal_pixel(s.normalized[i]);
+    from.emplace_back(static_cast<float>(a.x()), static_cast<float>(a.y()));
+    to.emplace_back(static_cast<float>(b.x()), static_cast<float>(b.y()));
+  }
+  std::vector<unsigned char> inliers;
+  cv::theRNG().state = kRansacSeed;
+  const cv::Mat F = cv::findFundamentalMat(from, to, cv::FM_RANSAC, options_.F_threshold, 0.99, inliers);
+  // A degenerate configuration (no motion, all points on a line) gives no F: keep everything.
+  if (F.empty() || inliers.size() != s.pixels.size()) return;
+  s.keep(inliers);
+  keep_where(previous_normalized, inliers);
+}
+
+void FeatureTracker::keep_longest_tracks_apart(const cv::Size& size) {
+  State& s = *state_;
+  // Longest tracks claim their neighbourhood first; ties go to the older id so order is total.
+  std::vector<std::size_t> order(s.ids.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (s.track_lengths[a] != s.track_lengths[b]) return s.track_lengths[a] > s.track_lengths[b];
+    return s.ids[a] < s.ids[b];
+  });
+  // The distance test is exact; the raster mask only tells goodFeaturesToTrack where to look.
+  mask_ = cv::Mat(size, CV_8UC1, cv::Scalar(255));
+  std::vector<unsigned char> keep(s.ids.size(), 0);
+  std::vector<cv::Point2f> kept;
+  const int radius = static_cast<int>(std::ceil(options_.min_dist));
+  for (const std::size_t i : order) {
+    if (!far_from_all(s.pixels[i], kept)) continue;
+    keep[i] = 1;
+    kept.push_back(s.pixels[i]);
+    const cv::Point centre(static_cast<int>(std::lround(s.pixels[i].x)), static_cast<int>(std::lround(s.pixels[i].y)));
+    if (radius > 0) cv::circle(mask_, centre, radius, cv::Scalar(0), cv::FILLED);
+  }
+  s.keep(keep);
+}
+
+bool FeatureTracker::far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const {
+  const double min_sq = options_.min_dist * options_.min_dist;
+  for (const cv::Point2f& q : others) {
+    const double dx = static_cast<double>(p.x) - q.x, dy = static_cast<double>(p.y) - q.y;
+    if (dx * dx + dy * dy < min_sq) return false;
+  }
+  return true;
+}
+
+void FeatureTracker::add_new_corners(const cv::Mat& image) {
+  State& s = *state_;
+  const int wanted = options_.max_cnt - static_cast<int>(s.ids.size());
+  if (wanted <= 0) return;
+  // A few spare candidates make up for those the exact distance test drops at the mask's rim.
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(image, corners, wanted + 16, options_.quality_level, std::max(options_.min_dist, 1.0),
+                          mask_, options_.block_size);
+  std::vector<cv::Point2f> taken = s.pixels;
+  int added = 0;
+  for (const cv::Point2f& corner : corners) {
+    if (added == wanted) break;
+    if (!far_from_all(corner, taken)) continue;
+    taken.push_back(corner);
+    ++added;
+    s.pixels.push_back(corner);
+    s.ids.push_back(s.next_id++);
+    s.track_lengths.push_back(1);
+    s.normalized.push_back(camera_.pixel_to_normalized(Eigen::Vector2d(corner.x, corner.y)));
+    s.velocities.push_back(Eigen::Vector2d::Zero());
+  }
+}
+
+double FeatureTracker::mean_ms() const {
+  return state_->calls == 0 ? 0.0 : state_->total_ms / static_cast<double>(state_->calls);
+}
+
+}  // namespace es::vio

@@ -1,0 +1,345 @@
+// The front end against images whose motion is known exactly: an analytic texture (a sum of
+// sinusoids) sampled at shifted positions, so every true displacement is known to float precision.
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "es/vio/feature_tracker.hpp"
+
+namespace {
+
+using es::Nanoseconds;
+using es::vio::FeatureFrame;
+using es::vio::FeatureObservation;
+using es::vio::FeatureTracker;
+using es::vio::TrackerOptions;
+
+es::PinholeRadtan test_camera(bool distorted = false) {
+  es::PinholeRadtan camera;
+  camera.fx = 200;
+  camera.fy = 198;
+  camera.cx = 121.5;
+  camera.cy = 88.25;
+  if (distorted) {
+    camera.k1 = -0.35;
+    camera.k2 = 0.15;
+    camera.p1 = 1e-3;
+    camera.p2 = -5e-4;
+  }
+  return camera;
+}
+
+struct Wave {
+  double kx, ky, phase, amplitude;
+};
+
+/// A smooth, corner-rich texture that can be evaluated anywhere.
+class Texture {
+ public:
+  explicit Texture(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> angle(0, 2 * M_PI), wavelength(7, 30), amplitude(0.5, 1.0);
+    for (int i = 0; i < 24; ++i) {
+      const double a = angle(rng), k = 2 * M_PI / wavelength(rng);
+      waves_.push_back({k * std::cos(a), k * std::sin(a), angle(rng), amplitude(rng)});
+    }
+  }
+  double operator()(double x, double y) const {
+    double sum = 0, norm = 0;
+    for (const Wave& w : waves_) {
+      sum += w.amplitude * std::sin(w.kx * x + w.ky * y + w.phase);
+      norm += w.amplitude;
+    }
+    return 128 + 110 * sum / norm * 2.5;
+  }
+
+ private:
+  std::vector<Wave> waves_;
+};
+
+unsigned char to_byte(double v) { return static_cast<unsigned char>(std::clamp(std::lround(v), 0L, 255L)); }
+
+/// The texture translated by `shift` px: pixel (x, y) shows texture(x - shift).
+cv::Mat shifted(const Texture& texture, cv::Point2d shift, int width = 240, int height = 180) {
+  cv::Mat image(height, width, CV_8UC1);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image.at<unsigned char>(y, x) = to_byte(texture(x - shift.x, y - shift.y));
+  return image;
+}
+
+Nanoseconds frame_time(int i) { return 1'000'000'000 + static_cast<Nanoseconds>(i) * 33'333'333; }
+
+const FeatureObservation* find_id(const FeatureFrame& frame, int id) {
+  for (const FeatureObservation& f : frame.features)
+    if (f.id == id) return &f;
+  return nullptr;
+}
+
+// KLT's window must lie inside both images for a tenth of a pixel; nearer the border part of the
+// window sees content entering or leaving the frame.
+double klt_tolerance(const FeatureObservation& before, const FeatureObservation& after) {
+  const es::PinholeRadtan image_size;
+  return image_size.in_image(before.pixel, 11) && image_size.in_image(after.pixel, 11) ? 0.1 : 0.5;
+}
+
+TEST(FeatureTracker, TracksKnownSubpixelAndPixelShiftsWithinATenthOfAPixel) {
+  const Texture texture(7);
+  for (const cv::Point2d step : {cv::Point2d(0.37, -0.61), cv::Point2d(2.0, 1.0), cv::Point2d(-3.25, 2.5)}) {
+    TrackerOptions options;
+    options.max_cnt = 120;
+    FeatureTracker tracker(test_camera(), options);
+    const FeatureFrame first = tracker.track(frame_time(0), shifted(texture, {0, 0}));
+    const FeatureFrame second = tracker.track(frame_time(1), shifted(texture, step));
+    ASSERT_GT(first.features.size(), 60u);
+    int tracked = 0;
+    for (const FeatureObservation& f : second.features) {
+      const FeatureObservation* before = find_id(first, f.id);
+      if (!before) continue;
+      ++tracked;
+      const double tolerance = klt_tolerance(*before, f);
+      EXPECT_NEAR(f.pixel.x() - before->pixel.x(), step.x, tolerance) << "id " << f.id << " at " << f.pixel.transpose();
+      EXPECT_NEAR(f.pixel.y() - before->pixel.y(), step.y, tolerance) << "id " << f.id << " at " << f.pixel.transpose();
+      EXPECT_EQ(f.track_length, 2);
+    }
+    EXPECT_GT(tracked, static_cast<int>(first.features.size() * 8 / 10)) << "step " << step;
+  }
+}
+
+TEST(FeatureTracker, RespectsMaxCntAndMinDistInEveryFrame) {
+  const Texture texture(11);
+  for (const double min_dist : {6.0, 10.0, 20.0}) {
+    TrackerOptions options;
+    options.max_cnt = 80;
+    options.min_dist = min_dist;
+    FeatureTracker tracker(test_camera(), options);
+    for (int i = 0; i < 8; ++i) {
+      // A shrinking image motion squeezes tracks together, so the min_dist pruning has work to do.
+      const FeatureFrame frame = tracker.track(frame_time(i), shifted(texture, {1.5 * i, -0.8 * i}));
+      ASSERT_LE(frame.features.size(), 80u);
+      if (min_dist <= 10) {
+        EXPECT_EQ(frame.features.size(), 80u) << "a rich texture fills max_cnt";
+      }
+      for (std::size_t a = 0; a < frame.features.size(); ++a)
+        for (std::size_t b = a + 1; b < frame.features.size(); ++b)
+          ASSERT_GE((frame.features[a].pixel - frame.features[b].pixel).norm(), min_dist)
+              << "frame " << i << " ids " << frame.features[a].id << ", " << frame.features[b].id;
+    }
+  }
+}
+
+TEST(FeatureTracker, KeepsIdsStableCountsTrackLengthsAndGivesNormalizedVelocities) {
+  const Texture texture(3);
+  const es::PinholeRadtan camera = test_camera(true);
+  FeatureTracker tracker(camera, TrackerOptions{});
+  std::vector<FeatureFrame> frames;
+  int max_id_so_far = -1;
+  for (int i = 0; i < 10; ++i) {
+    frames.push_back(tracker.track(frame_time(i), shifted(texture, {1.2 * i, 0.7 * i})));
+    const FeatureFrame& frame = frames.back();
+    for (std::size_t k = 0; k < frame.features.size(); ++k) {
+      const FeatureObservation& f = frame.features[k];
+      if (k > 0) {
+        ASSERT_LT(frame.features[k - 1].id, f.id) << "sorted by id, ids unique";
+      }
+      // The undistorted normalized point is the one the camera model assigns to the raw pixel.
+      const Eigen::Vector2d n = camera.pixel_to_normalized(f.pixel);
+      EXPECT_NEAR(f.point.x(), n.x(), 1e-12);
+      EXPECT_NEAR(f.point.y(), n.y(), 1e-12);
+      EXPECT_EQ(f.point.z(), 1.0);
+      if (i == 0) {
+        EXPECT_EQ(f.track_length, 1);
+        EXPECT_EQ(f.velocity, Eigen::Vector2d::Zero());
+        continue;
+      }
+      const FeatureObservation* before = find_id(frames[frames.size() - 2], f.id);
+      if (!before) {
+        // A new corner: a fresh id, never reused.
+        EXPECT_GT(f.id, max_id_so_far);
+        EXPECT_EQ(f.track_length, 1);
+        EXPECT_EQ(f.velocity, Eigen::Vector2d::Zero());
+        continue;
+      }
+      EXPECT_EQ(f.track_length, before->track_length + 1);
+      EXPECT_NEAR(f.pixel.x() - before->pixel.x(), 1.2, klt_tolerance(*before, f));
+      EXPECT_NEAR(f.pixel.y() - before->pixel.y(), 0.7, klt_tolerance(*before, f));
+      const double dt = es::to_seconds(frame.t - frames[frames.size() - 2].t);
+      const Eigen::Vector2d expected = (f.point - before->point).head<2>() / dt;
+      EXPECT_NEAR((f.velocity - expected).norm(), 0, 1e-9 * expected.norm() + 1e-12);
+    }
+    for (const FeatureObservation& f : frame.features) max_id_so_far = std::max(max_id_so_far, f.id);
+  }
+  // Most corners survive all ten frames of a pure translation.
+  int long_tracks = 0;
+  for (const FeatureObservation& f : frames.back().features) long_tracks += f.track_length == 10;
+  EXPECT_GT(long_tracks, 50);
+}
+
+/// Two textured fronto-parallel planes (x < 0 at depth 2, x >= 0 at depth 4) seen by an
+/// undistorted camera that translates by `t` without rotating: real parallax, so one fundamental
+/// matrix fits the scene and a single homography does not (which would leave F undetermined).
+struct TwoPlaneScene {
+  es::PinholeRadtan camera = test_camera();
+  Texture texture{5};
+  double depth(double x_normalized) const { return x_normalized < 0 ? 2.0 : 4.0; }
+  cv::Mat render(const Eigen::Vector3d& t) const {
+    cv::Mat image(camera.height, camera.width, CV_8UC1);
+    for (int v = 0; v < image.rows; ++v)
+      for (int u = 0; u < image.cols; ++u) {
+        const Eigen::Vector2d ray = camera.pixel_to_normalized({double(u), double(v)});
+        // The near plane hides the far one where its ray meets it inside its half.
+        double z = 2.0;
+        double X = t.x() + ray.x() * (z - t.z());
+        if (X >= 0) {
+          z = 4.0;
+          X = t.x() + ray.x() * (z - t.z());
+        }
+        const double Y = t.y() + ray.y() * (z - t.z());
+        // Texture coordinates: the plane as the first camera sees it, in its pixels.
+        image.at<unsigned char>(v, u) = to_byte(texture(camera.fx * X / z + camera.cx, camera.fy * Y / z + camera.cy));
+      }
+    return image;
+  }
+  /// Where the second camera sees the scene point behind first-frame pixel `p`.
+  Eigen::Vector2d flow_target(const Eigen::Vector2d& p, const Eigen::Vector3d& t) const {
+    const Eigen::Vector2d ray = camera.pixel_to_normalized(p);
+    const double z = depth(ray.x());
+    return camera.project(Eigen::Vector3d(ray.x() * z, ray.y() * z, z) - t);
+  }
+  /// Distance in px of second-frame pixel `q` from the true epipolar line of first-frame pixel `p`.
+  double epipolar_distance_px(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector3d& t) const {
+    const Eigen::Vector2d a = camera.pixel_to_normalized(p), b = camera.pixel_to_normalized(q);
+    const Eigen::Vector3d line = t.cross(Eigen::Vector3d(a.x(), a.y(), 1));
+    return std::abs(line.dot(Eigen::Vector3d(b.x(), b.y(), 1))) / line.head<2>().norm() * camera.fx;
+  }
+};
+
+TEST(FeatureTracker, FundamentalMatrixRansacRejectsAPatchMovingAgainstTheScene) {
+  const TwoPlaneScene scene;
+  // Large enough that the epipolar geometry is pinned down at a 1 px RANSAC threshold.
+  const Eigen::Vector3d t(0.06, 0.03, 0.1);
+  const Texture patch_texture(6);
+  const cv::Point2d patch_corner(30, 20), patch_step(-1.57, -7.65);  // ~6 px across the epipolar lines
+  auto render = [&](int i) {
+    cv::Mat image = scene.render(t * i);
+    const cv::Point2d corner = patch_corner + patch_step * i;
+    for (int y = 0; y < image.rows; ++y)
+      for (int x = 0; x < image.cols; ++x)
+        if (x >= corner.x && x < corner.x + 60 && y >= corner.y && y < corner.y + 60)
+          image.at<unsigned char>(y, x) = to_byte(patch_texture(x - patch_step.x * i, y - patch_step.y * i));
+    return image;
+  };
+  TrackerOptions options;
+  options.max_cnt = 150;
+  options.min_dist = 8;
+  FeatureTracker tracker(scene.camera, options);
+  const FeatureFrame first = tracker.track(frame_time(0), render(0));
+  const FeatureFrame second = tracker.track(frame_time(1), render(1));
+  int scene_tracks = 0, patch_tracks = 0, patch_corners = 0;
+  auto in_patch = [&](const Eigen::Vector2d& p) {
+    return p.x() >= patch_corner.x && p.x() <= patch_corner.x + 60 && p.y() >= patch_corner.y &&
+           p.y() <= patch_corner.y + 60;
+  };
+  for (const FeatureObservation& f : first.features) patch_corners += in_patch(f.pixel);
+  for (const FeatureObservation& f : second.features) {
+    const FeatureObservation* before = find_id(first, f.id);
+    if (!before) continue;
+    const Eigen::Vector2d d = f.pixel - before->pixel;
+    if (in_patch(before->pixel)) patch_tracks += (d - Eigen::Vector2d(patch_step.x, patch_step.y)).norm() < 0.3;
+    else scene_tracks += (f.pixel - scene.flow_target(before->pixel, t)).norm() < 0.3;
+    // Every survivor agrees with the true epipolar geometry to about F_threshold (corners on a
+    // rim see two motions, and the estimated F is not exactly the true one).
+    EXPECT_LE(scene.epipolar_distance_px(before->pixel, f.pixel, t), options.F_threshold + 0.5)
+        << "id " << f.id << " at " << before->pixel.transpose() << " moved " << d.transpose();
+  }
+  ASSERT_GT(patch_corners, 8) << "the patch must hold corners for the test to mean anything";
+  EXPECT_GT(scene_tracks, 60);
+  EXPECT_EQ(patch_tracks, 0);
+}
+
+TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
+  // A periodic stripe pattern with a period of ~5 px moved by half a period: KLT forward and back
+  // lands on different stripes for many points; with flow_back those tracks are dropped.
+  cv::Mat stripes0(180, 240, CV_8UC1), stripes1(180, 240, CV_8UC1);
+  const Texture texture(13);
+  for (int y = 0; y < 180; ++y)
+    for (int x = 0; x < 240; ++x) {
+      stripes0.at<unsigned char>(y, x) = to_byte(texture(x, y));
+      stripes1.at<unsigned char>(y, x) = to_byte(texture(x - 9.0, y + 7.0));
+    }
+  auto survivors = [&](bool flow_back) {
+    TrackerOptions options;
+    options.flow_back = flow_back;
+    options.pyramid_levels = 0;  // without a pyramid a 9 px jump is beyond KLT's reach
+    options.window_px = 9;
+    FeatureTracker tracker(test_camera(), options);
+    const FeatureFrame first = tracker.track(frame_time(0), stripes0);
+    const FeatureFrame second = tracker.track(frame_time(1), stripes1);
+    int survived = 0, wrong = 0;
+    for (const FeatureObservation& f : second.features) {
+      const FeatureObservation* before = find_id(first, f.id);
+      if (!before) continue;
+      ++survived;
+      wrong += (f.pixel - before->pixel - Eigen::Vector2d(9.0, -7.0)).norm() > 0.5;
+    }
+    return std::make_pair(survived, wrong);
+  };
+  const auto [with_back, wrong_with_back] = survivors(true);
+  const auto [without_back, wrong_without_back] = survivors(false);
+  EXPECT_LT(with_back, without_back);
+  EXPECT_LE(wrong_with_back, wrong_without_back);
+}
+
+TEST(FeatureTracker, SameFramesGiveBitIdenticalFeatures) {
+  const Texture texture(17);
+  auto run = [&]() {
+    FeatureTracker tracker(test_camera(true), TrackerOptions{});
+    std::vector<FeatureFrame> out;
+    for (int i = 0; i < 12; ++i)
+      out.push_back(tracker.track(frame_time(i), shifted(texture, {0.9 * i + 0.1 * i * i, -0.6 * i})));
+    return out;
+  };
+  const std::vector<FeatureFrame> a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].features.size(), b[i].features.size());
+    for (std::size_t k = 0; k < a[i].features.size(); ++k) {
+      const FeatureObservation &x = a[i].features[k], &y = b[i].features[k];
+      ASSERT_EQ(x.id, y.id);
+      ASSERT_EQ(x.track_length, y.track_length);
+      ASSERT_EQ(std::memcmp(x.point.data(), y.point.data(), sizeof(double) * 3), 0);
+      ASSERT_EQ(std::memcmp(x.pixel.data(), y.pixel.data(), sizeof(double) * 2), 0);
+      ASSERT_EQ(std::memcmp(x.velocity.data(), y.velocity.data(), sizeof(double) * 2), 0);
+    }
+  }
+}
+
+TEST(FeatureTracker, RejectsImagesOfTheWrongTypeAndTimeGoingBackwards) {
+  FeatureTracker tracker(test_camera(), TrackerOptions{});
+  EXPECT_THROW(tracker.track(frame_time(0), cv::Mat(180, 240, CV_32FC1, cv::Scalar(0))), std::invalid_argument);
+  EXPECT_THROW(tracker.track(frame_time(0), cv::Mat()), std::invalid_argument);
+  const cv::Mat image = shifted(Texture(1), {0, 0});
+  tracker.track(frame_time(1), image);
+  EXPECT_THROW(tracker.track(frame_time(1), image), std::invalid_argument);
+  EXPECT_THROW(tracker.track(frame_time(2), cv::Mat(100, 100, CV_8UC1, cv::Scalar(0))), std::invalid_argument);
+  TrackerOptions bad;
+  bad.F_threshold = 0;
+  EXPECT_THROW(FeatureTracker(test_camera(), bad), std::invalid_argument);
+}
+
+TEST(FeatureTracker, ABlankImageGivesNoFeaturesAndNoCrash) {
+  FeatureTracker tracker(test_camera(), TrackerOptions{});
+  const cv::Mat blank(180, 240, CV_8UC1, cv::Scalar(0));
+  EXPECT_TRUE(tracker.track(frame_time(0), blank).features.empty());
+  EXPECT_TRUE(tracker.track(frame_time(1), blank).features.empty());
+  EXPECT_FALSE(tracker.track(frame_time(2), shifted(Texture(2), {0, 0})).features.empty());
+  EXPECT_TRUE(tracker.track(frame_time(3), blank).features.empty()) << "everything is lost on a blank frame";
+}
+
+}  // namespace
