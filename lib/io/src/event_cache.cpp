@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "atomic_stream.hpp"
+#include "events_memory.hpp"
 #include "es/core/error.hpp"
 
 namespace es::io {
@@ -107,7 +108,9 @@ std::optional<Events> load_event_cache(const std::filesystem::path& cache_file, 
       static_cast<std::uint64_t>(st.st_size) != expected_size) {
     return std::nullopt;
   }
-  Events events(header.count);
+  Events events;
+  detail::reserve_events(events, header.count);
+  events.resize(header.count);
   if (!read_exact(file.fd, events.data(), header.count * sizeof(Event))) return std::nullopt;
   return events;
 }

@@ -6,6 +6,7 @@
 
 #include "es/core/error.hpp"
 #include "es/core/text_file.hpp"
+#include "events_memory.hpp"
 
 namespace es::io {
 namespace {
@@ -124,7 +125,7 @@ char* write_unsigned(char* out, std::uint64_t value) {
 Events parse_events_text(std::string_view text, const std::string& file, int width, int height) {
   Events events;
   // One event per line at most: counting newlines is far cheaper than regrowing a GB vector.
-  events.reserve(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  detail::reserve_events(events, static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
   const std::size_t last_newline = text.rfind('\n');
   const std::size_t body_size = last_newline == std::string_view::npos ? 0 : last_newline + 1;
   std::size_t line_number = 0;

@@ -26,7 +26,7 @@ class MappedFile {
     if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(path.string(), "not a regular file");
     size_ = static_cast<std::size_t>(st.st_size);
     if (size_ == 0) return;
-    void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd_, 0);
+    void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
     if (map == MAP_FAILED) throw InputError(path.string(), "cannot map file into memory");
     data_ = static_cast<const char*>(map);
     ::madvise(map, size_, MADV_SEQUENTIAL);
