@@ -1,0 +1,111 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "es/core/so3.hpp"
+#include "es/eval/metrics.hpp"
+
+namespace {
+
+es::StampedPose pose(double t, const Eigen::Vector3d& p, const Eigen::Vector3d& rotation_vector = Eigen::Vector3d::Zero()) {
+  return {es::from_seconds(t), p, es::quat_exp(rotation_vector)};
+}
+
+constexpr double kDeg = M_PI / 180.0;
+
+}  // namespace
+
+TEST(PathLength, RegularPolygonClosedForm) {
+  // n chords of a circle of radius r: n * 2 r sin(pi / n).
+  const int n = 12;
+  const double r = 2.0;
+  es::Trajectory t;
+  for (int k = 0; k <= n; ++k) {
+    const double a = 2 * M_PI * k / n;
+    t.push_back(pose(k, {r * std::cos(a), r * std::sin(a), 5.0}));
+  }
+  EXPECT_NEAR(es::eval::path_length(t), n * 2 * r * std::sin(M_PI / n), 1e-12);
+  EXPECT_EQ(es::eval::path_length({}), 0.0);
+  EXPECT_EQ(es::eval::path_length({t[0]}), 0.0);
+}
+
+TEST(PairError, HandComputedPositionYawAndRotation) {
+  es::eval::Alignment identity;
+  // Estimate 3-4-0 away and yawed 10 degrees: position 5 m, yaw 10, rotation 10.
+  auto e = es::eval::pair_error(pose(0, {3, 4, 0}), pose(0, {0, 0, 0}, {0, 0, 10 * kDeg}), identity);
+  EXPECT_NEAR(e.position_m, 5.0, 1e-12);
+  EXPECT_NEAR(e.yaw_deg, 10.0, 1e-10);
+  EXPECT_NEAR(e.rotation_deg, 10.0, 1e-10);
+
+  // A pure 20 degree roll error: no yaw, rotation 20; negative yaw counts by magnitude.
+  e = es::eval::pair_error(pose(0, {0, 0, 0}), pose(0, {0, 0, 0}, {20 * kDeg, 0, 0}), identity);
+  EXPECT_NEAR(e.yaw_deg, 0.0, 1e-10);
+  EXPECT_NEAR(e.rotation_deg, 20.0, 1e-10);
+  e = es::eval::pair_error(pose(0, {0, 0, 0}, {0, 0, 0.5}), pose(0, {0, 0, 0}, {0, 0, 0.5 - 7 * kDeg}), identity);
+  EXPECT_NEAR(e.yaw_deg, 7.0, 1e-10);
+}
+
+TEST(PairError, ComposesAlignmentOnTheLeft) {
+  // Alignment R = Rz(90deg), t = (1,0,0), s = 2: estimate p = (1,0,0) maps to (1,2,0).
+  es::eval::Alignment a;
+  a.R = es::so3_exp(Eigen::Vector3d(0, 0, M_PI / 2));
+  a.t = Eigen::Vector3d(1, 0, 0);
+  a.s = 2.0;
+  // Ground truth yawed 90 + 5 degrees, estimate unrotated: error R R_est R_gt^T = Rz(-5 deg).
+  const auto e = es::eval::pair_error(pose(0, {1, 2, 1}, {0, 0, 95 * kDeg}), pose(0, {1, 0, 0}), a);
+  EXPECT_NEAR(e.position_m, 1.0, 1e-12);
+  EXPECT_NEAR(e.yaw_deg, 5.0, 1e-10);
+}
+
+TEST(RelativeError, ScaleErrorGivesProportionalTranslationError) {
+  // Straight line at 1 m steps; the estimate travels 1.1 m per step: error 0.1 m per metre.
+  es::Trajectory gt, est;
+  for (int k = 0; k <= 10; ++k) {
+    gt.push_back(pose(k, {double(k), 0, 0}));
+    est.push_back(pose(k, {1.1 * k, 0, 0}));
+  }
+  const auto s = es::eval::relative_error(gt, est, 1.0, 2.0);
+  EXPECT_EQ(s.count, 9);  // starts 0..8 reach 2 m within the 11 poses
+  EXPECT_NEAR(s.mean_translation_m, 0.2, 1e-12);
+  EXPECT_NEAR(s.median_translation_m, 0.2, 1e-12);
+  EXPECT_NEAR(s.mean_translation_pct, 10.0, 1e-10);
+  EXPECT_NEAR(s.mean_yaw_deg, 0.0, 1e-12);
+  // The alignment's scale is applied to the estimate: 1/1.1 removes the error.
+  EXPECT_NEAR(es::eval::relative_error(gt, est, 1 / 1.1, 2.0).mean_translation_m, 0.0, 1e-12);
+}
+
+TEST(RelativeError, YawDriftAndRigidInvariance) {
+  // The estimate's heading drifts by d per pose; over 3 poses the relative yaw error is 3d. The
+  // translation error of pair (i, i+3) is |Rz(-i d) v - v| = 2 |v| sin(i d / 2), v = (3, 0, 0).
+  const double d = 0.01;
+  es::Trajectory gt, est;
+  for (int k = 0; k <= 20; ++k) {
+    gt.push_back(pose(k, {double(k), 0, 0}));
+    est.push_back(pose(k, {double(k), 0, 0}, {0, 0, k * d}));
+  }
+  const auto s = es::eval::relative_error(gt, est, 1.0, 3.0);
+  ASSERT_EQ(s.count, 18);
+  EXPECT_NEAR(s.mean_yaw_deg, 3 * d / kDeg, 1e-9);
+  EXPECT_NEAR(s.mean_rotation_deg, 3 * d / kDeg, 1e-9);
+  double expected = 0;
+  for (int i = 0; i < 18; ++i) expected += 2 * 3.0 * std::sin(i * d / 2);
+  EXPECT_NEAR(s.mean_translation_m, expected / 18, 1e-12);
+
+  // A rigid motion of the whole estimate changes nothing.
+  const Eigen::Quaterniond q = es::quat_exp(Eigen::Vector3d(0.4, -0.2, 1.0));
+  es::Trajectory moved = est;
+  for (auto& p : moved) {
+    p.p = q * p.p + Eigen::Vector3d(5, 6, 7);
+    p.q = q * p.q;
+  }
+  const auto m = es::eval::relative_error(gt, moved, 1.0, 3.0);
+  EXPECT_NEAR(m.mean_translation_m, s.mean_translation_m, 1e-12);
+  EXPECT_NEAR(m.mean_yaw_deg, s.mean_yaw_deg, 1e-9);
+}
+
+TEST(RelativeError, LongerThanTheTrajectoryCountsNothing) {
+  es::Trajectory gt = {pose(0, {0, 0, 0}), pose(1, {1, 0, 0})};
+  const auto s = es::eval::relative_error(gt, gt, 1.0, 5.0);
+  EXPECT_EQ(s.count, 0);
+  EXPECT_EQ(s.mean_translation_m, 0.0);
+}
