@@ -10,7 +10,8 @@ namespace {
 // Count tables longer than this (tiny contributions) are not worth it; the float path takes over.
 constexpr std::size_t kMaxCountTable = 1u << 16;
 
-inline float clamp_potential(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+// min/max rather than branches: with signed contributions the clamp direction is unpredictable.
+inline float clamp_potential(float v, float lo, float hi) { return std::min(std::max(v, lo), hi); }
 
 inline std::uint8_t potential_to_byte(float p, float lo, float scale) {
   // p is clamped to [lo, hi], so the value lies in [0, 255.5): truncation of +0.5 rounds half up.
