@@ -12,6 +12,15 @@
 // repeats the previous image and is marked repeated (the first frame is never a repeat).
 // Step decay starts each frame from neutral (the frame shows its slice). none, linear and
 // exponential keep the potentials; each frame adds the events of its slice not added before.
+//
+// The estimator pulls frames through its own FrameSource (this library does not depend on es_vio):
+//   FrameGenerator generator(settings, sequence.events, width, height);
+//   es::vio::FrameSource source = [&generator](es::vio::FrameInput& in) {
+//     Frame frame;
+//     if (!generator.next(frame)) return false;
+//     in = {frame.t, frame.image};
+//     return true;
+//   };
 #include <cstddef>
 #include <vector>
 
