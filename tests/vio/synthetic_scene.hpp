@@ -288,6 +288,25 @@ class SyntheticScene {
     return out;
   }
 
+  /// What a pre-integration from t0 to t1 consumes (as VINS-Mono feeds it): a reading at t0 and one
+  /// at t1, linearly interpolated between the neighbouring samples, and every sample strictly
+  /// between. t0 < t1, both inside the IMU span.
+  ImuSamples imu_for_interval(Nanoseconds t0, Nanoseconds t1) const {
+    ImuSamples out{interpolated_imu(t0)};
+    for (const ImuSample& s : imu_)
+      if (s.t > t0 && s.t < t1) out.push_back(s);
+    out.push_back(interpolated_imu(t1));
+    return out;
+  }
+
+  /// The stored readings linearly interpolated at t (clamped to the span).
+  ImuSample interpolated_imu(Nanoseconds t) const {
+    const std::size_t i = imu_index(t);
+    if (i + 1 >= imu_.size() || imu_[i].t >= t) return {t, imu_[i].acc, imu_[i].gyr};
+    const double w = static_cast<double>(t - imu_[i].t) / static_cast<double>(imu_[i + 1].t - imu_[i].t);
+    return {t, (1 - w) * imu_[i].acc + w * imu_[i + 1].acc, (1 - w) * imu_[i].gyr + w * imu_[i + 1].gyr};
+  }
+
  private:
   std::size_t imu_index(Nanoseconds t) const {
     const auto it = std::upper_bound(imu_.begin(), imu_.end(), t,

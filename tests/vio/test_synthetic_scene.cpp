@@ -215,5 +215,21 @@ TEST(SyntheticScene, ConstantVelocityHasNoAcceleration) {
   for (const FeatureFrame& f : scene.frames()) EXPECT_GE(f.features.size(), 60u);
 }
 
+TEST(SyntheticScene, IntervalReadingsAreInterpolatedAtTheEnds) {
+  const SyntheticScene scene;
+  const Nanoseconds t0 = scene.frames()[4].t, t1 = scene.frames()[5].t;
+  const ImuSamples imu = scene.imu_for_interval(t0, t1);
+  ASSERT_GE(imu.size(), 3u);
+  EXPECT_EQ(imu.front().t, t0);
+  EXPECT_EQ(imu.back().t, t1);
+  for (std::size_t i = 1; i < imu.size(); ++i) EXPECT_LT(imu[i - 1].t, imu[i].t);
+  // Linear interpolation over 1 ms of a smooth signal: close to the exact reading there.
+  for (const ImuSample* s : {&imu.front(), &imu.back()}) {
+    const ImuSample ideal = scene.ideal_imu(s->t);
+    EXPECT_LT((s->acc - ideal.acc).norm(), 1e-3);
+    EXPECT_LT((s->gyr - ideal.gyr).norm(), 1e-4);
+  }
+}
+
 }  // namespace
 }  // namespace es::vio::testing

@@ -22,19 +22,39 @@ struct AlignmentFrame {
 };
 
 /// The gyroscope bias correction that best explains the SfM rotations (a 3x3 normal equation on
-/// the pre-integrations' d(rotation)/d(bg)); the caller adds it and repropagates.
+/// the pre-integrations' d(rotation)/d(bg)); the caller adds it and repropagates. It is relative to
+/// the pre-integrations' linearized_bg (the first one's, should they differ). Zero when fewer than
+/// two frames or when the rotations leave the bias unobservable.
 Eigen::Vector3d estimate_gyro_bias_correction(const std::vector<AlignmentFrame>& frames);
+
+struct AlignmentOptions {
+  /// The unconstrained gravity's norm may differ from g_norm by this much (m/s^2) before it is
+  /// refined; more means the alignment is wrong.
+  double max_gravity_norm_error = 1.0;
+  int gravity_refinement_iterations = 4;
+  /// The scale's standard deviation (from the least-squares residual), relative to the scale, above
+  /// which the motion is taken as not exciting enough to observe it.
+  double max_scale_relative_std = 0.2;
+};
 
 struct AlignmentResult {
   bool success = false;
   std::string failure;
   double scale = 0;                           ///< metric = scale * SfM
-  Eigen::Vector3d gravity_c0 = Eigen::Vector3d::Zero();  ///< gravity vector in c0, |g| = g_norm
+  /// The gravity acceleration in c0 (pointing down, as g_world = (0, 0, -g) of the pre-integration
+  /// residual), |g| = g_norm.
+  Eigen::Vector3d gravity_c0 = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> velocities_c0;  ///< body velocity per frame, in c0, metric
+  double scale_relative_std = 0;               ///< of the final solve, for diagnostics
+  double unrefined_gravity_norm = 0;           ///< |g| of the unconstrained linear solve
 };
 
-/// `p_body_cam`: translation of body_T_cam (camera centre in the body frame).
+/// Scale, gravity and body velocities in c0 from the pre-integrated position and velocity deltas
+/// (accelerometer bias taken as the pre-integrations' linearization). Needs at least 4 frames.
+/// `p_body_cam`: translation of body_T_cam (camera centre in the body frame). `R_body_cam` is
+/// already inside the frames' R_c0_body and is not used again.
 AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames, const Eigen::Vector3d& p_body_cam,
-                                      const Eigen::Matrix3d& R_body_cam, double g_norm);
+                                      const Eigen::Matrix3d& R_body_cam, double g_norm,
+                                      const AlignmentOptions& options = AlignmentOptions());
 
 }  // namespace es::vio

@@ -1,0 +1,198 @@
+// Visual-inertial alignment (VINS-Mono, Qin et al. 2018, section V-B): the SfM rotations fix the
+// gyroscope bias, then the pre-integrated position and velocity deltas, written in the SfM frame
+// c0, are linear in the body velocities, the gravity vector and the metric scale.
+#include "es/vio/initial_alignment.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+
+#include "es/core/so3.hpp"
+
+namespace es::vio {
+namespace {
+
+void require_preintegrations(const std::vector<AlignmentFrame>& frames) {
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    if (frames[k].preintegration == nullptr)
+      throw std::invalid_argument("alignment frame " + std::to_string(k) + " has no pre-integration");
+    if (!(frames[k].preintegration->sum_dt > 0))
+      throw std::invalid_argument("alignment frame " + std::to_string(k) + " has an empty pre-integration");
+  }
+}
+
+/// Two unit vectors spanning the plane orthogonal to g: the sphere |g| = const is tangent there.
+Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& g) {
+  const Eigen::Vector3d n = g.normalized();
+  // The axis least aligned with g keeps the cross product far from zero.
+  Eigen::Index least = 0;
+  n.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d axis = Eigen::Vector3d::Unit(least);
+  Eigen::Matrix<double, 3, 2> B;
+  B.col(0) = n.cross(axis).normalized();
+  B.col(1) = n.cross(B.col(0));
+  return B;
+}
+
+/// The stacked linear system for x = [v_0 .. v_n, y, s], with gravity g = g0 + G y.
+///   position, interval k: -T v_k - T^2/2 g + (p_{k+1} - p_k) s = R_k dp + (R_{k+1} - R_k) p_bc
+///   velocity, interval k: -v_k + v_{k+1} - T g = R_k dv
+/// (from dp = R_k^T (P_{k+1} - P_k - v_k T - g T^2/2), dv = R_k^T (v_{k+1} - v_k - g T), with the
+/// body position P_k = s p_k - R_k p_bc).
+struct LinearSystem {
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  int gravity_col = 0;
+  int scale_col = 0;
+};
+
+LinearSystem build_system(const std::vector<AlignmentFrame>& frames, const Eigen::Vector3d& p_body_cam,
+                          const Eigen::Vector3d& g0, const Eigen::MatrixXd& G) {
+  const int n_frames = static_cast<int>(frames.size());
+  const int n_intervals = n_frames - 1;
+  LinearSystem sys;
+  sys.gravity_col = 3 * n_frames;
+  sys.scale_col = sys.gravity_col + static_cast<int>(G.cols());
+  sys.A = Eigen::MatrixXd::Zero(6 * n_intervals, sys.scale_col + 1);
+  sys.b = Eigen::VectorXd::Zero(6 * n_intervals);
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (int k = 0; k < n_intervals; ++k) {
+    const ImuPreintegration& pre = *frames[k + 1].preintegration;
+    const double T = pre.sum_dt;
+    const Eigen::Matrix3d& Rk = frames[k].R_c0_body;
+    const Eigen::Matrix3d& Rj = frames[k + 1].R_c0_body;
+    const int row = 6 * k;
+    sys.A.block<3, 3>(row, 3 * k) = -T * I;
+    sys.A.block(row, sys.gravity_col, 3, G.cols()) = -0.5 * T * T * G;
+    sys.A.block<3, 1>(row, sys.scale_col) = frames[k + 1].p_c0_cam - frames[k].p_c0_cam;
+    sys.b.segment<3>(row) = Rk * pre.delta_p + (Rj - Rk) * p_body_cam + 0.5 * T * T * g0;
+    sys.A.block<3, 3>(row + 3, 3 * k) = -I;
+    sys.A.block<3, 3>(row + 3, 3 * (k + 1)) = I;
+    sys.A.block(row + 3, sys.gravity_col, 3, G.cols()) = -T * G;
+    sys.b.segment<3>(row + 3) = Rk * pre.delta_v + T * g0;
+  }
+  return sys;
+}
+
+struct LinearSolution {
+  bool ok = false;
+  std::string failure;
+  Eigen::VectorXd x;
+  double scale_relative_std = 0;
+};
+
+/// Least squares by SVD on equilibrated columns (velocities in m/s and a scale of any magnitude
+/// meet on equal terms), with the rank and the scale's standard deviation from the residual.
+LinearSolution solve(const LinearSystem& sys) {
+  LinearSolution out;
+  const Eigen::VectorXd norms = sys.A.colwise().norm().transpose();
+  if ((norms.array() == 0).any()) {
+    out.failure = "scale unobservable: the camera did not move";
+    return out;
+  }
+  const Eigen::MatrixXd As = sys.A * norms.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(As, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& S = svd.singularValues();
+  if (S(S.size() - 1) < 1e-10 * S(0)) {
+    std::ostringstream why;
+    why << "scale unobservable: the motion has no acceleration (relative singular value "
+        << S(S.size() - 1) / S(0) << ")";
+    out.failure = why.str();
+    return out;
+  }
+  const Eigen::VectorXd z = svd.solve(sys.b);
+  out.x = z.cwiseQuotient(norms);
+  const Eigen::Index dof = sys.A.rows() - sys.A.cols();
+  const double sigma2 = (sys.b - sys.A * out.x).squaredNorm() / static_cast<double>(dof);
+  const Eigen::VectorXd v_scale = svd.matrixV().row(sys.scale_col).transpose();
+  const double var_z = sigma2 * v_scale.cwiseQuotient(S).squaredNorm();
+  const double s = out.x(sys.scale_col);
+  out.scale_relative_std = std::sqrt(var_z) / norms(sys.scale_col) / std::abs(s);
+  out.ok = true;
+  return out;
+}
+
+AlignmentResult fail(std::string why) {
+  AlignmentResult r;
+  r.failure = std::move(why);
+  return r;
+}
+
+}  // namespace
+
+Eigen::Vector3d estimate_gyro_bias_correction(const std::vector<AlignmentFrame>& frames) {
+  require_preintegrations(frames);
+  if (frames.size() < 2) return Eigen::Vector3d::Zero();
+  const Eigen::Vector3d reference_bg = frames[1].preintegration->linearized_bg;
+  // J_k (bg - bg_k) ~= log(dq_k^-1 q_k) per interval, with J_k = d rotation / d bg; Gauss-Newton
+  // on the first-order corrected rotations, a fixed few steps (it converges in one or two).
+  Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (std::size_t k = 1; k < frames.size(); ++k) {
+      const ImuPreintegration& pre = *frames[k].preintegration;
+      const Eigen::Quaterniond q_sfm(frames[k - 1].R_c0_body.transpose() * frames[k].R_c0_body);
+      const Eigen::Quaterniond q_imu = pre.corrected_delta_q(reference_bg + correction);
+      const Eigen::Matrix3d J = pre.jacobian.block<3, 3>(kR, kBg);
+      const Eigen::Vector3d r = so3_log((q_imu.inverse() * q_sfm).toRotationMatrix());
+      H += J.transpose() * J;
+      rhs += J.transpose() * r;
+    }
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(H);
+    if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 1e-12 * H.norm())) return Eigen::Vector3d::Zero();
+    correction += ldlt.solve(rhs);
+  }
+  return correction;
+}
+
+AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames, const Eigen::Vector3d& p_body_cam,
+                                      const Eigen::Matrix3d& R_body_cam, double g_norm,
+                                      const AlignmentOptions& options) {
+  require_preintegrations(frames);
+  if (frames.size() < 4) return fail("too few frames for the alignment: " + std::to_string(frames.size()) + " < 4");
+
+  // Unconstrained gravity first: g = y.
+  LinearSolution linear = solve(build_system(frames, p_body_cam, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()));
+  if (!linear.ok) return fail(linear.failure);
+  const int gravity_col = 3 * static_cast<int>(frames.size());
+  Eigen::Vector3d g = linear.x.segment<3>(gravity_col);
+  const double scale = linear.x(linear.x.size() - 1);
+  AlignmentResult result;
+  result.unrefined_gravity_norm = g.norm();
+  if (!(scale > 0)) return fail("non-positive scale " + std::to_string(scale) + " from the linear alignment");
+  if (!(std::abs(g.norm() - g_norm) <= options.max_gravity_norm_error)) {
+    std::ostringstream why;
+    why << "implausible gravity: |g| = " << g.norm() << " m/s^2 against " << g_norm;
+    return fail(why.str());
+  }
+
+  // Gravity on its sphere: g = g_norm * dir + B w, two unknowns, relinearized a few times.
+  LinearSolution refined = linear;
+  for (int iteration = 0; iteration < options.gravity_refinement_iterations; ++iteration) {
+    const Eigen::Vector3d g0 = g.normalized() * g_norm;
+    const Eigen::Matrix<double, 3, 2> B = tangent_basis(g0);
+    refined = solve(build_system(frames, p_body_cam, g0, B));
+    if (!refined.ok) return fail(refined.failure);
+    g = (g0 + B * refined.x.segment<2>(gravity_col)).normalized() * g_norm;
+  }
+
+  result.scale = refined.x(refined.x.size() - 1);
+  result.scale_relative_std = refined.scale_relative_std;
+  if (!(result.scale > 0)) return fail("non-positive scale " + std::to_string(result.scale) + " after gravity refinement");
+  if (!(refined.scale_relative_std <= options.max_scale_relative_std)) {
+    std::ostringstream why;
+    why << "scale unobservable: relative standard deviation " << refined.scale_relative_std << " > "
+        << options.max_scale_relative_std << " (too little acceleration)";
+    return fail(why.str());
+  }
+  result.gravity_c0 = g;
+  for (std::size_t k = 0; k < frames.size(); ++k) result.velocities_c0.push_back(refined.x.segment<3>(3 * k));
+  result.success = true;
+  return result;
+}
+
+}  // namespace es::vio

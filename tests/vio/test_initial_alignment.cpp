@@ -1,0 +1,227 @@
+// Visual-inertial alignment against the synthetic scene's true states: the SfM input is the true
+// camera poses in the first camera frame c0 with positions divided by a known scale, the IMU
+// deltas are pre-integrated from the scene's readings.
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "es/core/so3.hpp"
+#include "es/vio/initial_alignment.hpp"
+#include "synthetic_scene.hpp"
+
+namespace es::vio::testing {
+namespace {
+
+constexpr double kTrueScale = 3.7;
+
+struct AlignmentCase {
+  std::vector<std::unique_ptr<ImuPreintegration>> preintegrations;
+  std::vector<AlignmentFrame> frames;
+  std::vector<Eigen::Vector3d> true_velocities_c0;
+  Eigen::Vector3d true_gravity_c0;
+};
+
+/// `count` frames of the scene, `stride` frames apart from `first` (stride 3: keyframes at 10 Hz).
+AlignmentCase make_case(const SyntheticScene& scene, std::size_t first, std::size_t stride, std::size_t count,
+                        const Eigen::Vector3d& linearized_bg = Eigen::Vector3d::Zero()) {
+  AlignmentCase c;
+  const StampedPose c0 = scene.camera_pose(scene.frames()[first].t);
+  const Eigen::Matrix3d R_c0_world = c0.q.toRotationMatrix().transpose();
+  const Eigen::Matrix3d R_cam_body = scene.R_body_cam().transpose();
+  c.true_gravity_c0 = R_c0_world * scene.gravity();
+  for (std::size_t n = 0; n < count; ++n) {
+    const Nanoseconds t = scene.frames()[first + n * stride].t;
+    const StampedPose cam = scene.camera_pose(t);
+    AlignmentFrame f;
+    f.t = t;
+    f.R_c0_body = R_c0_world * cam.q.toRotationMatrix() * R_cam_body;
+    f.p_c0_cam = R_c0_world * (cam.p - c0.p) / kTrueScale;
+    if (n > 0) {
+      const ImuSamples imu = scene.imu_for_interval(c.frames.back().t, t);
+      auto pre = std::make_unique<ImuPreintegration>(imu.front().acc, imu.front().gyr, Eigen::Vector3d::Zero(),
+                                                     linearized_bg, davis240c_imu_noise());
+      for (std::size_t i = 1; i < imu.size(); ++i) pre->push_back(to_seconds(imu[i].t - imu[i - 1].t), imu[i].acc, imu[i].gyr);
+      f.preintegration = pre.get();
+      c.preintegrations.push_back(std::move(pre));
+    }
+    c.frames.push_back(f);
+    c.true_velocities_c0.push_back(R_c0_world * scene.body_state(t).v);
+  }
+  return c;
+}
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+double max_velocity_error(const AlignmentResult& r, const AlignmentCase& c) {
+  double worst = 0;
+  for (std::size_t k = 0; k < c.frames.size(); ++k)
+    worst = std::max(worst, (r.velocities_c0[k] - c.true_velocities_c0[k]).norm());
+  return worst;
+}
+
+TEST(GyroBias, RecoversAConstantBiasFromExactRotations) {
+  SceneOptions o;
+  o.gyr_bias = Eigen::Vector3d(0.02, -0.012, 0.017);
+  const SyntheticScene scene(o);
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  const Eigen::Vector3d correction = estimate_gyro_bias_correction(c.frames);
+  EXPECT_LT((correction - o.gyr_bias).norm(), 1e-4) << correction.transpose();
+}
+
+TEST(GyroBias, IsRelativeToTheLinearizationPoint) {
+  SceneOptions o;
+  o.gyr_bias = Eigen::Vector3d(0.02, -0.012, 0.017);
+  const SyntheticScene scene(o);
+  const Eigen::Vector3d linearized(0.01, 0.01, 0.0);
+  const AlignmentCase c = make_case(scene, 0, 3, 11, linearized);
+  const Eigen::Vector3d correction = estimate_gyro_bias_correction(c.frames);
+  EXPECT_LT((linearized + correction - o.gyr_bias).norm(), 1e-4);
+}
+
+TEST(GyroBias, ZeroWithoutRotationsToCompare) {
+  const SyntheticScene scene;
+  const AlignmentCase c = make_case(scene, 0, 3, 1);
+  EXPECT_EQ(estimate_gyro_bias_correction(c.frames), Eigen::Vector3d::Zero());
+}
+
+TEST(GyroBias, BoundedWithDavisNoise) {
+  SceneOptions o;
+  o.with_davis_imu_noise();
+  o.gyr_bias = Eigen::Vector3d(0.02, -0.012, 0.017);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    o.seed = seed;
+    const SyntheticScene scene(o);
+    const AlignmentCase c = make_case(scene, 0, 3, 11);
+    // Over a second, 1 kHz white noise of 0.05 rad/s/sqrt(Hz) leaves ~0.05 rad/s / sqrt(1 s).
+    EXPECT_LT((estimate_gyro_bias_correction(c.frames) - o.gyr_bias).norm(), 0.2) << "seed " << seed;
+  }
+}
+
+TEST(Alignment, RecoversScaleGravityAndVelocitiesNoiseFree) {
+  const SyntheticScene scene;
+  for (std::size_t first : {0, 20, 50}) {
+    const AlignmentCase c = make_case(scene, first, 3, 11);
+    const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), scene.options().g_norm);
+    ASSERT_TRUE(r.success) << r.failure;
+    EXPECT_LT(std::abs(r.scale / kTrueScale - 1), 1e-3) << r.scale;
+    EXPECT_LT(angle_deg(r.gravity_c0, c.true_gravity_c0), 0.1);
+    EXPECT_NEAR(r.gravity_c0.norm(), scene.options().g_norm, 1e-9);
+    EXPECT_NEAR(r.unrefined_gravity_norm, scene.options().g_norm, 0.05);
+    ASSERT_EQ(r.velocities_c0.size(), c.frames.size());
+    EXPECT_LT(max_velocity_error(r, c), 0.01);
+    EXPECT_LT(r.scale_relative_std, 1e-3);
+  }
+}
+
+TEST(Alignment, UsesTheLeverArm) {
+  // A 10 cm lever arm with rotation: ignoring it must cost accuracy that using it does not.
+  SceneOptions o;
+  o.body_T_cam.topRightCorner<3, 1>() = Eigen::Vector3d(0.1, -0.05, 0.08);
+  const SyntheticScene scene(o);
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  const double g = scene.options().g_norm;
+  const AlignmentResult with = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), g);
+  const AlignmentResult without = align_visual_inertial(c.frames, Eigen::Vector3d::Zero(), scene.R_body_cam(), g);
+  ASSERT_TRUE(with.success) << with.failure;
+  EXPECT_LT(std::abs(with.scale / kTrueScale - 1), 1e-3);
+  EXPECT_LT(max_velocity_error(with, c), 0.01);
+  if (without.success) {
+    EXPECT_GT(max_velocity_error(without, c), 10 * max_velocity_error(with, c));
+  }
+}
+
+TEST(Alignment, GyroBiasThenAlignment) {
+  SceneOptions o;
+  o.gyr_bias = Eigen::Vector3d(-0.015, 0.02, 0.01);
+  const SyntheticScene scene(o);
+  AlignmentCase c = make_case(scene, 10, 3, 11);
+  const Eigen::Vector3d bg = estimate_gyro_bias_correction(c.frames);
+  for (auto& pre : c.preintegrations) pre->repropagate(Eigen::Vector3d::Zero(), bg);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_LT(std::abs(r.scale / kTrueScale - 1), 1e-3);
+  EXPECT_LT(angle_deg(r.gravity_c0, c.true_gravity_c0), 0.1);
+  EXPECT_LT(max_velocity_error(r, c), 0.01);
+}
+
+// Over 30 seeds the worst were 4.6 % scale, 1.7 deg gravity and 0.19 m/s: the configured DAVIS
+// densities are large (VINS-style inflated), so a one-second window pins the state only so far.
+TEST(Alignment, BoundedWithDavisNoise) {
+  SceneOptions o;
+  o.with_davis_imu_noise();
+  for (std::uint64_t seed : {1, 2, 3, 4}) {
+    o.seed = seed;
+    const SyntheticScene scene(o);
+    const AlignmentCase c = make_case(scene, 0, 3, 11);
+    const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+    ASSERT_TRUE(r.success) << "seed " << seed << ": " << r.failure;
+    EXPECT_LT(std::abs(r.scale / kTrueScale - 1), 0.1) << "seed " << seed;
+    EXPECT_LT(angle_deg(r.gravity_c0, c.true_gravity_c0), 3.0) << "seed " << seed;
+    EXPECT_LT(max_velocity_error(r, c), 0.3) << "seed " << seed;
+  }
+}
+
+// Constant velocity (with and without IMU noise) and standing still: no acceleration, no scale.
+TEST(Alignment, FailsWhenNoAccelerationLeavesScaleUnobservable) {
+  for (const Eigen::Vector3d& velocity : {Eigen::Vector3d(0.1, 0.6, -0.2), Eigen::Vector3d(0, 0, 0)}) {
+    for (bool noisy : {false, true}) {
+      SceneOptions o;
+      o.position_amplitude_m = 0;
+      o.rotation_amplitude_rad = 0;
+      o.linear_velocity = velocity;
+      if (noisy) o.with_davis_imu_noise();
+      const SyntheticScene scene(o);
+      const AlignmentCase c = make_case(scene, 0, 3, 11);
+      const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+      EXPECT_FALSE(r.success);
+      EXPECT_NE(r.failure.find("scale unobservable"), std::string::npos) << r.failure;
+    }
+  }
+}
+
+TEST(Alignment, RejectsImplausibleGravityAndNegativeScale) {
+  const SyntheticScene scene;
+  AlignmentCase c = make_case(scene, 0, 3, 11);
+  const AlignmentResult heavy = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), 15.0);
+  EXPECT_FALSE(heavy.success);
+  EXPECT_NE(heavy.failure.find("implausible gravity"), std::string::npos) << heavy.failure;
+
+  for (AlignmentFrame& f : c.frames) f.p_c0_cam = -f.p_c0_cam;  // a mirrored SfM: scale must come out negative
+  const AlignmentResult mirrored = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), 9.81007);
+  EXPECT_FALSE(mirrored.success);
+  EXPECT_NE(mirrored.failure.find("non-positive scale"), std::string::npos) << mirrored.failure;
+}
+
+TEST(Alignment, FailsWithTooFewFrames) {
+  const SyntheticScene scene;
+  const AlignmentCase c = make_case(scene, 0, 3, 3);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), 9.81007);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.failure.find("too few frames"), std::string::npos);
+}
+
+TEST(Alignment, MissingPreintegrationIsACallerError) {
+  const SyntheticScene scene;
+  AlignmentCase c = make_case(scene, 0, 3, 5);
+  c.frames[2].preintegration = nullptr;
+  EXPECT_THROW(align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), 9.81007), std::invalid_argument);
+  EXPECT_THROW(estimate_gyro_bias_correction(c.frames), std::invalid_argument);
+}
+
+TEST(Alignment, Deterministic) {
+  SceneOptions o;
+  o.with_davis_imu_noise();
+  const SyntheticScene scene(o);
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  const AlignmentResult a = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+  const AlignmentResult b = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+  ASSERT_TRUE(a.success);
+  EXPECT_EQ(a.scale, b.scale);
+  EXPECT_EQ(a.gravity_c0, b.gravity_c0);
+  EXPECT_EQ(a.velocities_c0, b.velocities_c0);
+}
+
+}  // namespace
+}  // namespace es::vio::testing
