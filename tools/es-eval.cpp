@@ -45,12 +45,22 @@ void print_human(const es::eval::EvalResult& r) {
   }
 }
 
+/// A trajectory file that holds no pose is the file's fault, so an InputError (exit 2).
+es::Trajectory read_trajectory(const std::string& path) {
+  es::Trajectory trajectory = es::io::read_tum(path);
+  if (trajectory.empty()) throw es::InputError(path, "holds no poses; expected TUM lines 't px py pz qx qy qz qw'");
+  return trajectory;
+}
+
 int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
   if (f.groundtruth.empty() || f.estimate.empty()) {
     throw es::InputError("command line", "--groundtruth and --estimate are both required (or use --table1/--table2)");
   }
   es::eval::EvalOptions options = es::eval::options_from_catalog(catalog);
   if (!f.window.empty()) {
+    if (!(f.window[0] <= f.window[1])) {
+      throw es::InputError("command line", "--align-window T0 T1 needs T0 <= T1");
+    }
     options.subset = es::eval::EvalOptions::Subset::Window;
     options.window_start_s = f.window[0];
     options.window_end_s = f.window[1];
@@ -64,8 +74,8 @@ int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
   options.relative_lengths_m = f.relative_lengths;
   options.keep_pair_errors = f.pairs;
 
-  const es::Trajectory groundtruth = es::io::read_tum(f.groundtruth);
-  const es::Trajectory estimate = es::io::read_tum(f.estimate);
+  const es::Trajectory groundtruth = read_trajectory(f.groundtruth);
+  const es::Trajectory estimate = read_trajectory(f.estimate);
   const es::eval::EvalResult result = es::eval::evaluate(groundtruth, estimate, options);
   if (f.json) {
     std::cout << es::eval::to_json(result).dump(2) << "\n";

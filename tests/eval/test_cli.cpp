@@ -48,6 +48,11 @@ TEST(EsEvalCli, BadTumFileExitsTwoNamingFileAndLine) {
   const std::string err = read(out.string() + ".err");
   EXPECT_NE(err.find(bad.string() + ":3"), std::string::npos) << err;
   EXPECT_EQ(run("--groundtruth " + temp("missing.txt").string() + " --estimate " + bad.string(), out), 2);
+  const auto empty = temp("empty.txt");
+  std::ofstream(empty) << "# no poses\n";
+  EXPECT_EQ(run("--groundtruth " + good.string() + " --estimate " + empty.string(), out), 2);
+  EXPECT_NE(read(out.string() + ".err").find(empty.string()), std::string::npos);
+  EXPECT_EQ(run("-g " + good.string() + " -e " + good.string() + " --align-window 8 3", out), 2);
 }
 
 TEST(EsEvalCli, BadResultsCsvExitsTwo) {

@@ -133,7 +133,12 @@ TEST(Evaluate, TooFewPairsIsAnEvalError) {
   for (auto& p : far) p.t += 100 * es::kNanosecondsPerSecond;
   EXPECT_THROW(es::eval::evaluate(s.groundtruth, far, EvalOptions{}), es::eval::EvalError);
   EXPECT_THROW(es::eval::evaluate(s.groundtruth, {}, EvalOptions{}), es::eval::EvalError);
-  // "none" needs no subset.
+  options.window_start_s = 8;
+  options.window_end_s = 3;
+  EXPECT_THROW(es::eval::evaluate(s.groundtruth, s.estimate, options), std::invalid_argument);
+  // "none" needs no subset: an empty window is fine.
+  options.window_start_s = 20;
+  options.window_end_s = 30;
   options.method = es::eval::AlignMethod::None;
   EXPECT_EQ(es::eval::evaluate(s.groundtruth, s.estimate, options).aligned_poses, 0);
 }

@@ -64,6 +64,9 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
   if (groundtruth.empty()) throw EvalError("evaluation: the ground truth is empty");
   if (estimate.empty()) throw EvalError("evaluation: the estimate is empty");
   if (!(options.max_dt_s > 0)) throw std::invalid_argument("evaluation: max_dt_s must be positive");
+  if (options.subset == EvalOptions::Subset::Window && !(options.window_start_s <= options.window_end_s)) {
+    throw std::invalid_argument("evaluation: the alignment window must have start <= end");
+  }
   for (double length : options.relative_lengths_m) {
     if (!(length > 0)) throw std::invalid_argument("evaluation: relative error lengths must be positive");
   }
