@@ -19,6 +19,11 @@ struct SfmOptions {
   int min_correspondences = 20;   ///< shared features between l and the newest frame
   double focal_px = 460;          ///< virtual focal length turning normalized units into px
   int ba_max_iterations = 50;     ///< fixed count: deterministic
+  double essential_threshold_px = 0.3;  ///< five-point RANSAC threshold, px at focal_px
+  int min_essential_inliers = 12;       ///< correspondences supporting E in front of both cameras
+  int min_pnp_points = 15;              ///< triangulated points a frame must see for its PnP
+  double max_reprojection_px = 10;      ///< px at focal_px: a triangulated point must re-project this well in every view
+  double max_reprojection_rms_px = 5;   ///< px at focal_px, after bundle adjustment, or the SfM is rejected
 };
 
 struct SfmResult {

@@ -1,0 +1,39 @@
+#pragma once
+// Internals of solve_initial_sfm shared between its files: the window's tracks, the poses being
+// built, and the bundle adjustment that polishes them.
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "es/vio/initial_sfm.hpp"
+
+namespace es::vio::sfm_detail {
+
+struct Track {
+  int id = -1;
+  std::vector<std::pair<int, Eigen::Vector2d>> observations;  ///< (window frame, normalized x, y)
+  bool triangulated = false;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< in the reference camera frame
+};
+
+/// x_cam = R * x_ref + t, the form triangulation and PnP want.
+struct CameraFromReference {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  bool known = false;
+};
+
+struct BundleAdjustmentReport {
+  bool usable = false;
+  double rms_px = 0;  ///< after the solve, at focal_px
+  int residuals = 0;
+};
+
+/// Refines every pose and triangulated point by minimising the normalized-plane re-projection
+/// error. Frame `reference`'s pose and frame `scale_frame`'s position stay fixed: they hold the
+/// gauge (origin, orientation) and the scale.
+BundleAdjustmentReport bundle_adjust(std::vector<Track>& tracks, std::vector<CameraFromReference>& poses,
+                                     int reference, int scale_frame, const SfmOptions& options);
+
+}  // namespace es::vio::sfm_detail
