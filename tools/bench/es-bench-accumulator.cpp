@@ -1,11 +1,12 @@
 // es-bench-accumulator: events/s of the accumulator, per decay function, on one core.
-//   inner loop        Accumulator::accumulate over the whole stream (no slicing, no 8-bit image)
+//   inner loop        Accumulator::accumulate over 1 M events (no slicing, no 8-bit image)
 //   frame production  FrameGenerator at 30 Hz, time_and_number, N events: what the estimator pays
 // The stream is synthetic: edges sweeping a DAVIS240C sensor at ~1 M events/s (events cluster on
 // lines, as real ones do). Prints figures, best of the repeats; asserts nothing.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 #include <CLI/CLI.hpp>
@@ -39,13 +40,26 @@ es::Events sweeping_edges(std::size_t count, std::uint64_t seed) {
   return events;
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall_s = 1e300;
+  double cpu_s = 1e300;  ///< this thread's CPU time: what one core costs on a machine shared with others
+};
+
 template <typename Body>
-double fastest_run_seconds(int repeats, Body body) {
-  double fastest = 1e300;
+Timing fastest_run(int repeats, Body body) {
+  Timing fastest;
   for (int r = 0; r < repeats; ++r) {
+    const double cpu_begin = thread_cpu_seconds();
     const auto begin = std::chrono::steady_clock::now();
     body();
-    fastest = std::min(fastest, std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    fastest.wall_s = std::min(fastest.wall_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
+    fastest.cpu_s = std::min(fastest.cpu_s, thread_cpu_seconds() - cpu_begin);
   }
   return fastest;
 }
@@ -70,9 +84,10 @@ int main(int argc, char** argv) {
     std::printf("%zu events, %.1f s of stream, %dx%d\n", events.size(), es::to_seconds(events.back().t), kWidth,
                 kHeight);
     // Frame production events/s counts the events the frames used (N per frame at most); the
-    // real-time factor is seconds of stream turned into frames per second of wall time.
-    std::printf("%-12s %-9s %16s %22s %10s %16s\n", "decay", "polarity", "inner loop ev/s", "frame production ev/s",
-                "frames/s", "real-time factor");
+    // real-time factor is seconds of stream turned into frames per second. Figures are per second
+    // of this thread's CPU time (wall-clock figures in brackets: lower when the cores are shared).
+    std::printf("%-12s %-8s %26s %28s %10s %10s\n", "decay", "polarity", "inner loop ev/s [wall]",
+                "frame production ev/s [wall]", "frames/s", "real-time");
     using es::accumulator::DecayFunction;
     using es::accumulator::PolarityMode;
     for (DecayFunction decay :
@@ -85,22 +100,25 @@ int main(int argc, char** argv) {
         if (polarity == PolarityMode::keep) settings.neutral_potential = 0.5;
 
         es::accumulator::Accumulator accumulator(settings, kWidth, kHeight);
-        const double inner_s = fastest_run_seconds(repeats, [&] {
+        // Short runs, many of them: on shared cores the fastest one is the one nobody interrupted.
+        const std::size_t chunk = std::min<std::size_t>(events.size(), 1'000'000);
+        const Timing inner = fastest_run(10 * repeats, [&] {
           accumulator.reset();
-          accumulator.accumulate(events.data(), events.data() + events.size());
+          accumulator.accumulate(events.data(), events.data() + chunk);
         });
         std::size_t frames = 0, events_used = 0;
-        const double frames_s = fastest_run_seconds(repeats, [&] {
+        const Timing production = fastest_run(repeats, [&] {
           es::accumulator::FrameGenerator generator(settings, events, kWidth, kHeight);
           es::accumulator::Frame frame;
           frames = 0;
           while (generator.next(frame)) ++frames;
           events_used = generator.events_used();
         });
-        std::printf("%-12s %-9s %16.3g %22.3g %10.0f %16.0f\n", es::accumulator::to_string(decay).c_str(),
-                    es::accumulator::to_string(polarity).c_str(), static_cast<double>(events.size()) / inner_s,
-                    static_cast<double>(events_used) / frames_s, static_cast<double>(frames) / frames_s,
-                    es::to_seconds(events.back().t - events.front().t) / frames_s);
+        const double n = static_cast<double>(chunk), used = static_cast<double>(events_used);
+        std::printf("%-12s %-8s %15.3g [%8.3g] %17.3g [%8.3g] %10.0f %9.0fx\n", es::accumulator::to_string(decay).c_str(),
+                    es::accumulator::to_string(polarity).c_str(), n / inner.cpu_s, n / inner.wall_s,
+                    used / production.cpu_s, used / production.wall_s, static_cast<double>(frames) / production.cpu_s,
+                    es::to_seconds(events.back().t - events.front().t) / production.cpu_s);
       }
     }
     return 0;
