@@ -1,6 +1,8 @@
 // Slicing against frames computed by hand or by brute force on tiny streams.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <set>
 
 #include "es/accumulator/frame_generator.hpp"
@@ -204,6 +206,86 @@ TEST(FrameStatistics, CountsAndMedian) {
   EXPECT_EQ(s.events_per_frame_min, 2u);
   EXPECT_EQ(s.events_per_frame_max, 10u);
   EXPECT_EQ(s.events_per_frame_median, 5.5);
+}
+
+}  // namespace
+}  // namespace es::accumulator
+
+namespace es::accumulator {
+namespace {
+
+// A seeded random stream on a 12x8 sensor, with bursts and pauses so slices vary in size.
+Events random_stream(std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
+  Events events;
+  Nanoseconds t = 1'000'000'000;
+  for (int i = 0; i < count; ++i) {
+    t += (i / 50) % 3 == 0 ? static_cast<Nanoseconds>(rng() % (4 * kMs)) : static_cast<Nanoseconds>(rng() % 200'000);
+    events.push_back(ev(t, static_cast<int>(rng() % 12), static_cast<int>(rng() % 8), static_cast<int>(rng() % 2)));
+  }
+  return events;
+}
+
+// Brute force for step decay with rectify and a contribution exact in binary: a pixel is
+// min(1, count * c) over the events with index in [begin, end).
+cv::Mat brute_force_frame(const Events& events, std::size_t begin, std::size_t end, double c) {
+  cv::Mat counts = cv::Mat::zeros(8, 12, CV_32SC1);
+  for (std::size_t i = begin; i < end; ++i) counts.at<int>(events[i].y, events[i].x) += 1;
+  cv::Mat image(8, 12, CV_8UC1);
+  for (int y = 0; y < 8; ++y) {
+    for (int x = 0; x < 12; ++x) image.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(std::lround(255 * std::min(1.0, counts.at<int>(y, x) * c)));
+  }
+  return image;
+}
+
+TEST(FrameGenerator, EveryMethodMatchesBruteForceOnARandomStream) {
+  const Events events = random_stream(11, 3000);
+  for (SliceMethod method : {SliceMethod::time_and_number, SliceMethod::time, SliceMethod::number}) {
+    AccumulatorSettings s = test::plain_settings(method, 0.25);
+    s.frame_rate_hz = 40;
+    s.event_window_size = 37;
+    FrameGenerator generator(s, events, 12, 8);
+    Frame frame;
+    std::size_t k = 0;
+    while (generator.next(frame)) {
+      ++k;
+      std::size_t begin = 0, end = 0;
+      if (method == SliceMethod::number) {
+        begin = (k - 1) * 37;
+        end = k * 37;
+        EXPECT_EQ(frame.t, events[end - 1].t);
+      } else {
+        const Nanoseconds tk = events.front().t + static_cast<Nanoseconds>(k) * 25 * kMs;
+        EXPECT_EQ(frame.t, tk);
+        for (const Event& e : events) end += e.t < tk ? 1 : 0;
+        if (method == SliceMethod::time) {
+          for (const Event& e : events) begin += e.t < tk - 25 * kMs ? 1 : 0;
+        } else {
+          begin = end > 37 ? end - 37 : 0;
+        }
+      }
+      ASSERT_EQ(frame.events_in_slice, end - begin) << to_string(method) << " frame " << k;
+      EXPECT_EQ(cv::countNonZero(frame.image != brute_force_frame(events, begin, end, 0.25)), 0)
+          << to_string(method) << " frame " << k;
+    }
+    EXPECT_GT(k, 10u) << to_string(method);
+  }
+}
+
+TEST(FrameGenerator, SameInputsGiveIdenticalFrames) {
+  const Events events = random_stream(3, 2000);
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.3);
+  s.decay_function = DecayFunction::exponential;
+  s.polarity = PolarityMode::keep;
+  s.neutral_potential = 0.5;
+  FrameGenerator a(s, events, 12, 8), b(s, events, 12, 8);
+  Frame fa, fb;
+  while (a.next(fa)) {
+    ASSERT_TRUE(b.next(fb));
+    EXPECT_EQ(fa.t, fb.t);
+    EXPECT_EQ(cv::countNonZero(fa.image != fb.image), 0);
+  }
+  EXPECT_FALSE(b.next(fb));
 }
 
 }  // namespace
