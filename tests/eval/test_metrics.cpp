@@ -109,3 +109,20 @@ TEST(RelativeError, LongerThanTheTrajectoryCountsNothing) {
   EXPECT_EQ(s.count, 0);
   EXPECT_EQ(s.mean_translation_m, 0.0);
 }
+
+TEST(RelativeError, MeanAndMedianOfUnequalErrors) {
+  // Consecutive 1 m steps; the estimate's steps are 1.0, 1.1, 1.3, 1.6 m: errors 0, 0.1, 0.3, 0.6.
+  const double steps[] = {1.0, 1.1, 1.3, 1.6};
+  es::Trajectory gt = {pose(0, {0, 0, 0})}, est = {pose(0, {0, 0, 0})};
+  for (int k = 0; k < 4; ++k) {
+    gt.push_back(pose(k + 1, {k + 1.0, 0, 0}));
+    est.push_back(pose(k + 1, est.back().p + Eigen::Vector3d(steps[k], 0, 0)));
+  }
+  const auto s = es::eval::relative_error(gt, est, 1.0, 1.0);
+  ASSERT_EQ(s.count, 4);
+  EXPECT_NEAR(s.mean_translation_m, 0.25, 1e-12);
+  EXPECT_NEAR(s.median_translation_m, 0.2, 1e-12);  // the mean of the middle two
+  est.pop_back();
+  gt.pop_back();
+  EXPECT_NEAR(es::eval::relative_error(gt, est, 1.0, 1.0).median_translation_m, 0.1, 1e-12);
+}

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "es/core/error.hpp"
 #include "es/core/time.hpp"
 #include "es/eval/association.hpp"
 #include "es/io/yaml.hpp"
