@@ -44,7 +44,9 @@ class EsAccumulateCli : public ::testing::Test {
     const char* bin = std::getenv("ES_BIN_DIR");
     const std::filesystem::path tool = std::filesystem::path(bin ? bin : "bin") / "es-accumulate";
     const std::filesystem::path err_file = root_ / "stderr.txt";
-    const std::string command = tool.string() + " " + args + " >/dev/null 2>" + err_file.string();
+    // The event cache goes to the test's directory, not the user's.
+    const std::string command = "ES_CACHE_DIR=" + (root_ / "cache").string() + " " + tool.string() + " " + args +
+                                " >/dev/null 2>" + err_file.string();
     const int status = std::system(command.c_str());
     err = read(err_file);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
