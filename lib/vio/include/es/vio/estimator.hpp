@@ -1,0 +1,115 @@
+#pragma once
+// The sliding-window visual-inertial estimator (VINS-Mono): IMU readings and per-frame feature
+// tracks in, body states of the window out. Frames become keyframes when the parallax against
+// the previous keyframe is large or tracking thins out; otherwise the second-newest frame is
+// dropped. Initialization runs vision-only SfM and visual-inertial alignment on a full window;
+// afterwards every frame is a fixed-iteration Ceres solve of IMU, reprojection and prior factors,
+// followed by marginalization. Failures (lost tracks, implausible biases or jumps) reset it.
+#include <array>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "es/core/types.hpp"
+#include "es/vio/feature_frame.hpp"
+#include "es/vio/imu_preintegration.hpp"
+#include "es/vio/marginalization.hpp"
+#include "es/vio/run.hpp"
+
+namespace es::vio {
+
+struct EstimatorTiming {
+  double preintegration_ms = 0;  ///< totals over the run
+  double optimization_ms = 0;
+  double marginalization_ms = 0;
+};
+
+class Estimator {
+ public:
+  explicit Estimator(const VioConfig& config);
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+
+  /// IMU readings in time order; they must cover each frame's time (plus td) before the frame.
+  void add_imu(const ImuSample& sample);
+  /// Processes one frame of tracked features.
+  void add_features(const FeatureFrame& frame);
+
+  bool initialized() const { return initialized_; }
+  /// The newest frame's body (IMU) and camera poses in the world (gravity along -z), stamped at
+  /// the physical time the frame shows (frame stamp + td). Valid when initialized().
+  StampedPose body_pose() const;
+  StampedPose camera_pose() const;
+  Eigen::Vector3d velocity() const;
+  Eigen::Vector3d acc_bias() const;
+  Eigen::Vector3d gyr_bias() const;
+  double td() const { return td_[0]; }
+
+  int keyframes() const { return keyframes_; }
+  int reinitializations() const { return reinitializations_; }
+  /// One line per detected failure: time (s) and reason.
+  const std::vector<std::string>& failures() const { return failures_; }
+  const EstimatorTiming& timing() const { return timing_; }
+
+ private:
+  struct Observation {
+    int frame;  ///< window index
+    Eigen::Vector3d point;
+    Eigen::Vector2d velocity;
+  };
+  struct Track {
+    std::vector<Observation> observations;  ///< consecutive window frames, oldest first
+    double inv_depth = -1;                  ///< in the first observation's camera; <= 0: unknown
+  };
+  struct Frame {
+    FeatureFrame features;
+    double td = 0;                                   ///< td when it was added
+    std::unique_ptr<ImuPreintegration> preintegration;  ///< from the previous window frame
+  };
+
+  int newest() const { return static_cast<int>(frames_.size()) - 1; }
+  std::unique_ptr<ImuPreintegration> integrate_to(Nanoseconds t_imu);
+  bool is_keyframe(const FeatureFrame& frame) const;
+  bool initialize();
+  void triangulate();
+  void optimize();
+  bool detect_failure(std::string& reason) const;
+  void marginalize_and_slide(bool keyframe);
+  void drop_frame(int index);
+  void reset(const std::string& reason, Nanoseconds t);
+  Eigen::Matrix3d R(int k) const;
+  Eigen::Vector3d P(int k) const;
+
+  VioConfig config_;
+  Eigen::Matrix3d R_bc_;
+  Eigen::Vector3d p_bc_;
+  Eigen::Vector3d g_world_;
+  ImuNoiseParams noise_;
+
+  std::vector<ImuSample> imu_;  ///< unconsumed readings
+  bool have_last_imu_ = false;
+  ImuSample last_imu_{};        ///< the reading at the newest frame's time (interpolated)
+
+  std::vector<Frame> frames_;  ///< the window, oldest first, at most window_size + 1
+  std::map<int, Track> tracks_;
+  // Parameter blocks at fixed addresses (Ceres and the prior refer to them).
+  std::vector<std::array<double, 7>> pose_;
+  std::vector<std::array<double, 9>> speed_bias_;
+  std::array<double, 1> td_{};
+  std::shared_ptr<MarginalizationPrior> prior_;
+
+  bool initialized_ = false;
+  Nanoseconds newest_t_ = 0;
+  int keyframes_ = 0;
+  int reinitializations_ = 0;
+  std::vector<std::string> failures_;
+  EstimatorTiming timing_;
+  Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
+};
+
+}  // namespace es::vio

@@ -1,0 +1,499 @@
+#include "es/vio/estimator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/SVD>
+
+#include "es/core/so3.hpp"
+#include "es/vio/factors.hpp"
+#include "es/vio/initial_alignment.hpp"
+#include "es/vio/initial_sfm.hpp"
+
+namespace es::vio {
+
+namespace {
+
+// VINS-Mono measures parallax and weighs reprojections in pixels of a virtual 460 px camera.
+constexpr double kVirtualFocal = 460.0;
+constexpr double kPixelSigma = 1.5;
+constexpr int kMinTrackedForParallax = 20;
+constexpr double kMinDepth = 0.1;
+
+class StageClock {
+ public:
+  explicit StageClock(double& total_ms) : total_(total_ms), start_(std::chrono::steady_clock::now()) {}
+  ~StageClock() {
+    total_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+ImuSample interpolate(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
+  const double s = b.t == a.t ? 0.0 : static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
+}
+
+}  // namespace
+
+Estimator::Estimator(const VioConfig& config)
+    : config_(config),
+      R_bc_(config.body_T_cam.topLeftCorner<3, 3>()),
+      p_bc_(config.body_T_cam.topRightCorner<3, 1>()),
+      g_world_(0, 0, -config.g_norm),
+      pose_(config.window_size + 1),
+      speed_bias_(config.window_size + 1) {
+  noise_.acc_n = config.acc_n;
+  noise_.gyr_n = config.gyr_n;
+  noise_.acc_w = config.acc_w;
+  noise_.gyr_w = config.gyr_w;
+  // An orthonormal extrinsic rotation: the catalog has 8 digits.
+  R_bc_ = Eigen::Quaterniond(R_bc_).normalized().toRotationMatrix();
+  td_[0] = config.td;
+  for (auto& p : pose_) p = {0, 0, 0, 0, 0, 0, 1};
+  for (auto& sb : speed_bias_) sb.fill(0);
+  frames_.reserve(config.window_size + 2);
+}
+
+Eigen::Matrix3d Estimator::R(int k) const {
+  return Eigen::Quaterniond(pose_[k][6], pose_[k][3], pose_[k][4], pose_[k][5]).normalized().toRotationMatrix();
+}
+Eigen::Vector3d Estimator::P(int k) const { return {pose_[k][0], pose_[k][1], pose_[k][2]}; }
+
+StampedPose Estimator::body_pose() const {
+  const int k = newest();
+  return {newest_t_ + from_seconds(td_[0]), P(k), Eigen::Quaterniond(R(k))};
+}
+
+StampedPose Estimator::camera_pose() const {
+  const int k = newest();
+  return {newest_t_ + from_seconds(td_[0]), P(k) + R(k) * p_bc_, Eigen::Quaterniond(R(k) * R_bc_)};
+}
+
+Eigen::Vector3d Estimator::velocity() const { return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data()); }
+Eigen::Vector3d Estimator::acc_bias() const {
+  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data() + 3);
+}
+Eigen::Vector3d Estimator::gyr_bias() const {
+  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data() + 6);
+}
+
+void Estimator::add_imu(const ImuSample& sample) { imu_.push_back(sample); }
+
+std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
+  // Readings up to t_imu, the last one interpolated at t_imu; the remainder stays buffered.
+  std::size_t used = 0;
+  while (used < imu_.size() && imu_[used].t <= t_imu) ++used;
+  ImuSample end = used > 0 ? imu_[used - 1] : last_imu_;
+  if (used < imu_.size() && end.t < t_imu) end = interpolate(used > 0 ? imu_[used - 1] : last_imu_, imu_[used], t_imu);
+  if (!have_last_imu_ || frames_.empty()) {
+    last_imu_ = end;
+    have_last_imu_ = true;
+    imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(used));
+    return nullptr;
+  }
+  const int k = newest();
+  const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
+  auto pre = std::make_unique<ImuPreintegration>(last_imu_.acc, last_imu_.gyr, ba, bg, noise_);
+  Nanoseconds t_prev = last_imu_.t;
+  for (std::size_t i = 0; i < used; ++i) {
+    if (imu_[i].t <= t_prev) continue;
+    pre->push_back(to_seconds(imu_[i].t - t_prev), imu_[i].acc, imu_[i].gyr);
+    t_prev = imu_[i].t;
+  }
+  if (end.t > t_prev) pre->push_back(to_seconds(end.t - t_prev), end.acc, end.gyr);
+  last_imu_ = end;
+  imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(used));
+  return pre;
+}
+
+bool Estimator::is_keyframe(const FeatureFrame& frame) const {
+  // Average parallax between the two previous frames over features that the new frame keeps.
+  if (frames_.size() < 2) return true;
+  int tracked = 0;
+  for (const FeatureObservation& f : frame.features) tracked += tracks_.count(f.id) ? 1 : 0;
+  if (tracked < kMinTrackedForParallax) return true;
+  const int a = newest() - 1, b = newest();
+  double parallax_sum = 0;
+  int count = 0;
+  for (const auto& [id, track] : tracks_) {
+    const Observation* oa = nullptr;
+    const Observation* ob = nullptr;
+    for (const Observation& o : track.observations) {
+      if (o.frame == a) oa = &o;
+      if (o.frame == b) ob = &o;
+    }
+    if (!oa || !ob) continue;
+    parallax_sum += (oa->point.head<2>() - ob->point.head<2>()).norm();
+    ++count;
+  }
+  if (count == 0) return true;
+  return parallax_sum / count * kVirtualFocal >= config_.keyframe_parallax;
+}
+
+void Estimator::add_features(const FeatureFrame& frame) {
+  Nanoseconds t_imu = frame.t + from_seconds(td_[0]);
+  std::unique_ptr<ImuPreintegration> pre;
+  {
+    StageClock clock(timing_.preintegration_ms);
+    pre = integrate_to(t_imu);
+  }
+  const bool keyframe_of_previous = is_keyframe(frame);
+  newest_t_ = frame.t;
+
+  // Append the frame with an IMU-propagated initial state.
+  const int prev = newest();
+  frames_.push_back({frame, td_[0], std::move(pre)});
+  const int k = newest();
+  if (prev >= 0) {
+    pose_[k] = pose_[prev];
+    speed_bias_[k] = speed_bias_[prev];
+    const ImuPreintegration* p = frames_[k].preintegration.get();
+    if (p && initialized_) {
+      const Eigen::Matrix3d Ri = R(prev);
+      const Eigen::Vector3d Vi(speed_bias_[prev].data());
+      const double T = p->sum_dt;
+      const Eigen::Vector3d Pj = P(prev) + Vi * T + 0.5 * g_world_ * T * T + Ri * p->delta_p;
+      const Eigen::Vector3d Vj = Vi + g_world_ * T + Ri * p->delta_v;
+      const Eigen::Quaterniond Qj(Ri * p->delta_q.toRotationMatrix());
+      pose_[k] = {Pj.x(), Pj.y(), Pj.z(), Qj.x(), Qj.y(), Qj.z(), Qj.w()};
+      for (int i = 0; i < 3; ++i) speed_bias_[k][i] = Vj(i);
+    }
+  }
+  for (const FeatureObservation& f : frame.features) {
+    Track& track = tracks_[f.id];
+    track.observations.push_back({k, f.point, f.velocity});
+  }
+  // A track whose id vanished and came back would not be consecutive: restart it.
+  for (auto& [id, track] : tracks_) {
+    auto& obs = track.observations;
+    for (std::size_t i = 1; i < obs.size(); ++i) {
+      if (obs[i].frame != obs[i - 1].frame + 1) {
+        obs.erase(obs.begin(), obs.begin() + static_cast<long>(i));
+        track.inv_depth = -1;
+        break;
+      }
+    }
+  }
+  if (keyframe_of_previous) ++keyframes_;
+
+  if (!initialized_) {
+    if (k == config_.window_size) {
+      if (initialize()) {
+        initialized_ = true;
+        optimize();
+        last_p_ = P(newest());
+        last_R_ = R(newest());
+      }
+      marginalize_and_slide(keyframe_of_previous);
+    }
+    return;
+  }
+
+  triangulate();
+  optimize();
+  std::string reason;
+  if (detect_failure(reason)) {
+    reset(reason, frame.t);
+    return;
+  }
+  last_p_ = P(newest());
+  last_R_ = R(newest());
+  if (k == config_.window_size) marginalize_and_slide(keyframe_of_previous);
+}
+
+bool Estimator::initialize() {
+  std::vector<FeatureFrame> window;
+  for (const Frame& f : frames_) window.push_back(f.features);
+  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
+  if (!sfm.success) return false;
+
+  std::vector<AlignmentFrame> align(frames_.size());
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    align[k].t = frames_[k].features.t;
+    align[k].R_c0_body = sfm.q_ref_cam[k].toRotationMatrix() * R_bc_.transpose();
+    align[k].p_c0_cam = sfm.p_ref_cam[k];
+    align[k].preintegration = k == 0 ? nullptr : frames_[k].preintegration.get();
+    if (k > 0 && !align[k].preintegration) return false;
+  }
+  const Eigen::Vector3d bg = estimate_gyro_bias_correction(align);
+  for (std::size_t k = 1; k < frames_.size(); ++k) frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), bg);
+  const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.g_norm);
+  if (!result.success || result.scale <= 0) return false;
+
+  // World: gravity along -z, the origin at the first window frame's body.
+  const Eigen::Matrix3d R_w_c0 =
+      Eigen::Quaterniond::FromTwoVectors(result.gravity_c0.normalized(), Eigen::Vector3d(0, 0, -1)).toRotationMatrix();
+  const Eigen::Vector3d p0 = result.scale * sfm.p_ref_cam[0] - align[0].R_c0_body * p_bc_;
+  for (std::size_t k = 0; k < frames_.size(); ++k) {
+    const Eigen::Matrix3d Rk = R_w_c0 * align[k].R_c0_body;
+    const Eigen::Vector3d pk = R_w_c0 * (result.scale * sfm.p_ref_cam[k] - align[k].R_c0_body * p_bc_ - p0);
+    const Eigen::Vector3d vk = R_w_c0 * result.velocities_c0[k];
+    const Eigen::Quaterniond q(Rk);
+    pose_[k] = {pk.x(), pk.y(), pk.z(), q.x(), q.y(), q.z(), q.w()};
+    speed_bias_[k] = {vk.x(), vk.y(), vk.z(), 0, 0, 0, bg.x(), bg.y(), bg.z()};
+  }
+  for (auto& [id, track] : tracks_) track.inv_depth = -1;
+  triangulate();
+  return true;
+}
+
+void Estimator::triangulate() {
+  // Linear (DLT) triangulation from every observation, for tracks without a depth yet.
+  for (auto& [id, track] : tracks_) {
+    if (track.inv_depth > 0 || track.observations.size() < 2) continue;
+    Eigen::MatrixXd A(2 * track.observations.size(), 4);
+    const int anchor = track.observations.front().frame;
+    const Eigen::Matrix3d R_w_c0 = R(anchor) * R_bc_;
+    const Eigen::Vector3d p_w_c0 = P(anchor) + R(anchor) * p_bc_;
+    for (std::size_t i = 0; i < track.observations.size(); ++i) {
+      const Observation& o = track.observations[i];
+      const Eigen::Matrix3d R_w_c = R(o.frame) * R_bc_;
+      const Eigen::Vector3d p_w_c = P(o.frame) + R(o.frame) * p_bc_;
+      // Camera i from anchor camera: x_i = R^T (R0 x0 + p0 - p).
+      const Eigen::Matrix3d Rc = R_w_c.transpose() * R_w_c0;
+      const Eigen::Vector3d tc = R_w_c.transpose() * (p_w_c0 - p_w_c);
+      Eigen::Matrix<double, 3, 4> Pm;
+      Pm << Rc, tc;
+      const Eigen::Vector2d x = o.point.head<2>() / o.point.z();
+      A.row(2 * i) = x.x() * Pm.row(2) - Pm.row(0);
+      A.row(2 * i + 1) = x.y() * Pm.row(2) - Pm.row(1);
+    }
+    const Eigen::Vector4d X = Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeFullV).matrixV().col(3);
+    if (std::abs(X(3)) < 1e-12) continue;
+    const double depth = X(2) / X(3);
+    track.inv_depth = depth > kMinDepth ? 1.0 / depth : -1;
+  }
+}
+
+void Estimator::optimize() {
+  StageClock clock(timing_.optimization_ms);
+  // Pre-integrations far from the current bias estimates are integrated again.
+  for (int k = 1; k <= newest(); ++k) {
+    ImuPreintegration* p = frames_[k].preintegration.get();
+    if (!p) continue;
+    const Eigen::Vector3d ba(speed_bias_[k - 1].data() + 3), bg(speed_bias_[k - 1].data() + 6);
+    if ((ba - p->linearized_ba).norm() > 0.1 || (bg - p->linearized_bg).norm() > 0.01) p->repropagate(ba, bg);
+  }
+
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  PoseManifold manifold;
+  for (int k = 0; k <= newest(); ++k) {
+    problem.AddParameterBlock(pose_[k].data(), kPoseSize, &manifold);
+    problem.AddParameterBlock(speed_bias_[k].data(), kSpeedBiasSize);
+  }
+  problem.AddParameterBlock(td_.data(), 1);
+  if (!config_.estimate_td) problem.SetParameterBlockConstant(td_.data());
+  if (prior_) {
+    problem.AddResidualBlock(new PriorFactor(prior_), nullptr, prior_->blocks);
+  } else {
+    problem.SetParameterBlockConstant(pose_[0].data());
+  }
+  for (int k = 1; k <= newest(); ++k) {
+    const ImuPreintegration* p = frames_[k].preintegration.get();
+    if (!p || p->sum_dt <= 0 || p->sum_dt > 10.0) continue;
+    problem.AddResidualBlock(new ImuFactor(p, g_world_), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
+                             pose_[k].data(), speed_bias_[k].data());
+  }
+  const double sqrt_info = kVirtualFocal / kPixelSigma;
+  ceres::LossFunction* loss = new ceres::HuberLoss(1.0);
+  // The problem owns the one loss shared by all reprojection factors.
+  int visual = 0;
+  for (auto& [id, track] : tracks_) {
+    if (track.inv_depth <= 0 || track.observations.size() < 2) continue;
+    const Observation& a = track.observations.front();
+    const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
+    for (std::size_t i = 1; i < track.observations.size(); ++i) {
+      const Observation& b = track.observations[i];
+      const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
+      problem.AddResidualBlock(new ReprojectionFactor(oa, ob, R_bc_, p_bc_, sqrt_info), loss, pose_[a.frame].data(),
+                               pose_[b.frame].data(), &track.inv_depth, td_.data());
+      ++visual;
+    }
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_SCHUR;
+  options.trust_region_strategy_type = ceres::DOGLEG;
+  options.max_num_iterations = config_.max_num_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+
+  // Tracks that ended up behind the camera lose their depth (re-triangulated later).
+  for (auto& [id, track] : tracks_) {
+    if (track.inv_depth > 0 && track.inv_depth > 1.0 / kMinDepth) track.inv_depth = -1;
+  }
+  for (auto& [id, track] : tracks_) {
+    if (track.inv_depth <= 0) track.inv_depth = -1;
+  }
+}
+
+bool Estimator::detect_failure(std::string& reason) const {
+  const int k = newest();
+  int tracked = 0;
+  for (const auto& [id, track] : tracks_) {
+    if (track.observations.size() >= 2 && track.observations.back().frame == k) ++tracked;
+  }
+  std::ostringstream why;
+  if (tracked < 10) {
+    why << "only " << tracked << " tracked features";
+  } else if (acc_bias().norm() > 2.5) {
+    why << "accelerometer bias " << acc_bias().norm() << " m/s^2";
+  } else if (gyr_bias().norm() > 1.0) {
+    why << "gyroscope bias " << gyr_bias().norm() << " rad/s";
+  } else if ((P(k) - last_p_).norm() > 5.0) {
+    why << "position jump " << (P(k) - last_p_).norm() << " m";
+  } else if (std::abs(P(k).z() - last_p_.z()) > 1.0) {
+    why << "vertical jump " << std::abs(P(k).z() - last_p_.z()) << " m";
+  } else if (rotation_angle(last_R_.transpose() * R(k)) > 50.0 * M_PI / 180.0) {
+    why << "rotation jump " << rotation_angle(last_R_.transpose() * R(k)) * 180.0 / M_PI << " deg";
+  } else {
+    return false;
+  }
+  reason = why.str();
+  return true;
+}
+
+void Estimator::marginalize_and_slide(bool keyframe) {
+  StageClock clock(timing_.marginalization_ms);
+  const int W = newest();
+  if (initialized_) {
+    Marginalizer marginalizer;
+    std::map<const double*, double*> rename;
+    if (keyframe) {
+      // The oldest frame leaves: its IMU factor, the tracks anchored on it and the prior.
+      if (prior_) {
+        std::vector<int> drop;
+        for (std::size_t b = 0; b < prior_->blocks.size(); ++b) {
+          if (prior_->blocks[b] == pose_[0].data() || prior_->blocks[b] == speed_bias_[0].data())
+            drop.push_back(static_cast<int>(b));
+        }
+        marginalizer.add_factor(std::make_unique<PriorFactor>(prior_), nullptr, prior_->blocks, drop);
+      }
+      const ImuPreintegration* p = frames_[1].preintegration.get();
+      if (p && p->sum_dt > 0 && p->sum_dt <= 10.0) {
+        marginalizer.add_factor(std::make_unique<ImuFactor>(p, g_world_), nullptr,
+                                {pose_[0].data(), speed_bias_[0].data(), pose_[1].data(), speed_bias_[1].data()},
+                                {0, 1});
+      }
+      const double sqrt_info = kVirtualFocal / kPixelSigma;
+      for (auto& [id, track] : tracks_) {
+        if (track.inv_depth <= 0 || track.observations.size() < 2 || track.observations.front().frame != 0) continue;
+        const Observation& a = track.observations.front();
+        const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[0].td};
+        for (std::size_t i = 1; i < track.observations.size(); ++i) {
+          const Observation& b = track.observations[i];
+          const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
+          marginalizer.add_factor(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, sqrt_info),
+                                  std::make_unique<ceres::HuberLoss>(1.0),
+                                  {pose_[0].data(), pose_[b.frame].data(), &track.inv_depth, td_.data()}, {0, 2});
+        }
+      }
+      for (int k = 1; k <= W; ++k) {
+        rename[pose_[k].data()] = pose_[k - 1].data();
+        rename[speed_bias_[k].data()] = speed_bias_[k - 1].data();
+      }
+      prior_ = marginalizer.marginalize(rename);
+    } else if (prior_) {
+      // The second-newest frame leaves: only the prior may hold its pose.
+      std::vector<int> drop;
+      for (std::size_t b = 0; b < prior_->blocks.size(); ++b) {
+        if (prior_->blocks[b] == pose_[W - 1].data() || prior_->blocks[b] == speed_bias_[W - 1].data())
+          drop.push_back(static_cast<int>(b));
+      }
+      if (!drop.empty()) {
+        marginalizer.add_factor(std::make_unique<PriorFactor>(prior_), nullptr, prior_->blocks, drop);
+        rename[pose_[W].data()] = pose_[W - 1].data();
+        rename[speed_bias_[W].data()] = speed_bias_[W - 1].data();
+        prior_ = marginalizer.marginalize(rename);
+      }
+    }
+  }
+  drop_frame(keyframe ? 0 : W - 1);
+}
+
+void Estimator::drop_frame(int index) {
+  const int W = newest();
+  if (index == 0) {
+    // Tracks anchored on the oldest frame move their depth to the next observation.
+    for (auto& [id, track] : tracks_) {
+      auto& obs = track.observations;
+      if (obs.empty() || obs.front().frame != 0) continue;
+      if (obs.size() >= 2 && track.inv_depth > 0) {
+        const Eigen::Vector3d x0 = obs.front().point / track.inv_depth;
+        const Eigen::Vector3d world = R(0) * (R_bc_ * x0 + p_bc_) + P(0);
+        const int f1 = obs[1].frame;
+        const Eigen::Vector3d cam1 = R_bc_.transpose() * (R(f1).transpose() * (world - P(f1)) - p_bc_);
+        track.inv_depth = cam1.z() > kMinDepth ? 1.0 / cam1.z() : -1;
+      } else {
+        track.inv_depth = -1;
+      }
+      obs.erase(obs.begin());
+    }
+  } else {
+    // Merge the dropped frame's IMU interval into the next one.
+    ImuPreintegration* kept = frames_[index].preintegration.get();
+    const ImuPreintegration* next = frames_[index + 1].preintegration.get();
+    if (kept && next) {
+      for (std::size_t r = 1; r < next->readings().size(); ++r)
+        kept->push_back(next->readings()[r].dt, next->readings()[r].acc, next->readings()[r].gyr);
+      frames_[index + 1].preintegration = std::move(frames_[index].preintegration);
+    } else if (!kept) {
+      frames_[index + 1].preintegration.reset();
+    }
+    for (auto& [id, track] : tracks_) {
+      auto& obs = track.observations;
+      for (std::size_t i = 0; i < obs.size(); ++i) {
+        if (obs[i].frame != index) continue;
+        if (i == 0) track.inv_depth = -1;  // its anchor leaves; re-triangulate from the rest
+        obs.erase(obs.begin() + static_cast<long>(i));
+        break;
+      }
+    }
+  }
+  for (auto& [id, track] : tracks_) {
+    for (Observation& o : track.observations) {
+      if (o.frame > index) --o.frame;
+    }
+  }
+  // The dropped frame's neighbours are no longer consecutive in tracks that skip it.
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    if (it->second.observations.empty()) {
+      it = tracks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  for (int k = index; k < W; ++k) {
+    pose_[k] = pose_[k + 1];
+    speed_bias_[k] = speed_bias_[k + 1];
+  }
+  frames_.erase(frames_.begin() + index);
+  if (index == 0 && !frames_.empty()) frames_.front().preintegration.reset();
+}
+
+void Estimator::reset(const std::string& reason, Nanoseconds t) {
+  std::ostringstream line;
+  line.setf(std::ios::fixed);
+  line.precision(3);
+  line << to_seconds(t) << " s: " << reason << "; reinitializing";
+  failures_.push_back(line.str());
+  ++reinitializations_;
+  initialized_ = false;
+  prior_.reset();
+  tracks_.clear();
+  // Keep the newest frame's IMU continuity; start the window afresh.
+  frames_.clear();
+  td_[0] = config_.td;
+  for (auto& p : pose_) p = {0, 0, 0, 0, 0, 0, 1};
+  for (auto& sb : speed_bias_) sb.fill(0);
+}
+
+}  // namespace es::vio
