@@ -1,0 +1,41 @@
+#pragma once
+// Reproducing the paper: every sequence of sequences.yaml found under DATA_ROOT in ECD layout is
+// run with its Table 2 settings through the same cached sweep machinery; Table 1 is printed beside
+// the paper's two columns, and Table 2. Absent sequences are listed with where to get them.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "es/io/catalog.hpp"
+#include "es/sweep/executor.hpp"
+#include "es/sweep/results.hpp"
+
+namespace es::sweep {
+
+struct PaperOptions {
+  std::filesystem::path out_dir;  ///< the sweep directory; empty: DATA_ROOT/.es-paper
+  ExecuteOptions execute;
+};
+
+struct MissingSequence {
+  std::string name;
+  std::string url;
+};
+
+struct PaperReport {
+  std::filesystem::path out_dir;
+  Results results;
+  std::vector<BestRun> best;  ///< one per sequence that finished
+  std::vector<MissingSequence> missing;
+};
+
+/// A directory holds a sequence in ECD layout when events.txt, imu.txt and groundtruth.txt exist.
+bool has_ecd_layout(const std::filesystem::path& dir);
+
+PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Catalog& catalog,
+                            const Runner& runner, const PaperOptions& options = {});
+
+/// Table 1 (scores beside the paper), Table 2 (settings), failures and missing sequences, Markdown.
+std::string render_paper_report(const PaperReport& report, const io::Catalog& catalog);
+
+}  // namespace es::sweep

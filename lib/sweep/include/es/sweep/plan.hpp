@@ -1,0 +1,73 @@
+#pragma once
+// A plan is the list of runs a grid expands to, written as DIR/manifest.json so that shards on
+// other processes or hosts (es-sweep run DIR --shard K/N) execute exactly the same runs.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "es/io/catalog.hpp"
+#include "es/sweep/grid.hpp"
+
+namespace es::sweep {
+
+/// Where a run's sequence comes from.
+struct SequenceRef {
+  std::string name;
+  SequenceSource source = SequenceSource::sim;
+  std::filesystem::path path;  ///< data: the ECD-layout directory; sim: the es-sim configuration
+  double sim_duration_s = 0;   ///< sim: 0 = the configuration's own duration
+  std::string sensor;
+};
+
+struct RunSpec {
+  std::size_t index = 0;  ///< position in the manifest; results keep this order
+  std::string id;         ///< "<sequence>-<first 12 hex digits of key>", the run's directory name
+  std::string key;        ///< SHA-256 of identity, settings and version (hex)
+  SequenceRef sequence;
+  std::vector<std::pair<std::string, std::string>> swept;  ///< axis key -> value as written
+  /// Resolved settings: {"accumulator": {...}, "vio": {...}, "evaluation": {...}}.
+  nlohmann::json settings;
+};
+
+struct Plan {
+  std::string version;
+  std::string runner = "pipeline";  ///< which RunFunction the runs need ("pipeline" or "fake"); part of the key
+  std::vector<std::string> swept_keys;
+  std::string metric;
+  std::vector<std::string> heatmap;
+  std::vector<RunSpec> runs;
+};
+
+/// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time.
+std::string es_version();
+
+/// A YAML scalar as JSON: integers and decimals become numbers, true/false booleans, else strings.
+nlohmann::json yaml_scalar_to_json(const YAML::Node& scalar);
+nlohmann::json yaml_to_json(const YAML::Node& node);
+YAML::Node json_to_yaml(const nlohmann::json& value);
+
+/// The identity of a sequence's inputs: for a directory its path and the size and mtime of
+/// events.txt, imu.txt and groundtruth.txt; for a sim twin the configuration's text and duration.
+nlohmann::json sequence_identity(const SequenceRef& sequence);
+
+/// The run key: SHA-256 over identity, settings and version, each canonically dumped.
+std::string run_key(const SequenceRef& sequence, const nlohmann::json& settings, const std::string& version);
+
+/// Expands a grid: for each sequence in order, every combination of axis values.
+Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& runner = "pipeline",
+               const std::string& version = es_version());
+
+nlohmann::json to_json(const Plan& plan);
+/// Reads a manifest back; `file` names errors.
+Plan plan_from_json(const nlohmann::json& manifest, const std::string& file);
+
+/// DIR/manifest.json, written atomically.
+void write_plan(const std::filesystem::path& dir, const Plan& plan);
+Plan read_plan(const std::filesystem::path& dir);
+
+std::filesystem::path run_dir(const std::filesystem::path& sweep_dir, const RunSpec& run);
+
+}  // namespace es::sweep

@@ -1,0 +1,41 @@
+#include "es/sweep/fake_run.hpp"
+
+#include <cmath>
+
+#include "es/sweep/results.hpp"
+#include "es/sweep/sha256.hpp"
+
+namespace es::sweep {
+namespace {
+
+double setting_or(const nlohmann::json& section, const char* key, double fallback) {
+  return section.contains(key) && section.at(key).is_number() ? section.at(key).get<double>() : fallback;
+}
+
+}  // namespace
+
+RunOutcome fake_run(const RunSpec& run, RunContext& context) {
+  const nlohmann::json& accumulator = run.settings.at("accumulator");
+  const double contribution = setting_or(accumulator, "event_contribution", 0.2);
+  const double window = setting_or(accumulator, "event_window_size", 10000);
+  context.log << "fake run: contribution " << contribution << ", window " << window << "\n";
+  RunOutcome outcome;
+  if (contribution <= 0) {
+    outcome.reason = "no initialization (fake: event_contribution <= 0)";
+    return outcome;
+  }
+  // A bowl with its minimum at the paper's typical setting, plus a small per-sequence offset from
+  // the run key's sequence part, so "best" is well defined and sequences differ.
+  const std::string digest = sha256_hex(run.sequence.name);
+  const double offset = static_cast<double>(std::stoul(digest.substr(0, 4), nullptr, 16)) / 65535.0 * 0.1;
+  const double position = 0.2 + offset + std::abs(std::log(contribution / 0.2)) + std::abs(window - 10000) / 1e5;
+  outcome.ok = true;
+  outcome.metrics[kPositionMetric] = position;
+  outcome.metrics[kYawMetric] = position / 4;
+  outcome.trajectory.push_back({0, Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()});
+  outcome.trajectory.push_back({kNanosecondsPerSecond, Eigen::Vector3d(position, 0, 0), Eigen::Quaterniond::Identity()});
+  outcome.evaluation = outcome.metrics;
+  return outcome;
+}
+
+}  // namespace es::sweep

@@ -1,0 +1,207 @@
+#include "es/sweep/plan.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "es/core/atomic_file.hpp"
+#include "es/core/error.hpp"
+#include "es/core/text_file.hpp"
+#include "es/io/yaml.hpp"
+#include "es/sweep/sha256.hpp"
+
+#ifndef ES_VERSION
+#define ES_VERSION "unknown"
+#endif
+
+namespace es::sweep {
+namespace {
+
+using nlohmann::json;
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string(), "cannot open file (missing or unreadable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const char* source_name(SequenceSource source) { return source == SequenceSource::sim ? "sim" : "data"; }
+
+json sequence_to_json(const SequenceRef& s) {
+  return {{"name", s.name}, {"source", source_name(s.source)}, {"path", s.path.string()},
+          {"sim_duration_s", s.sim_duration_s}, {"sensor", s.sensor}};
+}
+
+}  // namespace
+
+std::string es_version() { return ES_VERSION; }
+
+json yaml_scalar_to_json(const YAML::Node& scalar) {
+  const std::string text = scalar.Scalar();
+  std::int64_t integer = 0;
+  double number = 0;
+  if (parse_int64(text, integer)) return integer;
+  if (parse_double(text, number)) return number;
+  if (text == "true") return true;
+  if (text == "false") return false;
+  return text;
+}
+
+json yaml_to_json(const YAML::Node& node) {
+  if (!node || node.IsNull()) return json::object();
+  if (node.IsScalar()) return yaml_scalar_to_json(node);
+  if (node.IsSequence()) {
+    json list = json::array();
+    for (const auto& item : node) list.push_back(yaml_to_json(item));
+    return list;
+  }
+  json map = json::object();
+  for (const auto& entry : node) map[entry.first.as<std::string>()] = yaml_to_json(entry.second);
+  return map;
+}
+
+YAML::Node json_to_yaml(const json& value) {
+  if (value.is_object()) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (const auto& [key, item] : value.items()) map[key] = json_to_yaml(item);
+    return map;
+  }
+  if (value.is_array()) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (const auto& item : value) list.push_back(json_to_yaml(item));
+    return list;
+  }
+  if (value.is_string()) return YAML::Node(value.get<std::string>());
+  return YAML::Node(value.dump());  // numbers and booleans: JSON text is valid YAML text
+}
+
+json sequence_identity(const SequenceRef& sequence) {
+  json identity = {{"name", sequence.name}, {"source", source_name(sequence.source)}, {"sensor", sequence.sensor}};
+  if (sequence.source == SequenceSource::sim) {
+    identity["config"] = read_text(sequence.path);
+    identity["duration_s"] = sequence.sim_duration_s;
+    return identity;
+  }
+  identity["dir"] = std::filesystem::absolute(sequence.path).lexically_normal().string();
+  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt"}) {
+    const std::filesystem::path file = sequence.path / name;
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (ec) {
+      identity[name] = "missing";
+      continue;
+    }
+    const auto mtime = std::filesystem::last_write_time(file, ec).time_since_epoch().count();
+    identity[name] = {{"size", size}, {"mtime", mtime}};
+  }
+  return identity;
+}
+
+std::string run_key(const SequenceRef& sequence, const json& settings, const std::string& version) {
+  const json material = {{"sequence", sequence_identity(sequence)}, {"settings", settings}, {"version", version}};
+  return sha256_hex(material.dump());  // nlohmann objects are key-sorted: the dump is canonical
+}
+
+Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& runner, const std::string& version) {
+  Plan plan;
+  plan.version = version;
+  plan.runner = runner;
+  plan.metric = grid.metric;
+  plan.heatmap = grid.heatmap;
+  for (const auto& axis : grid.axes) plan.swept_keys.push_back(axis.key);
+  const auto all_combinations = combinations(grid);
+  for (const auto& name : grid.sequences) {
+    const io::SequenceEntry& entry = *catalog.find(name);
+    SequenceRef sequence{name, grid.source, {}, grid.sim_duration_s, entry.sensor};
+    if (grid.source == SequenceSource::sim) {
+      if (entry.sim_twin.empty()) throw InputError(catalog.file().string(), "sequence " + name + " has no sim_twin");
+      sequence.path = entry.sim_twin;
+    } else {
+      sequence.path = grid.data_root / name;
+    }
+    for (const auto& combination : all_combinations) {
+      YAML::Node accumulator = io::yaml_merge(entry.accumulator, grid.base_accumulator);
+      YAML::Node vio = YAML::Clone(grid.base_vio);
+      RunSpec run;
+      for (const auto& [key, value] : combination) {
+        const auto dot = key.find('.');
+        (key.compare(0, dot, "accumulator") == 0 ? accumulator : vio)[key.substr(dot + 1)] = YAML::Clone(value);
+        run.swept.emplace_back(key, value.Scalar());
+      }
+      run.settings = {{"accumulator", yaml_to_json(accumulator)},
+                      {"vio", yaml_to_json(vio)},
+                      {"evaluation", yaml_to_json(catalog.evaluation())}};
+      run.index = plan.runs.size();
+      run.sequence = sequence;
+      run.key = run_key(sequence, run.settings, version + "/runner=" + runner);
+      run.id = name + "-" + run.key.substr(0, 12);
+      plan.runs.push_back(std::move(run));
+    }
+  }
+  return plan;
+}
+
+json to_json(const Plan& plan) {
+  json runs = json::array();
+  for (const auto& run : plan.runs) {
+    json swept = json::array();
+    for (const auto& [key, value] : run.swept) swept.push_back({key, value});
+    runs.push_back({{"index", run.index}, {"id", run.id}, {"key", run.key}, {"sequence", sequence_to_json(run.sequence)},
+                    {"swept", swept}, {"settings", run.settings}});
+  }
+  return {{"version", plan.version}, {"runner", plan.runner}, {"swept_keys", plan.swept_keys}, {"metric", plan.metric},
+          {"heatmap", plan.heatmap}, {"runs", runs}};
+}
+
+Plan plan_from_json(const json& manifest, const std::string& file) {
+  try {
+    Plan plan;
+    plan.version = manifest.at("version").get<std::string>();
+    plan.runner = manifest.at("runner").get<std::string>();
+    plan.swept_keys = manifest.at("swept_keys").get<std::vector<std::string>>();
+    plan.metric = manifest.at("metric").get<std::string>();
+    plan.heatmap = manifest.at("heatmap").get<std::vector<std::string>>();
+    for (const auto& item : manifest.at("runs")) {
+      RunSpec run;
+      run.index = item.at("index").get<std::size_t>();
+      run.id = item.at("id").get<std::string>();
+      run.key = item.at("key").get<std::string>();
+      const json& s = item.at("sequence");
+      run.sequence.name = s.at("name").get<std::string>();
+      run.sequence.source = s.at("source").get<std::string>() == "sim" ? SequenceSource::sim : SequenceSource::data;
+      run.sequence.path = s.at("path").get<std::string>();
+      run.sequence.sim_duration_s = s.at("sim_duration_s").get<double>();
+      run.sequence.sensor = s.at("sensor").get<std::string>();
+      for (const auto& pair : item.at("swept")) run.swept.emplace_back(pair.at(0).get<std::string>(), pair.at(1).get<std::string>());
+      run.settings = item.at("settings");
+      if (run.index != plan.runs.size()) throw InputError(file, "run " + run.id + " is out of order");
+      plan.runs.push_back(std::move(run));
+    }
+    return plan;
+  } catch (const json::exception& e) {
+    throw InputError(file, std::string("not a sweep manifest: ") + e.what());
+  }
+}
+
+void write_plan(const std::filesystem::path& dir, const Plan& plan) {
+  write_file_atomic(dir / "manifest.json", to_json(plan).dump(1) + "\n");
+}
+
+Plan read_plan(const std::filesystem::path& dir) {
+  const std::filesystem::path file = dir / "manifest.json";
+  const std::string text = read_text(file);
+  json manifest;
+  try {
+    manifest = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError(file.string(), std::string("not valid JSON: ") + e.what());
+  }
+  return plan_from_json(manifest, file.string());
+}
+
+std::filesystem::path run_dir(const std::filesystem::path& sweep_dir, const RunSpec& run) {
+  return sweep_dir / "runs" / run.id;
+}
+
+}  // namespace es::sweep
