@@ -1,0 +1,64 @@
+#pragma once
+// The DVS pixel model, as ESIM has it: each pixel keeps a reference log intensity; whenever its
+// log intensity moves by its contrast threshold from the reference, it fires an event (ON up, OFF
+// down) and the reference steps by that threshold. Between two render samples the log intensity
+// is taken as linear in time, so each crossing gets an interpolated timestamp, rounded to the
+// microsecond. A pixel that fired less than the refractory period ago drops the event (its
+// reference still steps, as the hardware's reset does). Background activity adds Poisson noise.
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "es/core/types.hpp"
+
+namespace es::sim {
+
+struct EventSettings {
+  double contrast_on = 0.2;     ///< mean ON threshold, log intensity
+  double contrast_off = 0.2;    ///< mean OFF threshold
+  double contrast_sigma = 0.0;  ///< per-pixel spread of both thresholds (normal, clipped at 0.01)
+  Nanoseconds refractory = 0;   ///< minimum time between two events of one pixel
+  double noise_rate_hz = 0.0;   ///< background-activity events per pixel per second
+};
+
+class EventSimulator {
+ public:
+  /// Draws the per-pixel thresholds from `rng` (width * height of them, ON then OFF per pixel).
+  EventSimulator(int width, int height, const EventSettings& settings, std::mt19937_64& rng);
+
+  /// Sets every pixel's reference to `log_image` at time t (no events).
+  void reset(const std::vector<float>& log_image, Nanoseconds t);
+
+  /// Advances from the previous sample to (log_image, t): appends the crossings in (t_prev, t],
+  /// plus background noise, sorted by time then y then x.
+  void step(const std::vector<float>& log_image, Nanoseconds t, Events& out);
+
+  /// The same for the pixels [x0, x1) x [y0, y1) only, from their last values (at t_from) to
+  /// `values` (row-major over the region, at t_to); crossings only, appended unsorted.
+  void step_region(int x0, int y0, int x1, int y1, const float* values, Nanoseconds t_from, Nanoseconds t_to, Events& out);
+  /// Background-activity events up to t_to (from where the last call stopped), appended unsorted.
+  void add_noise(Nanoseconds t_to, Events& out);
+
+  const std::vector<double>& thresholds_on() const { return on_; }
+  const std::vector<double>& thresholds_off() const { return off_; }
+
+ private:
+  int width_, height_;
+  EventSettings settings_;
+  std::mt19937_64 noise_rng_;
+  std::vector<double> on_, off_, reference_;
+  std::vector<float> previous_;
+  std::vector<Nanoseconds> last_event_;
+  Nanoseconds t_previous_ = 0;
+  double next_noise_s_ = 0;  ///< time of the next background event, seconds
+};
+
+/// Sorts events by time, then y, then x, then polarity: one order for equal inputs.
+void sort_events(Events::iterator begin, Events::iterator end);
+
+/// Rounds nanoseconds to the nearest microsecond (half away from zero), as events.txt holds them.
+inline Nanoseconds round_to_microsecond(Nanoseconds t) {
+  return t >= 0 ? (t + 500) / 1000 * 1000 : -((-t + 500) / 1000 * 1000);
+}
+
+}  // namespace es::sim

@@ -1,0 +1,63 @@
+#pragma once
+// The rendered world: textured rectangles (walls, floors, faces of boxes), each carrying a
+// log-intensity texture with its mip pyramid. Illumination and face shading are baked into the
+// textures in the log domain (log(albedo * light) = log albedo + log light), so the renderer never
+// calls log() per pixel.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace es::sim {
+
+/// A log-intensity texture over a rectangle of size_u x size_v metres, with its mip pyramid
+/// (level k has texels of texel_m * 2^k). Sampling is trilinear, clamped at the borders.
+struct Texture {
+  std::vector<cv::Mat1f> levels;
+  double texel_m = 0.002;
+  std::vector<float> inverse_texel;  ///< 1 / (texel size of level k)
+  /// Log intensity at (u, v) metres from the rectangle's corner for a pixel footprint in metres.
+  float sample(double u, double v, double footprint_m) const;
+};
+
+/// A rectangle: corner + u_extent * axis_u + v_extent * axis_v, facing along normal.
+struct Rect {
+  Eigen::Vector3d corner, axis_u, axis_v, normal;
+  double extent_u = 1, extent_v = 1;
+  int texture = 0;
+  bool two_sided = true;  ///< false: culled when seen from behind (faces of boxes)
+};
+
+struct Scene {
+  std::vector<Rect> rects;
+  std::vector<Texture> textures;
+  float background_log = -1.0f;  ///< log intensity where no rectangle is hit
+};
+
+/// What a scene is made of; build_scene() draws it procedurally from the seed.
+struct SceneSettings {
+  std::string type = "poster";  ///< shapes | poster | boxes | desk | dot
+  bool hdr = false;             ///< bake a light whose intensity spans three orders of magnitude
+  double distance_m = 1.5;      ///< from the base camera to the wall (shapes, poster) or scene centre
+  double texel_m = 0.002;
+  double texture_contrast = 1.0;  ///< scales the log-intensity variation of the textures
+  Eigen::Vector3d dot_position = Eigen::Vector3d(0, 1.5, 0);  ///< "dot": one dark disk on a white wall
+  double dot_radius_m = 0.01;
+};
+
+/// The scene and the base camera pose from which it is seen (camera at base_position looking at
+/// base_target); world z is up, gravity along -z.
+struct BuiltScene {
+  Scene scene;
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d base_target = Eigen::Vector3d(0, 1, 0);
+};
+
+BuiltScene build_scene(const SceneSettings& settings, std::uint64_t seed);
+
+/// Builds the pyramid of a level-0 log-intensity image.
+Texture make_texture(cv::Mat1f level0, double texel_m);
+
+}  // namespace es::sim

@@ -1,0 +1,282 @@
+#include "es/sim/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "es/core/so3.hpp"
+
+namespace es::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Rng = std::mt19937_64;
+
+double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+
+// Fractal value noise in [0, 1]: octaves of random grids upsampled bicubically.
+cv::Mat1f fractal_noise(int w, int h, Rng& rng, double base_cells, int octaves, double persistence) {
+  cv::Mat1f sum(h, w, 0.0f);
+  double amplitude = 1.0, total = 0.0, cells = base_cells;
+  for (int o = 0; o < octaves; ++o) {
+    const int gw = std::max(2, static_cast<int>(cells)), gh = std::max(2, static_cast<int>(cells * h / w));
+    cv::Mat1f grid(gh, gw);
+    for (int y = 0; y < gh; ++y)
+      for (int x = 0; x < gw; ++x) grid(y, x) = static_cast<float>(uniform(rng, 0, 1));
+    cv::Mat1f up;
+    cv::resize(grid, up, cv::Size(w, h), 0, 0, cv::INTER_CUBIC);
+    sum += up * amplitude;
+    total += amplitude;
+    amplitude *= persistence;
+    cells *= 2;
+  }
+  sum /= total;
+  cv::Mat1f clipped;
+  cv::min(cv::max(sum, 0.0), 1.0, clipped);
+  return clipped;
+}
+
+// Random filled shapes (ellipses, rectangles, triangles, stars) in grey levels drawn from [lo, hi].
+void draw_shapes(cv::Mat1b& image, Rng& rng, int count, double min_size, double max_size, double lo, double hi,
+                 const cv::Rect& area) {
+  for (int i = 0; i < count; ++i) {
+    const cv::Point centre(static_cast<int>(uniform(rng, area.x, area.x + area.width)),
+                           static_cast<int>(uniform(rng, area.y, area.y + area.height)));
+    const double size = uniform(rng, min_size, max_size);
+    const auto grey = cv::Scalar(uniform(rng, lo, hi) * 255);
+    const int kind = static_cast<int>(uniform(rng, 0, 4));
+    const double angle = uniform(rng, 0, 2 * kPi);
+    if (kind == 0) {
+      cv::ellipse(image, centre, cv::Size(static_cast<int>(size), static_cast<int>(size * uniform(rng, 0.4, 1.0))),
+                  angle * 180 / kPi, 0, 360, grey, cv::FILLED, cv::LINE_AA);
+      continue;
+    }
+    const int corners = kind == 1 ? 4 : kind == 2 ? 3 : 10;
+    std::vector<cv::Point> polygon;
+    for (int c = 0; c < corners; ++c) {
+      const double a = angle + 2 * kPi * c / corners;
+      const double r = (kind == 3 && c % 2 == 1) ? size * 0.45 : size;
+      polygon.emplace_back(static_cast<int>(centre.x + r * std::cos(a)), static_cast<int>(centre.y + r * std::sin(a)));
+    }
+    cv::fillPoly(image, std::vector<std::vector<cv::Point>>{polygon}, grey, cv::LINE_AA);
+  }
+}
+
+cv::Mat1f to_log(const cv::Mat1b& albedo8, double contrast) {
+  cv::Mat1f albedo;
+  albedo8.convertTo(albedo, CV_32F, 1.0 / 255.0, 0.0);
+  cv::Mat1f log_image;
+  cv::log(albedo + 0.03f, log_image);  // epsilon: black paper still reflects
+  const float mean = static_cast<float>(cv::mean(log_image)[0]);
+  return (log_image - mean) * contrast + mean;
+}
+
+cv::Mat1b noise_to_bytes(const cv::Mat1f& noise, double lo, double hi) {
+  cv::Mat1b out;
+  cv::Mat1f scaled = noise * (hi - lo) + lo;
+  scaled.convertTo(out, CV_8U, 255.0);
+  return out;
+}
+
+struct Builder {
+  const SceneSettings& settings;
+  Rng rng;
+  BuiltScene built;
+  Eigen::Vector3d light_centre = Eigen::Vector3d::Zero();
+  double light_sigma = 0.5;
+
+  // Adds a textured rectangle; `log_texture` covers it, `shade` is a constant log offset.
+  void add(const Eigen::Vector3d& corner, const Eigen::Vector3d& axis_u, const Eigen::Vector3d& axis_v, double extent_u,
+           double extent_v, cv::Mat1f log_texture, double texel, double shade, bool two_sided) {
+    Rect rect;
+    rect.corner = corner;
+    rect.axis_u = axis_u.normalized();
+    rect.axis_v = axis_v.normalized();
+    rect.normal = rect.axis_u.cross(rect.axis_v).normalized();
+    rect.extent_u = extent_u;
+    rect.extent_v = extent_v;
+    rect.two_sided = two_sided;
+    log_texture += static_cast<float>(shade);
+    if (settings.hdr) {
+      // Light falling off from a spot: 1000x brighter at its centre than far away (log 1000 = 6.9).
+      for (int y = 0; y < log_texture.rows; ++y) {
+        for (int x = 0; x < log_texture.cols; ++x) {
+          const Eigen::Vector3d point = corner + rect.axis_u * ((x + 0.5) * texel) + rect.axis_v * ((y + 0.5) * texel);
+          const double r2 = (point - light_centre).squaredNorm();
+          log_texture(y, x) += static_cast<float>(std::log(1000.0) * (std::exp(-r2 / (2 * light_sigma * light_sigma)) - 0.5));
+        }
+      }
+    }
+    rect.texture = static_cast<int>(built.scene.textures.size());
+    built.scene.textures.push_back(make_texture(log_texture, texel));
+    built.scene.rects.push_back(rect);
+  }
+
+  cv::Mat1f canvas_size(double extent_u, double extent_v, double texel, int& w, int& h) const {
+    w = std::max(2, static_cast<int>(std::ceil(extent_u / texel)));
+    h = std::max(2, static_cast<int>(std::ceil(extent_v / texel)));
+    return cv::Mat1f(h, w, 0.0f);
+  }
+
+  // A vertical wall facing -y at y = wall_y, centred on x = 0, from z_low to z_high.
+  void wall(double wall_y, double width, double z_low, double z_high, const cv::Mat1f& log_texture, double texel) {
+    add(Eigen::Vector3d(-width / 2, wall_y, z_high), Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(), width, z_high - z_low,
+        log_texture, texel, 0.0, true);
+  }
+
+  cv::Mat1f poster_texture(int w, int h, double shapes_per_m2, double texel) {
+    cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 12, 5, 0.6), 0.15, 0.85);
+    const double area = w * texel * h * texel;
+    const double px_per_m = 1.0 / texel;
+    draw_shapes(image, rng, static_cast<int>(shapes_per_m2 * area), 0.01 * px_per_m, 0.06 * px_per_m, 0.02, 0.98,
+                cv::Rect(0, 0, w, h));
+    cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+    return to_log(image, settings.texture_contrast);
+  }
+
+  // Fractal noise with scattered shapes: carpet, wood, paper clutter.
+  cv::Mat1f speckled_texture(int w, int h, double lo, double hi, double cells, double shapes, double min_px, double max_px) {
+    cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, cells, 4, 0.65), lo, hi);
+    draw_shapes(image, rng, static_cast<int>(shapes), min_px, max_px, 0.03, 0.97, cv::Rect(0, 0, w, h));
+    cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+    return to_log(image, settings.texture_contrast);
+  }
+
+  // An upright box on the plane z = base_z, rotated by yaw; top and four sides, each textured.
+  void box(const Eigen::Vector3d& base_centre, double sx, double sy, double sz, double yaw, double texel) {
+    const Eigen::Matrix3d R = so3_exp(Eigen::Vector3d::UnitZ() * yaw);
+    const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d c = base_centre - ex * (sx / 2) - ey * (sy / 2);  // bottom corner
+    const double shade_top = 0.0, shade_side[4] = {-0.25, -0.45, -0.6, -0.35};
+    struct Face {
+      Eigen::Vector3d corner, u, v;
+      double eu, ev, shade;
+    };
+    // Axes chosen so that u x v points out of the box.
+    const Face faces[5] = {
+        {c + ez * sz, ex, ey, sx, sy, shade_top},
+        {c + ex * sx + ez * sz, -ex, -ez, sx, sz, shade_side[0]},           // -y side
+        {c + ey * sy + ez * sz, ex, -ez, sx, sz, shade_side[1]},            // +y side
+        {c + ez * sz, ey, -ez, sy, sz, shade_side[2]},                      // -x side
+        {c + ex * sx + ey * sy + ez * sz, -ey, -ez, sy, sz, shade_side[3]},  // +x side
+    };
+    const double base_grey = uniform(rng, 0.25, 0.8);
+    for (const Face& f : faces) {
+      int w = 0, h = 0;
+      canvas_size(f.eu, f.ev, texel, w, h);
+      cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 6, 5, 0.7), base_grey - 0.25, base_grey + 0.25);
+      draw_shapes(image, rng, static_cast<int>(300 * f.eu * f.ev) + 3, 0.008 / texel, 0.04 / texel, 0.03, 0.97,
+                  cv::Rect(0, 0, w, h));
+      cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+      add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false);
+    }
+  }
+
+  // Boxes on the plane z = base_z around (0, centre_y), not overlapping.
+  void scatter_boxes(int count, double base_z, double centre_y, double spread_x, double spread_y, double min_size,
+                     double max_size, double min_height, double max_height, double texel) {
+    std::vector<Eigen::Vector3d> placed;  // x, y, radius
+    for (int attempt = 0; attempt < 400 && static_cast<int>(placed.size()) < count; ++attempt) {
+      const double sx = uniform(rng, min_size, max_size), sy = uniform(rng, min_size, max_size);
+      const double sz = uniform(rng, min_height, max_height);
+      const double x = uniform(rng, -spread_x, spread_x), y = centre_y + uniform(rng, -spread_y, spread_y);
+      const double radius = 0.5 * std::hypot(sx, sy);
+      bool free = true;
+      for (const auto& other : placed) free = free && std::hypot(x - other.x(), y - other.y()) > radius + other.z() + 0.03;
+      if (!free) continue;
+      placed.emplace_back(x, y, radius);
+      box(Eigen::Vector3d(x, y, base_z), sx, sy, sz, uniform(rng, -0.6, 0.6), texel);
+    }
+  }
+
+  void build() {
+    const double d = settings.distance_m, texel = settings.texel_m;
+    const std::string& type = settings.type;
+    built.scene.background_log = static_cast<float>(std::log(0.3));
+    if (type == "shapes" || type == "poster" || type == "dot") {
+      built.base_position = Eigen::Vector3d::Zero();
+      built.base_target = Eigen::Vector3d(0, d, 0);
+      light_centre = Eigen::Vector3d(-0.3 * d, d, 0.2 * d);
+      light_sigma = 0.35 * d;
+      const double width = 3.0 * d, height = 2.4 * d;
+      int w = 0, h = 0;
+      canvas_size(width, height, texel, w, h);
+      cv::Mat1f log_texture;
+      if (type == "poster") {
+        log_texture = poster_texture(w, h, 900, texel);
+      } else if (type == "shapes") {
+        // A few high-contrast shapes near the middle of a plain wall, as in the ECD's shapes.
+        cv::Mat1b image(h, w, static_cast<unsigned char>(0.85 * 255));
+        const cv::Rect area(static_cast<int>(w * 0.33), static_cast<int>(h * 0.33), static_cast<int>(w * 0.34),
+                            static_cast<int>(h * 0.34));
+        draw_shapes(image, rng, 14, 0.05 / texel, 0.12 / texel, 0.03, 0.08, area);
+        cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+        log_texture = to_log(image, settings.texture_contrast);
+      } else {
+        cv::Mat1b image(h, w, static_cast<unsigned char>(230));
+        const Eigen::Vector3d offset = settings.dot_position - Eigen::Vector3d(-width / 2, d, height / 2);
+        const cv::Point2d centre(offset.x() / texel, -offset.z() / texel);
+        const int shift = 8;  // sub-texel centre
+        cv::circle(image, cv::Point(static_cast<int>(std::lround((centre.x - 0.5) * (1 << shift))),
+                                    static_cast<int>(std::lround((centre.y - 0.5) * (1 << shift)))),
+                   static_cast<int>(std::lround(settings.dot_radius_m / texel * (1 << shift))), cv::Scalar(10), cv::FILLED,
+                   cv::LINE_AA, shift);
+        log_texture = to_log(image, 1.0);
+      }
+      wall(d, width, -height / 2, height / 2, log_texture, texel);
+      return;
+    }
+    if (type == "boxes" || type == "desk") {
+      const bool desk = type == "desk";
+      const double eye = desk ? 1.3 : 1.1;
+      const double top_z = desk ? 0.75 : 0.0;  // the surface the objects stand on
+      built.base_position = Eigen::Vector3d(0, 0, eye);
+      built.base_target = Eigen::Vector3d(0, d, top_z + 0.15);
+      light_centre = Eigen::Vector3d(0.35 * d, d, top_z + 0.2);
+      light_sigma = 0.3 * d;
+      const double texel_floor = 2 * texel;
+      const double wall_y = d + (desk ? 0.7 : 1.3);
+      int w = 0, h = 0;
+      // The floor: from behind the camera to the wall.
+      const double floor_w = 6.0 * d, floor_l = wall_y + 1.0;
+      canvas_size(floor_w, floor_l, texel_floor, w, h);
+      add(Eigen::Vector3d(-floor_w / 2, -1.0, 0.0), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), floor_w, floor_l,
+          speckled_texture(w, h, 0.15, 0.75, 200, 40.0 * floor_w * floor_l, 0.02 / texel_floor, 0.06 / texel_floor),
+          texel_floor, 0.0, true);
+      // The wall behind, with posters on it.
+      const double wall_w = 6.0 * d, wall_h = 2.6;
+      canvas_size(wall_w, wall_h, texel_floor, w, h);
+      cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.5, 0.8);
+      draw_shapes(wall_image, rng, 150, 0.03 / texel_floor, 0.25 / texel_floor, 0.05, 0.95, cv::Rect(0, 0, w, h / 2));
+      cv::GaussianBlur(wall_image, wall_image, cv::Size(0, 0), 0.8);
+      wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, settings.texture_contrast), texel_floor);
+      if (desk) {
+        // A desk top with office objects: monitor, books, boxes.
+        const double desk_w = 1.8, desk_d = 0.9;
+        canvas_size(desk_w, desk_d, texel, w, h);
+        add(Eigen::Vector3d(-desk_w / 2, d - desk_d / 2, top_z), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), desk_w, desk_d,
+            speckled_texture(w, h, 0.3, 0.8, 120, 150.0 * desk_w * desk_d, 0.01 / texel, 0.04 / texel), texel, 0.1, true);
+        box(Eigen::Vector3d(0.0, d + 0.25, top_z), 0.6, 0.06, 0.4, 0.05, texel);  // monitor
+        scatter_boxes(6, top_z, d - 0.1, 0.75, 0.25, 0.08, 0.3, 0.03, 0.25, texel);
+      } else {
+        scatter_boxes(7, 0.0, d, 0.8, 0.5, 0.2, 0.5, 0.12, 0.5, texel);
+      }
+      return;
+    }
+    throw std::invalid_argument("unknown scene type '" + type + "'");
+  }
+};
+
+}  // namespace
+
+BuiltScene build_scene(const SceneSettings& settings, std::uint64_t seed) {
+  Builder builder{settings, Rng(seed), {}, {}, 0.5};
+  builder.build();
+  if (builder.built.scene.rects.size() > 64) throw std::invalid_argument("a scene holds at most 64 rectangles");
+  return std::move(builder.built);
+}
+
+}  // namespace es::sim

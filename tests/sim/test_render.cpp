@@ -1,0 +1,94 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "es/io/catalog.hpp"
+#include "es/sim/motion.hpp"
+#include "es/sim/renderer.hpp"
+#include "es/sim/scene.hpp"
+
+namespace {
+
+es::PinholeRadtan davis() { return *es::io::Catalog::load_default().sensor("DAVIS240C").camera; }
+
+// Darkness-weighted centroid of the rendered dot in a window around `guess`.
+Eigen::Vector2d dot_centroid(const std::vector<float>& log_image, int width, const Eigen::Vector2d& guess) {
+  float background = log_image[static_cast<std::size_t>(std::lround(guess.y()) * width + std::lround(guess.x()) + 8)];
+  double sum = 0, sx = 0, sy = 0;
+  for (int y = static_cast<int>(guess.y()) - 6; y <= static_cast<int>(guess.y()) + 6; ++y) {
+    for (int x = static_cast<int>(guess.x()) - 6; x <= static_cast<int>(guess.x()) + 6; ++x) {
+      const double w = std::max(0.0, std::exp(static_cast<double>(background)) -
+                                          std::exp(static_cast<double>(log_image[static_cast<std::size_t>(y * width + x)])));
+      sum += w;
+      sx += w * x;
+      sy += w * y;
+    }
+  }
+  return {sx / sum, sy / sum};
+}
+
+}  // namespace
+
+TEST(Render, AScenePointAppearsWhereTheCameraModelProjectsIt) {
+  const es::PinholeRadtan camera = davis();
+  // Dots near the centre and towards the distorted corners; the camera also rolled and moved.
+  for (const Eigen::Vector3d dot : {Eigen::Vector3d(0.05, 1.5, -0.03), Eigen::Vector3d(0.55, 1.5, 0.4), Eigen::Vector3d(-0.45, 1.5, -0.3)}) {
+    es::sim::SceneSettings settings;
+    settings.type = "dot";
+    settings.dot_position = dot;
+    settings.dot_radius_m = 0.008;
+    settings.texel_m = 0.002;
+    const auto built = es::sim::build_scene(settings, 1);
+    const es::sim::Renderer renderer(camera, built.scene);
+    const Eigen::Vector3d p(0.03, 0.1, -0.02);
+    const Eigen::Matrix3d R = es::sim::look_at_rotation(p, Eigen::Vector3d(0.02, 1.5, 0.01)) *
+                              Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::vector<float> image;
+    renderer.render(R, p, image);
+    const Eigen::Vector2d expected = camera.project(R.transpose() * (dot - p));
+    ASSERT_TRUE(camera.in_image(expected, 10));
+    const Eigen::Vector2d centroid = dot_centroid(image, camera.width, expected);
+    EXPECT_LT((centroid - expected).norm(), 0.5) << "dot " << dot.transpose() << " expected " << expected.transpose()
+                                                 << " rendered " << centroid.transpose();
+  }
+}
+
+TEST(Render, TileRenderingEqualsTheFullImage) {
+  es::sim::SceneSettings settings;
+  settings.type = "boxes";
+  const auto built = es::sim::build_scene(settings, 5);
+  const es::sim::Renderer renderer(davis(), built.scene);
+  const Eigen::Matrix3d R = es::sim::look_at_rotation(built.base_position, built.base_target);
+  std::vector<float> full;
+  renderer.render(R, built.base_position, full);
+  std::vector<float> tile(es::sim::Renderer::kTile * es::sim::Renderer::kTile);
+  for (int k = 0; k < renderer.tile_count(); k += 7) {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    renderer.tile_rect(k, x0, y0, x1, y1);
+    renderer.render_tile(R, built.base_position, k, tile.data());
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) ASSERT_EQ(tile[static_cast<std::size_t>((y - y0) * (x1 - x0) + x - x0)], full[static_cast<std::size_t>(y * 240 + x)]);
+  }
+}
+
+TEST(Render, ScenesAreSeededAndDeterministic) {
+  es::sim::SceneSettings settings;
+  settings.type = "poster";
+  settings.texel_m = 0.008;
+  const auto a = es::sim::build_scene(settings, 9), b = es::sim::build_scene(settings, 9), c = es::sim::build_scene(settings, 10);
+  const cv::Mat1f &ta = a.scene.textures[0].levels[0], &tb = b.scene.textures[0].levels[0], &tc = c.scene.textures[0].levels[0];
+  EXPECT_EQ(cv::norm(ta, tb, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(ta, tc, cv::NORM_INF), 0.1);
+}
+
+TEST(Render, HdrLightSpansThreeOrdersOfMagnitude) {
+  es::sim::SceneSettings settings;
+  settings.type = "poster";
+  settings.hdr = true;
+  settings.texel_m = 0.008;
+  settings.texture_contrast = 0.0001;  // flat albedo: what remains is the light
+  const auto built = es::sim::build_scene(settings, 2);
+  double lo = 1e9, hi = -1e9;
+  cv::minMaxLoc(built.scene.textures[0].levels[0], &lo, &hi);
+  EXPECT_GT(hi - lo, std::log(1000.0) * 0.95);
+}

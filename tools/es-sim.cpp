@@ -1,0 +1,34 @@
+// es-sim: renders a synthetic sequence in the ECD text layout from a configs/sim/*.yaml scene.
+#include <cstdio>
+#include <optional>
+
+#include <CLI/CLI.hpp>
+
+#include "es/core/error.hpp"
+#include "es/core/tool.hpp"
+#include "es/sim/simulate.hpp"
+
+int main(int argc, char** argv) {
+  return es::run_tool("es-sim", [&]() {
+    CLI::App app{"Render a synthetic event-camera sequence (events, IMU, ground truth, frames) in the ECD layout"};
+    std::string config_path, out_dir;
+    std::optional<double> duration;
+    std::optional<std::uint64_t> seed;
+    app.add_option("--config", config_path, "scene configuration (configs/sim/*.yaml)")->required();
+    app.add_option("--out", out_dir, "output sequence directory")->required();
+    app.add_option("--duration", duration, "seconds to render (default: the configuration's duration_s)");
+    app.add_option("--seed", seed, "random seed (default: the configuration's seed)");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e) == 0 ? 0 : es::kExitInputError;
+    }
+    const es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
+    const es::sim::SimResult result = es::sim::simulate(config);
+    es::sim::write_sequence(config, result, out_dir);
+    std::printf("%s: %.3f s, %zu events (%.0f ev/s), %zu renders, %zu imu, %zu poses, %zu images -> %s\n", config.name.c_str(),
+                config.duration_s, result.events.size(), static_cast<double>(result.events.size()) / config.duration_s, result.renders,
+                result.imu.size(), result.groundtruth.size(), result.images.size(), out_dir.c_str());
+    return 0;
+  });
+}
