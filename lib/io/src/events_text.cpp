@@ -18,10 +18,29 @@ constexpr std::int64_t kMaxWholeSeconds = std::numeric_limits<std::int64_t>::max
 
 inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
+// Eight ASCII digits at p (p[0] most significant) as a number, or -1 if any of them is not a
+// digit. Little-endian SWAR: three multiply-shift steps combine 1, 2, then 4 digits at a time.
+inline std::int64_t eight_digits(const char* p) {
+  std::uint64_t v;
+  std::memcpy(&v, p, 8);
+  const std::uint64_t digits = v - 0x3030303030303030ull;
+  // Each byte must be in '0'..'9': no borrow out of the subtraction and no byte above 9.
+  if (((v & 0xF0F0F0F0F0F0F0F0ull) | ((digits + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull)) !=
+      0x3030303030303030ull) {
+    return -1;
+  }
+  std::uint64_t x = digits;
+  x = (x * 10 + (x >> 8)) & 0x00FF00FF00FF00FFull;
+  x = (x * 100 + (x >> 16)) & 0x0000FFFF0000FFFFull;
+  x = (x * 10000 + (x >> 32)) & 0xFFFFFFFFull;
+  return static_cast<std::int64_t>(x);
+}
+
 // The common ECD line "S.F X Y P\n" (optionally "\r\n"), with S.F as parse_seconds reads it.
 // Returns the position after the newline, or nullptr when the line needs the strict path. Never
-// reads past the line's '\n': every test stops at a character that is not the expected one.
-inline const char* parse_fast_line(const char* p, int width, int height, Event& out) {
+// reads past the line's '\n' (nor past `end`): every test stops at a character that is not the
+// expected one, and the 8-byte digit load is taken only with room before `end`.
+inline const char* parse_fast_line(const char* p, const char* end, int width, int height, Event& out) {
   std::int64_t whole = 0;
   const char* start = p;
   while (is_digit(*p)) whole = whole * 10 + (*p++ - '0');
@@ -29,9 +48,19 @@ inline const char* parse_fast_line(const char* p, int width, int height, Event& 
   if (whole_digits == 0 || whole_digits > kMaxFastWholeDigits || whole > kMaxWholeSeconds || *p != '.') return nullptr;
   ++p;
   std::int64_t fraction = 0;
-  start = p;
-  while (is_digit(*p)) fraction = fraction * 10 + (*p++ - '0');
-  const auto fraction_digits = p - start;
+  std::int64_t fraction_digits = 0;
+  if (end - p >= 10 && is_digit(p[8]) && !is_digit(p[9])) {
+    // Nine decimals, as ECD writes them: the first eight in one go.
+    fraction = eight_digits(p);
+    if (fraction < 0) return nullptr;
+    fraction = fraction * 10 + (p[8] - '0');
+    fraction_digits = 9;
+    p += 9;
+  } else {
+    start = p;
+    while (is_digit(*p)) fraction = fraction * 10 + (*p++ - '0');
+    fraction_digits = p - start;
+  }
   if (fraction_digits == 0 || fraction_digits > 9 || *p != ' ') return nullptr;
   ++p;
   unsigned x = 0;
@@ -91,7 +120,7 @@ void parse_block(const char* p, const char* end, const std::string& file, int wi
   while (p < end) {
     ++line_number;
     Event event;
-    const char* next = parse_fast_line(p, width, height, event);
+    const char* next = parse_fast_line(p, end, width, height, event);
     if (next != nullptr && event.t >= previous_t) {
       events.push_back(event);
       previous_t = event.t;
@@ -120,12 +149,24 @@ char* write_unsigned(char* out, std::uint64_t value) {
   return out;
 }
 
+// memchr is vectorized in glibc: several times faster than a plain counting loop.
+std::size_t count_lines(std::string_view text) {
+  std::size_t lines = 1;
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  while ((p = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)))) != nullptr) {
+    ++lines;
+    ++p;
+  }
+  return lines;
+}
+
 }  // namespace
 
 Events parse_events_text(std::string_view text, const std::string& file, int width, int height) {
   Events events;
   // One event per line at most: counting newlines is far cheaper than regrowing a GB vector.
-  detail::reserve_events(events, static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1);
+  detail::reserve_events(events, count_lines(text));
   const std::size_t last_newline = text.rfind('\n');
   const std::size_t body_size = last_newline == std::string_view::npos ? 0 : last_newline + 1;
   std::size_t line_number = 0;

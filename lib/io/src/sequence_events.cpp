@@ -66,6 +66,9 @@ Events read_events(const std::filesystem::path& events_txt, const ReadOptions& o
   if (auto cached = load_event_cache(cache_file, key)) return std::move(*cached);
 
   Events events = parse_events_text(MappedFile(events_txt).text(), events_txt.string(), options.width, options.height);
+  // A file rewritten while it was parsed must not be cached under its old key.
+  const EventCacheKey after = event_cache_key(events_txt, options.width, options.height);
+  if (after.size != key.size || after.mtime_ns != key.mtime_ns) return events;
   try {
     write_event_cache(cache_file, key, events);
   } catch (const std::exception& e) {
