@@ -124,6 +124,10 @@ TEST(EventsText, BadInput) {
   expect_input_error([] { parse("0.1 1 2 10\n"); }, 1, "polarity 0 or 1");
   expect_input_error([] { parse("0.2 1 2 1\n0.2 1 2 1\n0.1 1 2 1\n"); }, 3, "not before");
   expect_input_error([] { parse("99999999999999999999.1 1 2 1\n"); }, 1, "decimal time");
+  // Non-digits inside a nine-decimal fraction (the 8-digit block), including ':' and '/' beside '0'-'9'.
+  for (const char* t : {"0.1234567:9", "0.12345/789", "0.1234567a9", "0.:23456789", "0.12345678:"}) {
+    expect_input_error([t] { parse(std::string(t) + " 1 2 1\n"); }, 1, "decimal time");
+  }
   expect_input_error([] { parse(""); }, 0, "no events");
   expect_input_error([] { parse("# only a comment\n\n"); }, 0, "no events");
 }

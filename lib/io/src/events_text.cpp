@@ -23,12 +23,11 @@ inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; 
 inline std::int64_t eight_digits(const char* p) {
   std::uint64_t v;
   std::memcpy(&v, p, 8);
+  // Each byte must be in '0'..'9': high nibble 3 (so the subtraction borrows nowhere), low nibble
+  // at most 9 (so adding 6 stays below 16).
+  if ((v & 0xF0F0F0F0F0F0F0F0ull) != 0x3030303030303030ull) return -1;
   const std::uint64_t digits = v - 0x3030303030303030ull;
-  // Each byte must be in '0'..'9': no borrow out of the subtraction and no byte above 9.
-  if (((v & 0xF0F0F0F0F0F0F0F0ull) | ((digits + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull)) !=
-      0x3030303030303030ull) {
-    return -1;
-  }
+  if (((digits + 0x0606060606060606ull) & 0xF0F0F0F0F0F0F0F0ull) != 0) return -1;
   std::uint64_t x = digits;
   x = (x * 10 + (x >> 8)) & 0x00FF00FF00FF00FFull;
   x = (x * 100 + (x >> 16)) & 0x0000FFFF0000FFFFull;
