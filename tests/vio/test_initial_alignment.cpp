@@ -223,5 +223,33 @@ TEST(Alignment, Deterministic) {
   EXPECT_EQ(a.velocities_c0, b.velocities_c0);
 }
 
+// The aligned states equal the true ones up to the unobservable yaw and the origin.
+TEST(AlignedStates, MatchTheTruthUpToYawAndOrigin) {
+  const SyntheticScene scene;
+  const AlignmentCase c = make_case(scene, 30, 3, 11);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), scene.options().g_norm);
+  ASSERT_TRUE(r.success) << r.failure;
+  const AlignedStates s = gravity_aligned_states(c.frames, r, scene.p_body_cam());
+  EXPECT_LT((s.R_world_c0 * r.gravity_c0 - scene.gravity()).norm(), 1e-9);
+  EXPECT_NEAR(yaw_zyx(s.R_world_body.front()), 0, 1e-12);
+  EXPECT_LT(s.p_world_body.front().norm(), 1e-12);
+  const BodyState first = scene.body_state(c.frames.front().t);
+  // The yaw between the two worlds, from the first body; every other state must agree with it.
+  const Eigen::Matrix3d R_est_true = s.R_world_body.front() * first.R.transpose();
+  EXPECT_LT((R_est_true.col(2) - Eigen::Vector3d::UnitZ()).norm(), 1e-3);  // a rotation about z
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    const BodyState truth = scene.body_state(c.frames[k].t);
+    EXPECT_LT(rotation_angle(s.R_world_body[k].transpose() * R_est_true * truth.R), 1e-3) << k;
+    EXPECT_LT((s.p_world_body[k] - R_est_true * (truth.p - first.p)).norm(), 1e-3) << k;
+    EXPECT_LT((s.v_world_body[k] - R_est_true * truth.v).norm(), 0.01) << k;
+  }
+}
+
+TEST(AlignedStates, NeedASuccessfulAlignment) {
+  const SyntheticScene scene;
+  const AlignmentCase c = make_case(scene, 0, 3, 5);
+  EXPECT_THROW(gravity_aligned_states(c.frames, AlignmentResult(), scene.p_body_cam()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace es::vio::testing

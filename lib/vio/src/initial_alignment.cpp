@@ -195,4 +195,27 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
   return result;
 }
 
+AlignedStates gravity_aligned_states(const std::vector<AlignmentFrame>& frames, const AlignmentResult& alignment,
+                                     const Eigen::Vector3d& p_body_cam) {
+  if (!alignment.success || alignment.velocities_c0.size() != frames.size() || frames.empty())
+    throw std::invalid_argument("gravity_aligned_states needs a successful alignment of the same frames");
+  AlignedStates out;
+  // Gravity to -z, then the yaw of the first body taken out (it is unobservable; zero is VINS's
+  // convention and keeps the world repeatable).
+  const Eigen::Matrix3d tilt =
+      Eigen::Quaterniond::FromTwoVectors(alignment.gravity_c0, -Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const double yaw = yaw_zyx(tilt * frames.front().R_c0_body);
+  out.R_world_c0 = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * tilt;
+  auto body_position_c0 = [&](const AlignmentFrame& f) {
+    return Eigen::Vector3d(alignment.scale * f.p_c0_cam - f.R_c0_body * p_body_cam);
+  };
+  const Eigen::Vector3d origin_c0 = body_position_c0(frames.front());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    out.R_world_body.push_back(out.R_world_c0 * frames[k].R_c0_body);
+    out.p_world_body.push_back(out.R_world_c0 * (body_position_c0(frames[k]) - origin_c0));
+    out.v_world_body.push_back(out.R_world_c0 * alignment.velocities_c0[k]);
+  }
+  return out;
+}
+
 }  // namespace es::vio

@@ -57,4 +57,18 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
                                       const Eigen::Matrix3d& R_body_cam, double g_norm,
                                       const AlignmentOptions& options = AlignmentOptions());
 
+/// The window's states in a gravity-aligned world, as the estimator starts from them: z up
+/// (gravity (0, 0, -g_norm)), yaw zero for the first body, the first body at the origin; metric
+/// positions P_k = R_world_c0 (s p_c0_cam_k - R_c0_body_k p_body_cam - P_0 in c0).
+struct AlignedStates {
+  Eigen::Matrix3d R_world_c0 = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Matrix3d> R_world_body;
+  std::vector<Eigen::Vector3d> p_world_body;
+  std::vector<Eigen::Vector3d> v_world_body;
+};
+
+/// `alignment` must be a successful result for the same `frames`.
+AlignedStates gravity_aligned_states(const std::vector<AlignmentFrame>& frames, const AlignmentResult& alignment,
+                                     const Eigen::Vector3d& p_body_cam);
+
 }  // namespace es::vio
