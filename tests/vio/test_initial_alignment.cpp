@@ -7,6 +7,7 @@
 
 #include "es/core/so3.hpp"
 #include "es/vio/initial_alignment.hpp"
+#include "es/vio/initial_sfm.hpp"
 #include "synthetic_scene.hpp"
 
 namespace es::vio::testing {
@@ -249,6 +250,39 @@ TEST(AlignedStates, NeedASuccessfulAlignment) {
   const SyntheticScene scene;
   const AlignmentCase c = make_case(scene, 0, 3, 5);
   EXPECT_THROW(gravity_aligned_states(c.frames, AlignmentResult(), scene.p_body_cam()), std::invalid_argument);
+}
+
+// The initialization chain on ideal tracks: vision-only SfM, then gyro bias and alignment on its
+// poses. The SfM frame is the reference camera l, its scale whatever the five-point gave.
+TEST(Alignment, OnTheVisionOnlySfmOfIdealTracks) {
+  SceneOptions o;
+  o.gyr_bias = Eigen::Vector3d(0.01, -0.02, 0.015);
+  const SyntheticScene scene(o);
+  AlignmentCase c = make_case(scene, 0, 3, 11);
+  std::vector<FeatureFrame> window;
+  for (std::size_t n = 0; n < c.frames.size(); ++n) window.push_back(scene.frames()[3 * n]);
+  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
+  ASSERT_TRUE(sfm.success) << sfm.failure;
+  const StampedPose ref = scene.camera_pose(window[sfm.reference_index].t);
+  const Eigen::Matrix3d R_ref_world = ref.q.toRotationMatrix().transpose();
+  double num = 0, den = 0;  // the SfM's scale against the truth, by least squares
+  for (std::size_t k = 0; k < c.frames.size(); ++k) {
+    c.frames[k].R_c0_body = sfm.q_ref_cam[k].toRotationMatrix() * scene.R_body_cam().transpose();
+    c.frames[k].p_c0_cam = sfm.p_ref_cam[k];
+    const Eigen::Vector3d truth = R_ref_world * (scene.camera_pose(window[k].t).p - ref.p);
+    num += truth.dot(sfm.p_ref_cam[k]);
+    den += sfm.p_ref_cam[k].squaredNorm();
+  }
+  const double true_scale = num / den;
+  const Eigen::Vector3d bg = estimate_gyro_bias_correction(c.frames);
+  EXPECT_LT((bg - o.gyr_bias).norm(), 5e-4);
+  for (auto& pre : c.preintegrations) pre->repropagate(Eigen::Vector3d::Zero(), bg);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_LT(std::abs(r.scale / true_scale - 1), 5e-3);
+  EXPECT_LT(angle_deg(r.gravity_c0, R_ref_world * scene.gravity()), 0.3);
+  for (std::size_t k = 0; k < c.frames.size(); ++k)
+    EXPECT_LT((r.velocities_c0[k] - R_ref_world * scene.body_state(window[k].t).v).norm(), 0.03) << k;
 }
 
 }  // namespace
