@@ -105,7 +105,7 @@ Motion make_analytic_motion(const Eigen::Matrix3d& R_base, const Eigen::Vector3d
     std::vector<std::unique_ptr<Curve>> terms;
     // A sinusoid minus its value at t = 0: the motion starts at the base pose, already moving.
     terms.push_back(std::make_unique<ChirpCurve>(amplitudes[i], s.f_start_hz * ratios[i], s.f_end_hz * ratios[i], s.ramp_s, phases[i]));
-    terms.push_back(std::make_unique<ChirpCurve>(-amplitudes[i] * std::sin(phases[i]), 0, 0, 1, kPi / 2));
+    terms.push_back(std::make_unique<ConstantCurve>(-amplitudes[i] * std::sin(phases[i])));
     curves[static_cast<std::size_t>(i)] = std::make_unique<SumCurve>(std::move(terms));
   }
   return Motion(R_base, p_base, std::move(curves));

@@ -121,6 +121,7 @@ SimResult simulate(const SimConfig& config) {
         }
         if (max_change > bound && clock.dt > config.min_dt_s) {
           clock.dt = std::max(config.min_dt_s, clock.dt * 0.9 * bound / max_change);
+          ++result.retried_renders;
           continue;
         }
         pixels.step_region(x0, y0, x1, y1, next.data(), clock.t, t_next, pending);

@@ -49,7 +49,7 @@ float Texture::sample(double u, double v, double footprint_m) const {
   const float scale0 = inverse_texel[static_cast<std::size_t>(k)];
   // cv::pyrDown centres texel i of level k on texel 2^k i of level 0 (integer-centred), so a
   // point at level-0 coordinate c = u / texel - 0.5 lies at c / 2^k on level k.
-  const float half = 0.5f * static_cast<float>(std::ldexp(1.0, -k));
+  const float half = 0.5f / static_cast<float>(1 << k);
   const float x0 = static_cast<float>(u) * scale0 - half, y0 = static_cast<float>(v) * scale0 - half;
   const float a = bilinear(levels[static_cast<std::size_t>(k)], x0, y0);
   if (blend <= 0.0f) return a;

@@ -44,6 +44,16 @@ class ChirpCurve : public Curve {
   double amplitude_, f0_, rate_, phase_;
 };
 
+/// A constant.
+class ConstantCurve : public Curve {
+ public:
+  explicit ConstantCurve(double value) : value_(value) {}
+  CurveSample eval(double) const override { return {value_, 0, 0}; }
+
+ private:
+  double value_;
+};
+
 /// A sum of curves.
 class SumCurve : public Curve {
  public:
