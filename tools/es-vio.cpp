@@ -1,0 +1,135 @@
+// es-vio: the VINS-Mono-style estimator on a sequence, offline at the frame rate of the frames.
+//   es-vio SEQ_DIR --out TRAJ.txt [--settings S.yaml] [--vio V.yaml] [--frames events|images]
+//          [--output-frame camera|body] [--json]
+// Frames come from the accumulator (the catalog's settings for the sequence named by SEQ_DIR's
+// basename, then --settings) or from the sequence's images. Estimator settings: the catalog's
+// sensor and estimator blocks, then --vio (VINS-Mono names, at the top level or under estimator:).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "es/accumulator/frame_generator.hpp"
+#include "es/accumulator/settings.hpp"
+#include "es/core/error.hpp"
+#include "es/core/paths.hpp"
+#include "es/core/tool.hpp"
+#include "es/io/catalog.hpp"
+#include "es/io/sequence.hpp"
+#include "es/io/tum.hpp"
+#include "es/io/yaml.hpp"
+#include "es/vio/run.hpp"
+
+int main(int argc, char** argv) {
+  return es::run_tool("es-vio", [&] {
+    CLI::App app{"Runs the visual-inertial estimator on a sequence and writes its trajectory (TUM)"};
+    std::string sequence_dir, out_file, settings_file, vio_file, frames_kind = "events", output_frame = "camera";
+    std::string catalog_file = es::default_sequences_yaml().string();
+    bool json = false;
+    app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence directory")->required();
+    app.add_option("--out", out_file, "trajectory file (TUM)")->required();
+    app.add_option("--settings", settings_file, "YAML with an accumulator: map over the sequence's defaults");
+    app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names) over the catalog's");
+    app.add_option("--frames", frames_kind, "events (accumulated) or images (the sequence's own)")
+        ->check(CLI::IsMember({"events", "images"}));
+    app.add_option("--output-frame", output_frame, "camera (as ECD ground truth) or body (IMU)")
+        ->check(CLI::IsMember({"camera", "body"}));
+    app.add_option("--sequences", catalog_file, "catalog (sequences.yaml)");
+    app.add_flag("--json", json, "print a JSON summary on stdout");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+
+    const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
+    std::filesystem::path dir(sequence_dir);
+    if (!dir.has_filename()) dir = dir.parent_path();
+    const es::io::SequenceEntry* entry = catalog.find(dir.filename().string());
+    const std::string sensor = entry ? entry->sensor : "DAVIS240C";
+
+    YAML::Node overrides;
+    if (!vio_file.empty()) {
+      const YAML::Node doc = es::io::load_yaml_file(vio_file);
+      overrides = doc["estimator"] ? doc["estimator"] : doc;
+    }
+    es::vio::VioConfig config = es::vio::make_vio_config(catalog, sensor, overrides, vio_file);
+
+    es::io::ReadOptions options;
+    options.width = catalog.sensor(sensor).width;
+    options.height = catalog.sensor(sensor).height;
+    options.load_events = frames_kind == "events";
+    options.require_events = frames_kind == "events";
+    options.require_images = frames_kind == "images";
+    options.require_imu = true;
+    const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
+    if (sequence.calib) config.camera = *sequence.calib;
+
+    es::vio::FrameSource source;
+    std::unique_ptr<es::accumulator::FrameGenerator> generator;
+    std::size_t next_image = 0;
+    if (frames_kind == "events") {
+      es::accumulator::AccumulatorSettings settings = es::accumulator::settings_for_directory(catalog, sequence_dir);
+      if (!settings_file.empty()) settings = es::accumulator::load_settings_file(settings_file, settings);
+      if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");
+      generator = std::make_unique<es::accumulator::FrameGenerator>(settings, sequence.events, sequence.width,
+                                                                     sequence.height);
+      source = [&](es::vio::FrameInput& frame) {
+        es::accumulator::Frame f;
+        if (!generator->next(f)) return false;
+        frame.t = f.t;
+        frame.gray = f.image;
+        return true;
+      };
+    } else {
+      source = [&](es::vio::FrameInput& frame) {
+        if (next_image >= sequence.images.size()) return false;
+        const es::io::ImageEntry& image = sequence.images[next_image++];
+        frame.t = image.t;
+        frame.gray = cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE);
+        if (frame.gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
+        return true;
+      };
+    }
+
+    const bool terminal = isatty(STDERR_FILENO);
+    int last_percent = -1;
+    const es::vio::VioRunResult result = es::vio::run_vio(config, source, sequence.imu, [&](double done) {
+      const int percent = static_cast<int>(done * 100);
+      if (terminal && percent != last_percent) {
+        std::fprintf(stderr, "\res-vio: %3d%%", percent);
+        last_percent = percent;
+      }
+    });
+    if (terminal) std::fprintf(stderr, "\n");
+    for (const std::string& failure : result.stats.failures) std::cerr << "es-vio: failure at " << failure << "\n";
+
+    es::io::write_tum(out_file, output_frame == "camera" ? result.camera_trajectory : result.body_trajectory);
+
+    const es::vio::VioRunStats& s = result.stats;
+    if (json) {
+      nlohmann::ordered_json j;
+      j["frames"] = s.frames;
+      j["keyframes"] = s.keyframes;
+      j["poses"] = result.camera_trajectory.size();
+      j["wall_s"] = s.wall_s;
+      j["sequence_s"] = s.sequence_s;
+      j["realtime_factor"] = s.realtime_factor;
+      j["initialized_at_s"] = s.initialized_at_s;
+      j["reinitializations"] = s.reinitializations;
+      j["failures"] = s.failures;
+      j["stage_ms"] = s.stage_ms;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << "es-vio: " << s.frames << " frames, " << result.camera_trajectory.size() << " poses, initialized at "
+                << s.initialized_at_s << " s, " << s.reinitializations << " reinitializations, "
+                << s.realtime_factor << "x real time\n";
+    }
+    return 0;
+  });
+}
