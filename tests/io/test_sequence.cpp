@@ -86,6 +86,23 @@ TEST_F(SequenceIo, WritersRoundTripExactly) {
   EXPECT_EQ(seq.groundtruth[0].t, 5);
 }
 
+TEST_F(SequenceIo, EventsAcrossReadBlocks) {
+  // More than one 8 MB read block: lines cross block ends, line numbers run on across them.
+  const Events events = random_events(400'000, 5);
+  write_events(dir() / "events.txt", events);
+  const Events read = read_events(dir() / "events.txt", no_cache());
+  ASSERT_EQ(read.size(), events.size());
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    ASSERT_EQ(read[i].t, events[i].t) << i;
+    ASSERT_EQ(read[i].x, events[i].x) << i;
+  }
+  std::ofstream(dir() / "events.txt", std::ios::app) << format_seconds(events.back().t) << " 1 2 3\n";
+  expect_input_error([&] { read_events(dir() / "events.txt", no_cache()); }, events.size() + 1, "polarity 0 or 1");
+  std::ofstream(dir() / "events.txt", std::ios::trunc) << "0.1 1 2 1\n0.2 3";
+  expect_input_error([&] { read_events(dir() / "events.txt", no_cache()); }, 2, "truncated");
+  expect_input_error([&] { read_events(dir(), no_cache()); }, 0, "not a regular file");
+}
+
 TEST_F(SequenceIo, ImagesTxtIsRelativeToTheSequence) {
   write_images_txt(dir() / "images.txt", {{0, dir() / "images" / "frame_00000000.png"}}, dir());
   std::ifstream in(dir() / "images.txt");

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
     std::string().swap(text);
     print("text parse (in memory)", parse_memory, million, text_mb);
     const Timing parse_file = best_of(repeats, [&] { parsed = es::io::read_events(events_txt, text_only).size(); });
-    print("text parse (read_events, mmap, no cache)", parse_file, million, text_mb);
+    print("text parse (read_events, file, no cache)", parse_file, million, text_mb);
 
     es::io::ReadOptions cached;
     cached.cache_dir = work / "cache";

@@ -162,21 +162,34 @@ std::size_t count_lines(std::string_view text) {
 
 }  // namespace
 
+EventsTextParser::EventsTextParser(std::string file, int width, int height, Events& events)
+    : file_(std::move(file)), width_(width), height_(height), events_(events) {}
+
+void EventsTextParser::parse_lines(const char* begin, const char* end) {
+  parse_block(begin, end, file_, width_, height_, false, line_number_, events_);
+}
+
+void EventsTextParser::parse_last_line(std::string_view line) {
+  // Give the line its newline in a copy so that the block parser applies unchanged.
+  std::string copy(line);
+  copy.push_back('\n');
+  parse_block(copy.data(), copy.data() + copy.size(), file_, width_, height_, true, line_number_, events_);
+}
+
+void EventsTextParser::finish() const {
+  if (events_.empty()) throw InputError(file_, "no events (the file is empty or holds only comments)");
+}
+
 Events parse_events_text(std::string_view text, const std::string& file, int width, int height) {
   Events events;
   // One event per line at most: counting newlines is far cheaper than regrowing a GB vector.
   detail::reserve_events(events, count_lines(text));
+  EventsTextParser parser(file, width, height, events);
   const std::size_t last_newline = text.rfind('\n');
   const std::size_t body_size = last_newline == std::string_view::npos ? 0 : last_newline + 1;
-  std::size_t line_number = 0;
-  parse_block(text.data(), text.data() + body_size, file, width, height, false, line_number, events);
-  if (body_size < text.size()) {
-    // The last line lacks its newline; give it one in a copy so the block parser applies unchanged.
-    std::string tail(text.substr(body_size));
-    tail.push_back('\n');
-    parse_block(tail.data(), tail.data() + tail.size(), file, width, height, true, line_number, events);
-  }
-  if (events.empty()) throw InputError(file, "no events (the file is empty or holds only comments)");
+  parser.parse_lines(text.data(), text.data() + body_size);
+  if (body_size < text.size()) parser.parse_last_line(text.substr(body_size));
+  parser.finish();
   return events;
 }
 

@@ -1,10 +1,12 @@
-// read_events: events.txt through mmap and the fast parser, with the binary cache in front.
+// read_events: events.txt through block reads and the fast parser, with the binary cache in front.
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <vector>
 #include <string_view>
 
 #include "es/core/error.hpp"
@@ -12,39 +14,50 @@
 #include "es/io/event_cache.hpp"
 #include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
+#include "events_memory.hpp"
 
 namespace es::io {
 namespace {
 
-// The whole file mapped read-only; unmapped on destruction.
-class MappedFile {
- public:
-  explicit MappedFile(const std::filesystem::path& path) {
-    fd_ = ::open(path.c_str(), O_RDONLY);
-    if (fd_ < 0) throw InputError(path.string(), "cannot open file (missing or unreadable)");
-    struct stat st {};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(path.string(), "not a regular file");
-    size_ = static_cast<std::size_t>(st.st_size);
-    if (size_ == 0) return;
-    void* map = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_, 0);
-    if (map == MAP_FAILED) throw InputError(path.string(), "cannot map file into memory");
-    data_ = static_cast<const char*>(map);
-    ::madvise(map, size_, MADV_SEQUENTIAL);
+// events.txt read in large blocks into one reused buffer: copying from the page cache is cheaper
+// than mapping the file page by page, and the buffer's memory is touched only once.
+Events parse_events_file(const std::filesystem::path& path, int width, int height) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw InputError(path.string(), "cannot open file (missing or unreadable)");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(path.string(), "not a regular file");
+  Events events;
+  // ECD lines are at least 18 bytes ("0.000000000 x y p"); guessing 16 rarely regrows, and capacity
+  // beyond the end is never touched, so it costs address space only.
+  detail::reserve_events(events, static_cast<std::size_t>(st.st_size) / 16 + 1);
+  EventsTextParser parser(path.string(), width, height, events);
+  std::vector<char> buffer(std::size_t{8} << 20);
+  std::size_t carried = 0;  // bytes of an unfinished line at the start of the buffer
+  while (true) {
+    if (carried == buffer.size()) buffer.resize(buffer.size() * 2);  // a line longer than the buffer
+    const ssize_t n = ::read(fd, buffer.data() + carried, buffer.size() - carried);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(path.string(), std::string("cannot read file: ") + std::strerror(errno));
+    if (n == 0) break;
+    const std::size_t filled = carried + static_cast<std::size_t>(n);
+    const char* last_newline = static_cast<const char*>(::memrchr(buffer.data(), '\n', filled));
+    if (last_newline == nullptr) {
+      carried = filled;
+      continue;
+    }
+    const std::size_t lines_end = static_cast<std::size_t>(last_newline - buffer.data()) + 1;
+    parser.parse_lines(buffer.data(), buffer.data() + lines_end);
+    carried = filled - lines_end;
+    std::memmove(buffer.data(), buffer.data() + lines_end, carried);
   }
-  ~MappedFile() {
-    if (data_ != nullptr) ::munmap(const_cast<char*>(data_), size_);
-    if (fd_ >= 0) ::close(fd_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-
-  std::string_view text() const { return {data_ == nullptr ? "" : data_, size_}; }
-
- private:
-  int fd_ = -1;
-  const char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
+  if (carried > 0) parser.parse_last_line(std::string_view(buffer.data(), carried));
+  parser.finish();
+  return events;
+}
 
 void check_sensor_size(const std::filesystem::path& file, int width, int height) {
   if (width <= 0 || height <= 0 || width > 65535 || height > 65535) {
@@ -57,7 +70,7 @@ void check_sensor_size(const std::filesystem::path& file, int width, int height)
 
 Events read_events(const std::filesystem::path& events_txt, const ReadOptions& options) {
   check_sensor_size(events_txt, options.width, options.height);
-  if (!options.use_cache) return parse_events_text(MappedFile(events_txt).text(), events_txt.string(), options.width, options.height);
+  if (!options.use_cache) return parse_events_file(events_txt, options.width, options.height);
 
   if (!std::filesystem::exists(events_txt)) throw InputError(events_txt.string(), "cannot open file (missing or unreadable)");
   const EventCacheKey key = event_cache_key(events_txt, options.width, options.height);
@@ -65,7 +78,7 @@ Events read_events(const std::filesystem::path& events_txt, const ReadOptions& o
   const std::filesystem::path cache_file = event_cache_file(cache_dir, key);
   if (auto cached = load_event_cache(cache_file, key)) return std::move(*cached);
 
-  Events events = parse_events_text(MappedFile(events_txt).text(), events_txt.string(), options.width, options.height);
+  Events events = parse_events_file(events_txt, options.width, options.height);
   // A file rewritten while it was parsed must not be cached under its old key.
   const EventCacheKey after = event_cache_key(events_txt, options.width, options.height);
   if (after.size != key.size || after.mtime_ns != key.mtime_ns) return events;
