@@ -65,9 +65,9 @@ TEST_F(EsInfo, JsonReport) {
     EXPECT_DOUBLE_EQ(json["t_start_s"].get<double>(), 0.5);
     EXPECT_DOUBLE_EQ(json["t_end_s"].get<double>(), 2.5);
     EXPECT_DOUBLE_EQ(json["duration_s"].get<double>(), 2.0);
-    // 1100 events over 1.0099 s; the busiest 33 ms, [1.977, 2.010), holds the 23 last 1 kHz events
+    // 1099 intervals over 1.0099 s; the busiest 33 ms, [1.977, 2.010), holds the 23 last 1 kHz events
     // and the whole burst.
-    EXPECT_NEAR(json["event_rate_mean_hz"].get<double>(), 1100 / 1.0099, 1e-6);
+    EXPECT_NEAR(json["event_rate_mean_hz"].get<double>(), 1099 / 1.0099, 1e-6);
     EXPECT_NEAR(json["event_rate_peak_hz"].get<double>(), 123 / 0.033, 1e-6);
     EXPECT_EQ(json["files"]["events.txt"], true);
     EXPECT_EQ(json["files"]["images.txt"], false);

@@ -44,7 +44,7 @@ TEST(SequenceInfo, SpansAndRates) {
   EXPECT_FALSE(info.groundtruth || info.images);
   EXPECT_EQ(info.t_start, 500'000'000);
   EXPECT_EQ(info.t_end, 3'000'000'000);
-  EXPECT_DOUBLE_EQ(info.event_rate_mean_hz, 11.0);
+  EXPECT_DOUBLE_EQ(info.event_rate_mean_hz, 10.0);  // 10 intervals in 1 s
   EXPECT_DOUBLE_EQ(info.event_rate_peak_hz, 3 / 0.25);  // 1.0, 1.1, 1.2 within [1.0, 1.25)
   EXPECT_DOUBLE_EQ(info.events->rate_hz(), 10.0);
   EXPECT_DOUBLE_EQ(info.imu->rate_hz(), 1 / 2.5);

@@ -43,8 +43,7 @@ SequenceInfo summarize_sequence(const Sequence& sequence, Nanoseconds peak_windo
     any = true;
   }
   if (info.events) {
-    const double span_s = info.events->duration_s();
-    info.event_rate_mean_hz = span_s > 0 ? static_cast<double>(info.events->count) / span_s : 0.0;
+    info.event_rate_mean_hz = info.events->rate_hz();
     info.event_rate_peak_hz =
         static_cast<double>(max_events_in_window(sequence.events, peak_window)) / to_seconds(peak_window);
   }

@@ -22,7 +22,7 @@ struct SequenceInfo {
   std::optional<StreamSpan> events, imu, groundtruth, images;
   Nanoseconds t_start = 0;  ///< earliest stamp of any stream
   Nanoseconds t_end = 0;    ///< latest stamp of any stream
-  double event_rate_mean_hz = 0;  ///< events / events' span; 0 when the span is empty
+  double event_rate_mean_hz = 0;  ///< events->rate_hz(): (events - 1) / their span
   double event_rate_peak_hz = 0;  ///< most events in any window of `peak_window`, per second
 };
 
