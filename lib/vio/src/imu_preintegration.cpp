@@ -83,7 +83,10 @@ void ImuPreintegration::integrate(double dt, const Eigen::Vector3d& acc1, const 
   V.block<3, 3>(kBg, 15) = kI3 * dt;
 
   jacobian = F * jacobian;
-  covariance = F * covariance * F.transpose() + V * noise_cov_ * V.transpose();
+  // The noise parameters are continuous-time densities: a reading of a step dt carries white noise
+  // of variance n^2 / dt, and the bias walks w^2 dt (through V's dt), so the covariance does not
+  // depend on the IMU rate.
+  covariance = F * covariance * F.transpose() + V * (noise_cov_ / dt) * V.transpose();
 
   delta_p += delta_v * dt + 0.5 * acc_mid * dt2;
   delta_v += acc_mid * dt;

@@ -1,0 +1,74 @@
+// End to end: es-sim renders 9 s of the poster_6dof twin, es-vio estimates from its event frames,
+// es-eval scores the trajectory on the paper's 3-8 s window. Skipped when a tool is not built.
+// The error bound here is a sanity bound (the estimator tracks the motion), not the acceptance
+// figure of the issue (0.5 %), which is measured on 30 s renders and reported separately.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "es/core/paths.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string run_capture(const std::string& command, int& status) {
+  std::string out;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) {
+    status = -1;
+    return out;
+  }
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+  status = pclose(pipe);
+  return out;
+}
+
+TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
+  const char* bin_env = std::getenv("ES_BIN_DIR");
+  if (!bin_env) GTEST_SKIP() << "ES_BIN_DIR is not set (run through ctest)";
+  const fs::path bin(bin_env);
+  for (const char* tool : {"es-sim", "es-vio", "es-eval"}) {
+    if (!fs::exists(bin / tool)) GTEST_SKIP() << tool << " is not built in " << bin;
+  }
+  const fs::path work = fs::temp_directory_path() / ("es_e2e_vio_" + std::to_string(::getpid()));
+  // Named after the catalog sequence so es-vio takes its Table 2 accumulator settings.
+  const fs::path seq = work / "poster_6dof";
+  fs::create_directories(work);
+  int status = 0;
+  const std::string sim = (bin / "es-sim").string() + " --config " +
+                          (es::configs_dir() / "sim" / "poster_6dof.yaml").string() + " --out " + seq.string() +
+                          " --duration 9 2>&1";
+  const std::string sim_out = run_capture(sim, status);
+  ASSERT_EQ(status, 0) << sim_out;
+
+  const fs::path traj = work / "traj.txt";
+  const std::string vio_out =
+      run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() + " --json 2>/dev/null", status);
+  ASSERT_EQ(status, 0) << vio_out;
+  const nlohmann::json vio = nlohmann::json::parse(vio_out);
+  EXPECT_GE(vio["initialized_at_s"].get<double>(), 0.0);
+  EXPECT_LT(vio["initialized_at_s"].get<double>(), 3.0);
+  EXPECT_GT(vio["poses"].get<int>(), 100);
+
+  const std::string eval_out = run_capture((bin / "es-eval").string() + " --groundtruth " +
+                                               (seq / "groundtruth.txt").string() + " --estimate " + traj.string() +
+                                               " --json 2>&1",
+                                           status);
+  ASSERT_EQ(status, 0) << eval_out;
+  const nlohmann::json eval = nlohmann::json::parse(eval_out);
+  EXPECT_LT(eval["mean_position_error_pct"].get<double>(), 20.0) << eval_out;
+  fs::remove_all(work);
+}
+
+}  // namespace

@@ -1,0 +1,117 @@
+// The whole estimator on noise-free synthetic tracks: it initializes within the first window,
+// tracks the true trajectory with near-zero error, is bit-for-bit repeatable, and survives a
+// stretch without features by reporting a failure and initializing again.
+#include <gtest/gtest.h>
+
+#include "es/core/so3.hpp"
+#include "es/vio/estimator.hpp"
+#include "synthetic_scene.hpp"
+
+namespace es::vio {
+namespace {
+
+using testing::SceneOptions;
+using testing::SyntheticScene;
+
+VioConfig config_for(const SyntheticScene& scene) {
+  VioConfig c;
+  c.camera = scene.camera();
+  c.body_T_cam = scene.body_T_cam();
+  c.estimate_td = false;
+  c.td = scene.options().td_s;
+  c.g_norm = scene.options().g_norm;
+  return c;
+}
+
+struct RunOutput {
+  std::vector<StampedPose> estimated;  ///< camera poses after initialization
+  int reinitializations = 0;
+  std::vector<std::string> failures;
+  Nanoseconds initialized_at = -1;
+};
+
+/// Feeds the scene frame by frame; frames whose time is in [gap_begin, gap_end) carry no features.
+RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds gap_begin = 0, Nanoseconds gap_end = 0) {
+  Estimator estimator(config);
+  RunOutput out;
+  std::size_t next_imu = 0;
+  const ImuSamples& imu = scene.imu();
+  for (FeatureFrame frame : scene.frames()) {
+    const Nanoseconds t_imu = frame.t + from_seconds(config.td);
+    while (next_imu < imu.size() && imu[next_imu].t <= t_imu + 5'000'000) estimator.add_imu(imu[next_imu++]);
+    if (frame.t >= gap_begin && frame.t < gap_end) frame.features.clear();
+    estimator.add_features(frame);
+    if (estimator.initialized()) {
+      if (out.initialized_at < 0) out.initialized_at = frame.t;
+      out.estimated.push_back(estimator.camera_pose());
+    }
+  }
+  out.reinitializations = estimator.reinitializations();
+  out.failures = estimator.failures();
+  return out;
+}
+
+/// Largest position (m) and rotation (rad) error after aligning the first estimated pose to the truth.
+std::pair<double, double> max_errors(const SyntheticScene& scene, const std::vector<StampedPose>& est,
+                                     std::size_t from = 0) {
+  const StampedPose truth0 = scene.camera_pose(est[from].t);
+  const Eigen::Matrix3d R_align = truth0.q.toRotationMatrix() * est[from].q.toRotationMatrix().transpose();
+  const Eigen::Vector3d p_align = truth0.p - R_align * est[from].p;
+  double max_p = 0, max_r = 0;
+  for (std::size_t k = from; k < est.size(); ++k) {
+    const StampedPose truth = scene.camera_pose(est[k].t);
+    max_p = std::max(max_p, (R_align * est[k].p + p_align - truth.p).norm());
+    max_r = std::max(max_r, rotation_angle(truth.q.toRotationMatrix().transpose() * R_align *
+                                           est[k].q.toRotationMatrix()));
+  }
+  return {max_p, max_r};
+}
+
+TEST(Estimator, TracksNoiseFreeSyntheticTracksWithNearZeroError) {
+  SceneOptions options;
+  options.duration_s = 4.0;
+  options.num_landmarks = 300;
+  const SyntheticScene scene(options);
+  const RunOutput out = run(scene, config_for(scene));
+  ASSERT_GE(out.initialized_at, 0) << "never initialized";
+  EXPECT_LT(to_seconds(out.initialized_at - scene.frames().front().t), 1.0);
+  EXPECT_EQ(out.reinitializations, 0) << (out.failures.empty() ? "" : out.failures.front());
+  ASSERT_GT(out.estimated.size(), 60u);
+  const auto [max_p, max_r] = max_errors(scene, out.estimated);
+  EXPECT_LT(max_p, 0.02);
+  EXPECT_LT(max_r, 0.01);
+}
+
+TEST(Estimator, TwoRunsAreBitIdentical) {
+  SceneOptions options;
+  options.duration_s = 2.0;
+  options.num_landmarks = 300;
+  const SyntheticScene scene(options);
+  const RunOutput a = run(scene, config_for(scene)), b = run(scene, config_for(scene));
+  ASSERT_EQ(a.estimated.size(), b.estimated.size());
+  for (std::size_t k = 0; k < a.estimated.size(); ++k) {
+    EXPECT_EQ(a.estimated[k].p, b.estimated[k].p);
+    EXPECT_EQ(a.estimated[k].q.coeffs(), b.estimated[k].q.coeffs());
+  }
+}
+
+TEST(Estimator, SurvivesAGapWithoutFeaturesByReinitializing) {
+  SceneOptions options;
+  options.duration_s = 5.0;
+  options.num_landmarks = 300;
+  const SyntheticScene scene(options);
+  const Nanoseconds t0 = scene.frames().front().t;
+  const RunOutput out = run(scene, config_for(scene), t0 + from_seconds(2.0), t0 + from_seconds(2.5));
+  EXPECT_GE(out.reinitializations, 1);
+  ASSERT_FALSE(out.failures.empty());
+  // Initialized again after the gap, and accurate from there.
+  ASSERT_FALSE(out.estimated.empty());
+  EXPECT_GT(out.estimated.back().t, t0 + from_seconds(4.5));
+  std::size_t after = 0;
+  while (after < out.estimated.size() && out.estimated[after].t < t0 + from_seconds(2.6)) ++after;
+  ASSERT_LT(after + 10, out.estimated.size());
+  EXPECT_LT(max_errors(scene, out.estimated, after).first, 0.05);
+}
+
+}  // namespace
+}  // namespace es::vio
