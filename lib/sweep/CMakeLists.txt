@@ -21,7 +21,7 @@ if(TARGET es_vio AND TARGET es_accumulator AND TARGET es_eval AND ES_SWEEP_RUN_V
   list(APPEND ES_SWEEP_DEPS es_vio es_accumulator es_eval)
   set(ES_SWEEP_HAS_PIPELINE 1)
 endif()
-if(ES_SWEEP_HAS_PIPELINE AND TARGET es_sim AND EXISTS ${PROJECT_SOURCE_DIR}/lib/sim/include/es/sim/render_sequence.hpp)
+if(TARGET es_sim AND EXISTS ${PROJECT_SOURCE_DIR}/lib/sim/include/es/sim/simulate.hpp)
   list(APPEND ES_SWEEP_DEPS es_sim)
   set(ES_SWEEP_HAS_SIM 1)
 endif()

@@ -17,7 +17,8 @@
 #include "es/vio/run.hpp"
 #endif
 #if ES_SWEEP_HAS_SIM
-#include "es/sim/render_sequence.hpp"
+#include "es/sim/config.hpp"
+#include "es/sim/simulate.hpp"
 #endif
 
 namespace es::sweep {
@@ -33,7 +34,9 @@ std::string pipeline_unavailable_reason() {
 std::filesystem::path default_sim_cache_dir() { return user_cache_dir() / "sim"; }
 
 std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const std::filesystem::path& sim_cache_dir) {
-  const std::filesystem::path dir = sim_cache_dir / sha256_hex(sequence_identity(sequence).dump()).substr(0, 16);
+  // The version is in the name: a change of the simulator renders anew rather than reusing old output.
+  const std::filesystem::path dir =
+      sim_cache_dir / (sequence.name + "-" + sha256_hex(sequence_identity(sequence).dump() + es_version()).substr(0, 16));
   const std::filesystem::path done = dir / "rendered";
   if (std::filesystem::exists(done)) return dir;
 #if ES_SWEEP_HAS_SIM
@@ -42,7 +45,10 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
   const int fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + (dir / "lock").string());
   if (!std::filesystem::exists(done)) {
-    sim::render_sequence_file(sequence.path, dir, sequence.sim_duration_s);
+    const std::optional<double> duration =
+        sequence.sim_duration_s > 0 ? std::optional<double>(sequence.sim_duration_s) : std::nullopt;
+    const sim::SimConfig config = sim::load_sim_config(sequence.path, std::nullopt, duration);
+    sim::write_sequence(config, sim::simulate(config), dir);
     write_file_atomic(done, sequence.path.string() + "\n");
   }
   ::close(fd);
