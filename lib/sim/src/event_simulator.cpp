@@ -31,33 +31,33 @@ void EventSimulator::reset(const std::vector<float>& log_image, Nanoseconds t) {
   }
 }
 
+void EventSimulator::step_pixel(int x, int y, float value, Nanoseconds t_from, Nanoseconds t_to, Events& out) {
+  const std::size_t i = static_cast<std::size_t>(y * width_ + x);
+  const double from = previous_[i], to = value;
+  previous_[i] = value;
+  if (from == to) return;
+  double& reference = reference_[i];
+  const double slope = to - from;
+  const double dt = static_cast<double>(t_to - t_from);
+  // The intensity is linear in between, so all crossings of one step go one way.
+  const bool up = to > reference;
+  const double threshold = up ? on_[i] : off_[i];
+  const double sign = up ? 1.0 : -1.0;
+  while (sign * (to - reference) >= threshold) {
+    reference += sign * threshold;
+    const double fraction = std::clamp((reference - from) / slope, 0.0, 1.0);
+    const Nanoseconds stamp = round_to_microsecond(t_from + static_cast<Nanoseconds>(std::llround(fraction * dt)));
+    if (stamp - last_event_[i] < settings_.refractory) continue;
+    last_event_[i] = stamp;
+    out.push_back({stamp, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), static_cast<std::uint8_t>(up ? 1 : 0)});
+  }
+}
+
 void EventSimulator::step_region(int x0, int y0, int x1, int y1, const float* values, Nanoseconds t_from, Nanoseconds t_to,
                                  Events& out) {
-  const double dt = static_cast<double>(t_to - t_from);
   const int region_width = x1 - x0;
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y * width_ + x);
-      const float value = values[(y - y0) * region_width + (x - x0)];
-      const double from = previous_[i], to = value;
-      previous_[i] = value;
-      if (from == to) continue;
-      double& reference = reference_[i];
-      const double slope = to - from;
-      // The intensity is linear in between, so all crossings of one step go one way.
-      const bool up = to > reference;
-      const double threshold = up ? on_[i] : off_[i];
-      const double sign = up ? 1.0 : -1.0;
-      while (sign * (to - reference) >= threshold) {
-        reference += sign * threshold;
-        const double fraction = std::clamp((reference - from) / slope, 0.0, 1.0);
-        const Nanoseconds stamp = round_to_microsecond(t_from + static_cast<Nanoseconds>(std::llround(fraction * dt)));
-        if (stamp - last_event_[i] < settings_.refractory) continue;
-        last_event_[i] = stamp;
-        out.push_back({stamp, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), static_cast<std::uint8_t>(up ? 1 : 0)});
-      }
-    }
-  }
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) step_pixel(x, y, values[(y - y0) * region_width + (x - x0)], t_from, t_to, out);
 }
 
 void EventSimulator::add_noise(Nanoseconds t_to, Events& out) {

@@ -7,14 +7,6 @@
 
 namespace es::sim {
 
-// A rectangle moved into the camera frame for one render; the camera centre is the origin.
-struct Renderer::CameraRect {
-  Eigen::Vector3d normal, axis_u, axis_v;
-  double normal_dot_corner, corner_u, corner_v, extent_u, extent_v;
-  const Texture* texture;
-  std::uint8_t id;  ///< index in the scene
-};
-
 Renderer::Renderer(const PinholeRadtan& camera, const Scene& scene)
     : width_(camera.width), height_(camera.height), scene_(scene) {
   tiles_x_ = (width_ + kTile - 1) / kTile;
@@ -61,111 +53,113 @@ void Renderer::tile_rect(int tile, int& x0, int& y0, int& x1, int& y1) const {
   y1 = std::min(height_, y0 + kTile);
 }
 
-void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int first_tile, int last_tile,
-                       std::vector<CameraRect>& rects, std::vector<std::uint64_t>& masks) const {
+void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame) const {
   const Eigen::Matrix3d cam_R_world = world_R_cam.transpose();
-  rects.clear();
-  masks.assign(static_cast<std::size_t>(last_tile - first_tile + 1), 0);
+  frame.rects.clear();
   for (std::size_t id = 0; id < scene_.rects.size(); ++id) {
     const Rect& rect = scene_.rects[id];
     const Eigen::Vector3d c = cam_R_world * (rect.corner - p);
     const Eigen::Vector3d n = cam_R_world * rect.normal;
     if (!rect.two_sided && n.dot(c) >= 0) continue;  // seen from behind
     CameraRect r{n, cam_R_world * rect.axis_u, cam_R_world * rect.axis_v, n.dot(c), 0, 0, rect.extent_u, rect.extent_v,
-                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id)};
+                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id),
+                 1e300, -1e300, 1e300, -1e300, false};
     r.corner_u = c.dot(r.axis_u);
     r.corner_v = c.dot(r.axis_v);
-    // Normalized-plane bounds of the four corners; a corner behind the camera: every tile.
     const Eigen::Vector3d corners[4] = {c, c + r.axis_u * r.extent_u, c + r.axis_v * r.extent_v,
                                         c + r.axis_u * r.extent_u + r.axis_v * r.extent_v};
     int behind = 0;
-    double min_x = 1e300, max_x = -1e300, min_y = 1e300, max_y = -1e300;
     for (const auto& k : corners) {
       if (k.z() <= 1e-3) {
         ++behind;
         continue;
       }
-      min_x = std::min(min_x, k.x() / k.z());
-      max_x = std::max(max_x, k.x() / k.z());
-      min_y = std::min(min_y, k.y() / k.z());
-      max_y = std::max(max_y, k.y() / k.z());
+      r.min_x = std::min(r.min_x, k.x() / k.z());
+      r.max_x = std::max(r.max_x, k.x() / k.z());
+      r.min_y = std::min(r.min_y, k.y() / k.z());
+      r.max_y = std::max(r.max_y, k.y() / k.z());
     }
     if (behind == 4) continue;
-    const std::uint64_t bit = std::uint64_t{1} << rects.size();
-    for (int t = first_tile; t <= last_tile; ++t) {
-      const TileBounds& b = tiles_[static_cast<std::size_t>(t)];
-      if (behind > 0 || (max_x >= b.min_x && min_x <= b.max_x && max_y >= b.min_y && min_y <= b.max_y)) {
-        masks[static_cast<std::size_t>(t - first_tile)] |= bit;
-      }
-    }
-    rects.push_back(r);
+    r.partly_behind = behind > 0;
+    frame.rects.push_back(r);
   }
 }
 
-void Renderer::shade_tile(const std::vector<CameraRect>& rects, std::uint64_t tile_mask, int tile, float* out, int stride,
-                          std::uint8_t* surface) const {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  tile_rect(tile, x0, y0, x1, y1);
-  for (int y = y0; y < y1; ++y) {
-    float* row = out + static_cast<std::ptrdiff_t>(y - y0) * stride;
-    for (int x = x0; x < x1; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y * width_ + x);
-      const Eigen::Vector3d& ray = rays_[i];
-      std::uint64_t mask = tile_mask;
-      double best_t = std::numeric_limits<double>::max(), best_u = 0, best_v = 0, best_denom = 1;
-      const CameraRect* best = nullptr;
-      while (mask != 0) {
-        const int k = __builtin_ctzll(mask);
-        mask &= mask - 1;
-        const CameraRect& r = rects[static_cast<std::size_t>(k)];
-        const double denom = r.normal.dot(ray);
-        if (denom == 0) continue;
-        const double t = r.normal_dot_corner / denom;
-        if (t <= 0 || t >= best_t) continue;
-        const double u = t * r.axis_u.dot(ray) - r.corner_u;
-        if (u < 0 || u > r.extent_u) continue;
-        const double v = t * r.axis_v.dot(ray) - r.corner_v;
-        if (v < 0 || v > r.extent_v) continue;
-        best_t = t;
-        best_u = u;
-        best_v = v;
-        best_denom = denom;
-        best = &r;
-      }
-      if (surface != nullptr) surface[(y - y0) * (x1 - x0) + (x - x0)] = best == nullptr ? kNoSurface : best->id;
-      if (best == nullptr) {
-        row[x - x0] = scene_.background_log;
-        continue;
-      }
-      // Footprint: the geometric mean of the pixel's extent along and across the slant.
-      const double cosine = std::abs(best_denom) / ray_norm_[i];
-      const double footprint = best_t * ray_norm_[i] * pixel_angle_[i] / std::sqrt(std::max(cosine, 0.05));
-      row[x - x0] = best->texture->sample(best_u, best_v, footprint);
+std::uint64_t Renderer::tile_mask(const Frame& frame, int tile) const {
+  const TileBounds& b = tiles_[static_cast<std::size_t>(tile)];
+  std::uint64_t mask = 0;
+  for (std::size_t k = 0; k < frame.rects.size(); ++k) {
+    const CameraRect& r = frame.rects[k];
+    if (r.partly_behind || (r.max_x >= b.min_x && r.min_x <= b.max_x && r.max_y >= b.min_y && r.min_y <= b.max_y)) {
+      mask |= std::uint64_t{1} << k;
     }
   }
+  return mask;
+}
+
+float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std::uint8_t& surface) const {
+  const std::size_t i = static_cast<std::size_t>(y * width_ + x);
+  const Eigen::Vector3d& ray = rays_[i];
+  double best_t = std::numeric_limits<double>::max(), best_u = 0, best_v = 0, best_denom = 1;
+  const CameraRect* best = nullptr;
+  while (mask != 0) {
+    const int k = __builtin_ctzll(mask);
+    mask &= mask - 1;
+    const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
+    const double denom = r.normal.dot(ray);
+    if (denom == 0) continue;
+    const double t = r.normal_dot_corner / denom;
+    if (t <= 0 || t >= best_t) continue;
+    const double u = t * r.axis_u.dot(ray) - r.corner_u;
+    if (u < 0 || u > r.extent_u) continue;
+    const double v = t * r.axis_v.dot(ray) - r.corner_v;
+    if (v < 0 || v > r.extent_v) continue;
+    best_t = t;
+    best_u = u;
+    best_v = v;
+    best_denom = denom;
+    best = &r;
+  }
+  if (best == nullptr) {
+    surface = kNoSurface;
+    return scene_.background_log;
+  }
+  surface = best->id;
+  // Footprint: the geometric mean of the pixel's extent along and across the slant.
+  const double cosine = std::abs(best_denom) / ray_norm_[i];
+  const double footprint = best_t * ray_norm_[i] * pixel_angle_[i] / std::sqrt(std::max(cosine, 0.05));
+  return best->texture->sample(best_u, best_v, footprint);
 }
 
 void Renderer::render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, std::vector<float>& log_image) const {
-  std::vector<CameraRect> rects;
-  std::vector<std::uint64_t> masks;
-  prepare(world_R_cam, p, 0, tile_count() - 1, rects, masks);
+  Frame frame;
+  prepare(world_R_cam, p, frame);
   log_image.resize(rays_.size());
   for (int tile = 0; tile < tile_count(); ++tile) {
+    const std::uint64_t mask = tile_mask(frame, tile);
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
     tile_rect(tile, x0, y0, x1, y1);
-    shade_tile(rects, masks[static_cast<std::size_t>(tile)], tile, &log_image[static_cast<std::size_t>(y0 * width_ + x0)], width_,
-               nullptr);
+    std::uint8_t surface = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) log_image[static_cast<std::size_t>(y * width_ + x)] = shade(frame, mask, x, y, surface);
   }
 }
 
 void Renderer::render_tile(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int tile, float* out,
                            std::uint8_t* surface) const {
-  thread_local std::vector<CameraRect> rects;
-  thread_local std::vector<std::uint64_t> masks;
-  prepare(world_R_cam, p, tile, tile, rects, masks);
+  Frame frame;
+  prepare(world_R_cam, p, frame);
+  const std::uint64_t mask = tile_mask(frame, tile);
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   tile_rect(tile, x0, y0, x1, y1);
-  shade_tile(rects, masks[0], tile, out, x1 - x0, surface);
+  std::uint8_t seen = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t j = static_cast<std::size_t>((y - y0) * (x1 - x0) + (x - x0));
+      out[j] = shade(frame, mask, x, y, seen);
+      if (surface != nullptr) surface[j] = seen;
+    }
+  }
 }
 
 }  // namespace es::sim

@@ -66,69 +66,93 @@ SimResult simulate(const SimConfig& config) {
   result.threshold_on_mean = on_sum / static_cast<double>(pixels.thresholds_on().size());
   result.threshold_off_mean = off_sum / static_cast<double>(pixels.thresholds_off().size());
 
-  // Events: every tile of the image has its own render samples, placed adaptively so that none of
-  // its pixels' log intensity moves by more than max_log_change thresholds between two of them (a
-  // step that would is retried shorter). Busy tiles (edges in motion) are sampled densely, flat ones
-  // rarely. Tiles meet at chunk boundaries, where the chunk's events are sorted and appended.
+  // Events: every pixel has its own render samples, placed adaptively so that its log intensity
+  // moves by at most max_log_change thresholds between two of them (a step that would is retried
+  // shorter). Busy pixels (edges in motion) are sampled densely, flat ones rarely. Samples fall on
+  // a grid of min_dt_s, so the poses (and the scene moved into the camera frame) are shared by all
+  // pixels sampled at one grid time. Pixels meet at chunk boundaries (max_dt_s), where the chunk's
+  // events are sorted and appended.
   const auto state_at = [&](Nanoseconds t) { return motion.state(to_seconds(t)); };
-  std::vector<float> full;
-  renderer.render(state_at(0).R, state_at(0).p, full);
-  pixels.reset(full, 0);
+  const int width = config.camera.width, height = config.camera.height;
+  const Nanoseconds grid = std::max<Nanoseconds>(1000, from_seconds(config.min_dt_s));
+  const Nanoseconds chunk = std::max<Nanoseconds>(1, from_seconds(config.max_dt_s) / grid) * grid;
   const double bound = config.max_log_change * std::min(config.events.contrast_on, config.events.contrast_off);
-  const int tiles = renderer.tile_count();
-  const int width = config.camera.width;
-  struct TileClock {
-    Nanoseconds t = 0;
-    double dt = 0;
-    std::vector<float> previous;
-    std::vector<std::uint8_t> surface;  ///< the rectangle each pixel saw at t
+  struct PixelClock {
+    double dt_ns;
+    float previous;
+    std::uint8_t surface;  ///< the rectangle the pixel saw at its last sample
   };
-  std::vector<TileClock> clocks(static_cast<std::size_t>(tiles));
-  const CameraState s0 = state_at(0);
-  for (int k = 0; k < tiles; ++k) {
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-    renderer.tile_rect(k, x0, y0, x1, y1);
-    TileClock& clock = clocks[static_cast<std::size_t>(k)];
-    clock.dt = config.min_dt_s;
-    clock.previous.resize(static_cast<std::size_t>((x1 - x0) * (y1 - y0)));
-    clock.surface.resize(clock.previous.size());
-    renderer.render_tile(s0.R, s0.p, k, clock.previous.data(), clock.surface.data());
+  std::vector<PixelClock> clocks(static_cast<std::size_t>(width * height));
+  std::vector<float> full(clocks.size());
+  {
+    const CameraState s0 = state_at(0);
+    Renderer::Frame frame;
+    renderer.prepare(s0.R, s0.p, frame);
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        PixelClock& c = clocks[static_cast<std::size_t>(y * width + x)];
+        c.dt_ns = static_cast<double>(grid);
+        c.previous = renderer.shade(frame, renderer.tile_mask(frame, renderer.tile_of(x, y)), x, y, c.surface);
+        full[static_cast<std::size_t>(y * width + x)] = c.previous;
+      }
+    }
   }
-  std::vector<float> next(static_cast<std::size_t>(Renderer::kTile * Renderer::kTile));
-  std::vector<std::uint8_t> next_surface(next.size());
-  const Nanoseconds chunk = std::max<Nanoseconds>(1000, from_seconds(config.max_dt_s));
+  pixels.reset(full, 0);
+  const std::size_t slots = static_cast<std::size_t>(chunk / grid) + 1;
+  std::vector<Renderer::Frame> frames(slots);
+  std::vector<char> frame_ready(slots);
+  std::vector<std::uint64_t> masks(slots);
+  std::vector<std::int64_t> mask_owner(slots);  // which (chunk, tile) a cached mask belongs to
+  std::int64_t owner = 0;
   Events pending;
   result.events.reserve(static_cast<std::size_t>(config.duration_s * 1e6));
-  std::size_t tile_renders = 0;
+  std::size_t samples = 0;
   for (Nanoseconds chunk_start = 0; chunk_start < duration; chunk_start += chunk) {
     const Nanoseconds chunk_end = std::min(duration, chunk_start + chunk);
+    const std::int64_t last_slot = (chunk_end - chunk_start + grid - 1) / grid;
+    auto slot_time = [&](std::int64_t j) { return std::min(chunk_end, chunk_start + j * grid); };
+    std::fill(frame_ready.begin(), frame_ready.end(), 0);
     pending.clear();
-    for (int k = 0; k < tiles; ++k) {
-      TileClock& clock = clocks[static_cast<std::size_t>(k)];
+    for (int tile = 0; tile < renderer.tile_count(); ++tile) {
+      ++owner;
       int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-      renderer.tile_rect(k, x0, y0, x1, y1);
-      while (clock.t < chunk_end) {
-        const Nanoseconds t_next = std::min(chunk_end, clock.t + std::max<Nanoseconds>(1000, from_seconds(clock.dt)));
-        const CameraState s = state_at(t_next);
-        renderer.render_tile(s.R, s.p, k, next.data(), next_surface.data());
-        ++tile_renders;
-        // A pixel whose visible surface changed (an occluding edge passed its centre) jumps however
-        // short the step: it is left out of the bound, or the tile would be stuck at min_dt_s.
-        double max_change = 0;
-        for (std::size_t i = 0; i < clock.previous.size(); ++i) {
-          if (next_surface[i] != clock.surface[i]) continue;
-          max_change = std::max(max_change, static_cast<double>(std::abs(next[i] - clock.previous[i])));
+      renderer.tile_rect(tile, x0, y0, x1, y1);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          PixelClock& c = clocks[static_cast<std::size_t>(y * width + x)];
+          std::int64_t slot = 0;
+          while (slot < last_slot) {
+            const std::int64_t steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(c.dt_ns / static_cast<double>(grid)));
+            const std::int64_t next = std::min(last_slot, slot + steps);
+            const std::size_t n = static_cast<std::size_t>(next);
+            if (!frame_ready[n]) {
+              const CameraState s = state_at(slot_time(next));
+              renderer.prepare(s.R, s.p, frames[n]);
+              frame_ready[n] = 1;
+            }
+            if (mask_owner[n] != owner) {
+              masks[n] = renderer.tile_mask(frames[n], tile);
+              mask_owner[n] = owner;
+            }
+            std::uint8_t surface = 0;
+            const float value = renderer.shade(frames[n], masks[n], x, y, surface);
+            ++samples;
+            const double change = std::abs(static_cast<double>(value - c.previous));
+            // A pixel whose visible surface changed (an occluding edge passed its centre) jumps
+            // however short the step: it is not held to the bound.
+            if (change > bound && surface == c.surface && next - slot > 1) {
+              c.dt_ns = std::max(static_cast<double>(grid), c.dt_ns * 0.9 * bound / change);
+              ++result.retried_renders;
+              continue;
+            }
+            pixels.step_pixel(x, y, value, slot_time(slot), slot_time(next), pending);
+            c.previous = value;
+            c.surface = surface;
+            slot = next;
+            c.dt_ns = std::clamp(c.dt_ns * std::min(2.0, 0.8 * bound / std::max(change, 1e-9)), static_cast<double>(grid),
+                                 static_cast<double>(chunk));
+          }
         }
-        if (max_change > bound && clock.dt > config.min_dt_s) {
-          clock.dt = std::max(config.min_dt_s, clock.dt * 0.9 * bound / max_change);
-          ++result.retried_renders;
-          continue;
-        }
-        pixels.step_region(x0, y0, x1, y1, next.data(), clock.t, t_next, pending);
-        std::copy(next.begin(), next.begin() + static_cast<std::ptrdiff_t>(clock.previous.size()), clock.previous.begin());
-        std::copy(next_surface.begin(), next_surface.begin() + static_cast<std::ptrdiff_t>(clock.surface.size()), clock.surface.begin());
-        clock.t = t_next;
-        clock.dt = std::clamp(clock.dt * std::min(2.0, 0.8 * bound / std::max(max_change, 1e-9)), config.min_dt_s, config.max_dt_s);
       }
     }
     pixels.add_noise(chunk_end, pending);
@@ -139,7 +163,7 @@ SimResult simulate(const SimConfig& config) {
     sort_events(pending.begin(), pending.end());
     result.events.insert(result.events.end(), pending.begin(), pending.end());
   }
-  result.renders = tile_renders;
+  result.renders = samples;
 
   // Intensity frames at the APS rate, exposed for the first frame's median.
   std::vector<float> image;

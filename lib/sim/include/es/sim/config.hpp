@@ -48,8 +48,8 @@ struct SimConfig {
   double replay_knot_spacing_s = 0.05;
   double replay_smoothing = 1e-3;
   EventSettings events;
-  double max_log_change = 1.0;  ///< per render step, as a fraction of min(contrast_on, contrast_off)
-  double min_dt_s = 2e-5, max_dt_s = 5e-3;
+  double max_log_change = 0.5;  ///< per render step, as a fraction of min(contrast_on, contrast_off)
+  double min_dt_s = 2e-5, max_dt_s = 1e-2;
   double image_rate_hz = 24;
   ImuSettings imu;
   double acc_bias_sigma = 0.02, gyr_bias_sigma = 0.002;  ///< used when no bias vector is given

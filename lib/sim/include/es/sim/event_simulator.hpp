@@ -36,6 +36,8 @@ class EventSimulator {
   /// The same for the pixels [x0, x1) x [y0, y1) only, from their last values (at t_from) to
   /// `values` (row-major over the region, at t_to); crossings only, appended unsorted.
   void step_region(int x0, int y0, int x1, int y1, const float* values, Nanoseconds t_from, Nanoseconds t_to, Events& out);
+  /// One pixel's crossings from its last value (at t_from) to `value` at t_to, appended.
+  void step_pixel(int x, int y, float value, Nanoseconds t_from, Nanoseconds t_to, Events& out);
   /// Background-activity events up to t_to (from where the last call stopped), appended unsorted.
   void add_noise(Nanoseconds t_to, Events& out);
 

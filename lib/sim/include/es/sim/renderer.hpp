@@ -22,6 +22,7 @@ class Renderer {
   /// Square tiles of kTile x kTile pixels (clipped at the image border), row-major.
   static constexpr int kTile = 8;
   int tile_count() const { return tiles_x_ * tiles_y_; }
+  int tile_of(int x, int y) const { return (y / kTile) * tiles_x_ + x / kTile; }
   /// Pixel range of a tile: [x0, x1) x [y0, y1).
   void tile_rect(int tile, int& x0, int& y0, int& x1, int& y1) const;
   /// Renders only one tile, into `out` (row-major over the tile's pixels). `surface`, if given,
@@ -29,6 +30,25 @@ class Renderer {
   void render_tile(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int tile, float* out,
                    std::uint8_t* surface = nullptr) const;
   static constexpr std::uint8_t kNoSurface = 255;
+
+  /// A rectangle moved into the camera frame for one pose; the camera centre is the origin.
+  struct CameraRect {
+    Eigen::Vector3d normal, axis_u, axis_v;
+    double normal_dot_corner, corner_u, corner_v, extent_u, extent_v;
+    const Texture* texture;
+    std::uint8_t id;                     ///< index in the scene
+    double min_x, max_x, min_y, max_y;   ///< normalized-plane bounds of its corners
+    bool partly_behind;                  ///< a corner behind the camera: bounds unknown, every tile
+  };
+  /// The scene as seen from one pose: the rectangles that can be seen, in the camera frame.
+  struct Frame {
+    std::vector<CameraRect> rects;
+  };
+  void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame) const;
+  /// Bit k set: frame.rects[k] may cover some pixel of the tile.
+  std::uint64_t tile_mask(const Frame& frame, int tile) const;
+  /// Log intensity of one pixel, looking only at the rectangles of `mask`.
+  float shade(const Frame& frame, std::uint64_t mask, int x, int y, std::uint8_t& surface) const;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -43,14 +63,6 @@ class Renderer {
   std::vector<double> ray_norm_;        ///< |ray|
   std::vector<double> pixel_angle_;     ///< angular size of the pixel, radians
   std::vector<TileBounds> tiles_;
-
-  struct CameraRect;
-  /// The scene's rectangles in the camera frame that can be seen, with a mask of those that may
-  /// cover each tile in [first_tile, last_tile].
-  void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int first_tile, int last_tile,
-               std::vector<CameraRect>& rects, std::vector<std::uint64_t>& masks) const;
-  void shade_tile(const std::vector<CameraRect>& rects, std::uint64_t mask, int tile, float* out, int stride,
-                  std::uint8_t* surface) const;
 };
 
 }  // namespace es::sim

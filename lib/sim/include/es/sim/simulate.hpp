@@ -18,7 +18,7 @@ struct SimResult {
   std::vector<Nanoseconds> image_times;
   std::vector<std::vector<std::uint8_t>> images;  ///< 8-bit frames, row-major
   std::size_t retried_renders = 0;  ///< of which thrown away because a pixel moved too far
-  std::size_t renders = 0;  ///< tile render samples of the event model (Renderer::kTile squared pixels each)
+  std::size_t renders = 0;  ///< pixel samples rendered for the event model
   Eigen::Vector3d acc_bias_start = Eigen::Vector3d::Zero(), gyr_bias_start = Eigen::Vector3d::Zero();
   double threshold_on_mean = 0, threshold_off_mean = 0;
 };
