@@ -59,32 +59,69 @@ Correspondences correspondences(const std::vector<Track>& tracks, int frame_a, i
   return c;
 }
 
-/// The five-point relative pose of frame b seen from frame a, |t| = 1; false with a reason if the
-/// essential matrix is not supported by enough inliers.
-bool relative_pose(const Correspondences& c, const SfmOptions& options, CameraFromReference& b_from_a,
-                   std::string& why) {
+CameraFromReference pose_from_cv(const cv::Mat& R, const cv::Mat& t) {
+  CameraFromReference pose;
+  cv::cv2eigen(R, pose.R);
+  cv::cv2eigen(t, pose.t);
+  pose.t.normalize();
+  pose.known = true;
+  return pose;
+}
+
+/// The five-point pose of b from a at one RANSAC threshold (normalized units); false, with a
+/// reason, when too few correspondences support it in front of both cameras.
+bool five_point(const Correspondences& c, double threshold, const SfmOptions& options, CameraFromReference& pose,
+                int& support, std::string& why) {
   const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
   cv::Mat inliers;
   cv::theRNG().state = kRansacSeed;
-  const cv::Mat E = cv::findEssentialMat(c.a, c.b, identity, cv::RANSAC, 0.999,
-                                         options.essential_threshold_px / options.focal_px, 1000, inliers);
+  const cv::Mat E = cv::findEssentialMat(c.a, c.b, identity, cv::RANSAC, 0.999, threshold, 1000, inliers);
   if (E.rows != 3 || E.cols != 3) {
     why = "no essential matrix (" + std::to_string(E.rows / 3) + " solutions)";
     return false;
   }
   cv::Mat R, t;
-  const int good = cv::recoverPose(E, c.a, c.b, identity, R, t, inliers);
-  if (good < options.min_essential_inliers) {
-    why = "only " + std::to_string(good) + " of " + std::to_string(c.a.size()) +
+  support = cv::recoverPose(E, c.a, c.b, identity, R, t, inliers);
+  if (support < options.min_essential_inliers) {
+    why = "only " + std::to_string(support) + " of " + std::to_string(c.a.size()) +
           " correspondences support the essential matrix in front of both cameras (need " +
           std::to_string(options.min_essential_inliers) + ")";
     return false;
   }
-  // recoverPose: x_b = R x_a + t.
-  cv::cv2eigen(R, b_from_a.R);
-  cv::cv2eigen(t, b_from_a.t);
-  b_from_a.known = true;
+  pose = pose_from_cv(R, t);
   return true;
+}
+
+/// Candidate poses of frame b seen from frame a (x_b = R x_a + t, |t| = 1), for the window to
+/// decide between: the five-point solution and, because a planar scene (a poster, a wall of shapes)
+/// fits two essential matrices about equally well, the physically valid decompositions of the
+/// plane's homography. Empty, with a reason, when E is not supported by enough inliers.
+std::vector<CameraFromReference> relative_pose_candidates(const Correspondences& c, const SfmOptions& options,
+                                                          std::string& why) {
+  const cv::Mat identity = cv::Mat::eye(3, 3, CV_64F);
+  const double threshold = options.essential_threshold_px / options.focal_px;
+  CameraFromReference pose;
+  int good = 0;
+  if (!five_point(c, threshold, options, pose, good, why)) return {};
+  std::vector<CameraFromReference> candidates{pose};
+  cv::Mat homography_inliers;
+  cv::theRNG().state = kRansacSeed;
+  const cv::Mat H = cv::findHomography(c.a, c.b, cv::RANSAC, threshold, homography_inliers, 2000, 0.999);
+  // Only a scene the homography explains about as well as E is planar enough to be ambiguous.
+  if (H.empty() || cv::countNonZero(homography_inliers) < good * 8 / 10) return candidates;
+  std::vector<cv::Mat> rotations, translations, normals;
+  cv::decomposeHomographyMat(H, identity, rotations, translations, normals);
+  std::vector<cv::Point2f> a32, b32;
+  for (std::size_t i = 0; i < c.a.size(); ++i)
+    if (homography_inliers.at<unsigned char>(static_cast<int>(i))) {
+      a32.emplace_back(static_cast<float>(c.a[i].x), static_cast<float>(c.a[i].y));
+      b32.emplace_back(static_cast<float>(c.b[i].x), static_cast<float>(c.b[i].y));
+    }
+  std::vector<int> visible;
+  cv::filterHomographyDecompByVisibleRefpoints(rotations, normals, a32, b32, visible);
+  for (const int i : visible)
+    if (cv::norm(translations[i]) > 1e-9) candidates.push_back(pose_from_cv(rotations[i], translations[i]));
+  return candidates;
 }
 
 /// Linear (DLT) triangulation from every posed view; accepted when in front of all of them and
@@ -166,6 +203,50 @@ std::string describe_no_reference(const std::vector<Track>& tracks, int newest, 
   return s.str();
 }
 
+
+/// Everything after the reference pair's relative pose: triangulation, PnP outwards from l, and
+/// the bundle adjustment. `tracks` is this attempt's own copy.
+struct Reconstruction {
+  bool ok = false;
+  std::string failure;
+  std::vector<CameraFromReference> poses;
+  std::vector<Track> tracks;
+  double rms_px = 0;
+};
+
+Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const CameraFromReference& newest_from_l,
+                           const SfmOptions& options) {
+  Reconstruction r;
+  const int newest = frames - 1;
+  const double max_error = options.max_reprojection_px / options.focal_px;
+  std::vector<CameraFromReference> poses(frames);
+  poses[l].known = true;  // identity
+  poses[newest] = newest_from_l;
+  triangulate_all(tracks, poses, max_error);
+  // PnP outwards from l, each frame starting from its neighbour's pose, triangulating as we go.
+  for (int i = l + 1; i < newest; ++i) {
+    if (!solve_pnp(tracks, i, poses[i - 1], options.min_pnp_points, poses[i], r.failure)) return r;
+    triangulate_all(tracks, poses, max_error);
+  }
+  for (int i = l - 1; i >= 0; --i) {
+    if (!solve_pnp(tracks, i, poses[i + 1], options.min_pnp_points, poses[i], r.failure)) return r;
+    triangulate_all(tracks, poses, max_error);
+  }
+  const sfm_detail::BundleAdjustmentReport ba = sfm_detail::bundle_adjust(tracks, poses, l, newest, options);
+  r.rms_px = ba.rms_px;
+  if (!ba.usable) {
+    std::ostringstream s;
+    s << "bundle adjustment: RMS re-projection error " << ba.rms_px << " px over " << ba.residuals
+      << " observations (at most " << options.max_reprojection_rms_px << " px)";
+    r.failure = s.str();
+    return r;
+  }
+  r.ok = true;
+  r.poses = std::move(poses);
+  r.tracks = std::move(tracks);
+  return r;
+}
+
 }  // namespace
 
 SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options) {
@@ -175,67 +256,51 @@ SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOp
     result.failure = "the window holds " + std::to_string(n) + " frames (need at least 2)";
     return result;
   }
-  std::vector<Track> tracks = collect_tracks(window);
+  const std::vector<Track> tracks = collect_tracks(window);
   const int newest = n - 1;
-  const double max_error = options.max_reprojection_px / options.focal_px;
 
   // The oldest frame with enough correspondences, parallax and a well-supported relative pose.
-  std::vector<CameraFromReference> poses(n);
   int l = -1;
+  std::vector<CameraFromReference> candidates;
   std::string last_pose_failure;
   for (int i = 0; i < newest && l < 0; ++i) {
     const Correspondences c = correspondences(tracks, i, newest);
     if (static_cast<int>(c.a.size()) < options.min_correspondences) continue;
     if (c.mean_parallax * options.focal_px <= options.min_parallax_px) continue;
-    CameraFromReference newest_from_i;
-    if (!relative_pose(c, options, newest_from_i, last_pose_failure)) continue;
-    l = i;
-    poses[newest] = newest_from_i;
+    candidates = relative_pose_candidates(c, options, last_pose_failure);
+    if (!candidates.empty()) l = i;
   }
   if (l < 0) {
     result.failure = last_pose_failure.empty() ? describe_no_reference(tracks, newest, options)
                                                : "relative pose to the newest frame: " + last_pose_failure;
     return result;
   }
-  poses[l].R.setIdentity();
-  poses[l].t.setZero();
-  poses[l].known = true;
-  triangulate_all(tracks, poses, max_error);
 
-  // PnP outwards from l, each frame starting from its neighbour's pose, triangulating as we go.
-  std::string why;
-  for (int i = l + 1; i < newest; ++i) {
-    if (!solve_pnp(tracks, i, poses[i - 1], options.min_pnp_points, poses[i], why)) {
-      result.failure = why;
-      return result;
+  // Every candidate is carried through the whole window; the one it supports best wins.
+  Reconstruction best;
+  std::string failures;
+  for (const CameraFromReference& candidate : candidates) {
+    Reconstruction r = reconstruct(tracks, n, l, candidate, options);
+    if (!r.ok) {
+      failures += (failures.empty() ? "" : "; ") + r.failure;
+      continue;
     }
-    triangulate_all(tracks, poses, max_error);
+    if (!best.ok || r.rms_px < best.rms_px) best = std::move(r);
   }
-  for (int i = l - 1; i >= 0; --i) {
-    if (!solve_pnp(tracks, i, poses[i + 1], options.min_pnp_points, poses[i], why)) {
-      result.failure = why;
-      return result;
-    }
-    triangulate_all(tracks, poses, max_error);
-  }
-
-  const sfm_detail::BundleAdjustmentReport ba = sfm_detail::bundle_adjust(tracks, poses, l, newest, options);
-  if (!ba.usable) {
-    std::ostringstream s;
-    s << "bundle adjustment: RMS re-projection error " << ba.rms_px << " px over " << ba.residuals
-      << " observations (at most " << options.max_reprojection_rms_px << " px)";
-    result.failure = s.str();
+  if (!best.ok) {
+    result.failure = failures;
     return result;
   }
 
   result.success = true;
   result.reference_index = l;
-  for (const CameraFromReference& pose : poses) {
+  result.reprojection_rms_px = best.rms_px;
+  for (const CameraFromReference& pose : best.poses) {
     // The pose maps reference points into the camera; the result gives the camera in the reference.
     result.q_ref_cam.emplace_back(Eigen::Quaterniond(pose.R.transpose()).normalized());
     result.p_ref_cam.push_back(-pose.R.transpose() * pose.t);
   }
-  for (const Track& track : tracks)
+  for (const Track& track : best.tracks)
     if (track.triangulated) result.points[track.id] = track.point;
   return result;
 }

@@ -19,7 +19,10 @@ struct SfmOptions {
   int min_correspondences = 20;   ///< shared features between l and the newest frame
   double focal_px = 460;          ///< virtual focal length turning normalized units into px
   int ba_max_iterations = 50;     ///< fixed count: deterministic
-  double essential_threshold_px = 0.3;  ///< five-point RANSAC threshold, px at focal_px
+  /// Five-point and homography RANSAC threshold, px at focal_px. VINS-Mono's 0.3 is 0.13 px of a
+  /// DAVIS240C (fx ~ 200): on event-frame tracks of the planar ECD scenes it keeps too few inliers
+  /// to pin E down; 6 (2.6 DAVIS px) gave correct windows on every es-sim poster window tried.
+  double essential_threshold_px = 6;
   int min_essential_inliers = 12;       ///< correspondences supporting E in front of both cameras
   int min_pnp_points = 15;              ///< triangulated points a frame must see for its PnP
   double max_reprojection_px = 10;      ///< px at focal_px: a triangulated point must re-project this well in every view
@@ -35,6 +38,8 @@ struct SfmResult {
   std::vector<Eigen::Vector3d> p_ref_cam;
   /// Triangulated feature positions in the reference frame, by feature id.
   std::map<int, Eigen::Vector3d> points;
+  /// RMS re-projection error after the bundle adjustment, px at focal_px.
+  double reprojection_rms_px = 0;
 };
 
 /// `window` holds the frames in time order (oldest first), as the tracker produced them.
