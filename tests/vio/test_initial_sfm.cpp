@@ -61,6 +61,15 @@ SfmErrors compare_with_truth(const SyntheticScene& scene, const std::vector<Feat
   return e;
 }
 
+/// SfM on the window starting at frame `first`, compared with the truth.
+::testing::AssertionResult solve_and_compare(const SyntheticScene& scene, std::size_t first, SfmErrors& errors) {
+  const std::vector<FeatureFrame> window = window_of(scene, first);
+  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
+  if (!sfm.success) return ::testing::AssertionFailure() << "window from frame " << first << ": " << sfm.failure;
+  errors = compare_with_truth(scene, window, sfm);
+  return ::testing::AssertionSuccess();
+}
+
 TEST(InitialSfm, RecoversTheTruePosesAndPointsUpToScaleFromNoiseFreeTracks) {
   const SyntheticScene scene;
   const std::vector<FeatureFrame> window = window_of(scene);
@@ -88,10 +97,8 @@ TEST(InitialSfm, ResolvesThePlanarSceneAmbiguityWithTheWholeWindow) {
   options.depth_min_m = options.depth_max_m = 2.5;
   const SyntheticScene scene(options);
   for (const std::size_t first : {0u, 30u, 60u}) {
-    const std::vector<FeatureFrame> window = window_of(scene, first);
-    const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
-    ASSERT_TRUE(sfm.success) << sfm.failure;
-    const SfmErrors e = compare_with_truth(scene, window, sfm);
+    SfmErrors e;
+    ASSERT_TRUE(solve_and_compare(scene, first, e));
     EXPECT_LT(e.max_rotation_rad, 1e-6) << "window from frame " << first;
     EXPECT_LT(e.max_position_rel, 1e-6) << "window from frame " << first;
   }
@@ -102,10 +109,8 @@ TEST(InitialSfm, StaysCloseToTheTruthWithHalfAPixelOfNoise) {
   options.pixel_noise_px = 0.5;
   const SyntheticScene scene(options);
   for (const std::size_t first : {0u, 40u, 80u}) {
-    const std::vector<FeatureFrame> window = window_of(scene, first);
-    const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
-    ASSERT_TRUE(sfm.success) << sfm.failure;
-    const SfmErrors e = compare_with_truth(scene, window, sfm);
+    SfmErrors e;
+    ASSERT_TRUE(solve_and_compare(scene, first, e));
     // Converged bundle adjustments reach 0.003-0.011 rad and 3-10 % of the window's extent here
     // (the larger figures with the loose 6 px five-point threshold): the uncertainty of a
     // one-second window seen by a 240-pixel camera at 0.5 px.
