@@ -20,6 +20,8 @@ constexpr double kVirtualFocal = 460.0;
 constexpr double kPixelSigma = 1.5;
 constexpr int kMinTrackedForParallax = 20;
 constexpr double kMinDepth = 0.1;
+// Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono uses the same rule).
+constexpr std::size_t kMinObservations = 4;
 
 class StageClock {
  public:
@@ -210,7 +212,10 @@ bool Estimator::initialize() {
   std::vector<FeatureFrame> window;
   for (const Frame& f : frames_) window.push_back(f.features);
   const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
-  if (!sfm.success) return false;
+  if (!sfm.success) {
+    init_failure_ = "structure from motion: " + sfm.failure;
+    return false;
+  }
 
   std::vector<AlignmentFrame> align(frames_.size());
   for (std::size_t k = 0; k < frames_.size(); ++k) {
@@ -223,7 +228,10 @@ bool Estimator::initialize() {
   const Eigen::Vector3d bg = estimate_gyro_bias_correction(align);
   for (std::size_t k = 1; k < frames_.size(); ++k) frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), bg);
   const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.g_norm);
-  if (!result.success || result.scale <= 0) return false;
+  if (!result.success || result.scale <= 0) {
+    init_failure_ = "visual-inertial alignment: " + result.failure;
+    return false;
+  }
 
   // World: gravity along -z, the origin at the first window frame's body.
   const Eigen::Matrix3d R_w_c0 =
@@ -245,7 +253,7 @@ bool Estimator::initialize() {
 void Estimator::triangulate() {
   // Linear (DLT) triangulation from every observation, for tracks without a depth yet.
   for (auto& [id, track] : tracks_) {
-    if (track.inv_depth > 0 || track.observations.size() < 2) continue;
+    if (track.inv_depth > 0 || track.observations.size() < kMinObservations) continue;
     Eigen::MatrixXd A(2 * track.observations.size(), 4);
     const int anchor = track.observations.front().frame;
     const Eigen::Matrix3d R_w_c0 = R(anchor) * R_bc_;
@@ -306,7 +314,7 @@ void Estimator::optimize() {
   // The problem owns the one loss shared by all reprojection factors.
   int visual = 0;
   for (auto& [id, track] : tracks_) {
-    if (track.inv_depth <= 0 || track.observations.size() < 2) continue;
+    if (track.inv_depth <= 0 || track.observations.size() < kMinObservations) continue;
     const Observation& a = track.observations.front();
     const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
     for (std::size_t i = 1; i < track.observations.size(); ++i) {
@@ -385,7 +393,8 @@ void Estimator::marginalize_and_slide(bool keyframe) {
       }
       const double sqrt_info = kVirtualFocal / kPixelSigma;
       for (auto& [id, track] : tracks_) {
-        if (track.inv_depth <= 0 || track.observations.size() < 2 || track.observations.front().frame != 0) continue;
+        if (track.inv_depth <= 0 || track.observations.size() < kMinObservations || track.observations.front().frame != 0)
+          continue;
         const Observation& a = track.observations.front();
         const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[0].td};
         for (std::size_t i = 1; i < track.observations.size(); ++i) {

@@ -54,6 +54,8 @@ class Estimator {
   /// One line per detected failure: time (s) and reason.
   const std::vector<std::string>& failures() const { return failures_; }
   const EstimatorTiming& timing() const { return timing_; }
+  /// Why the latest initialization attempt failed (empty if none failed).
+  const std::string& init_failure() const { return init_failure_; }
 
  private:
   struct Observation {
@@ -108,6 +110,7 @@ class Estimator {
   int reinitializations_ = 0;
   std::vector<std::string> failures_;
   EstimatorTiming timing_;
+  std::string init_failure_;
   Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
 };
