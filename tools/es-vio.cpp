@@ -53,11 +53,7 @@ int main(int argc, char** argv) {
     const es::io::SequenceEntry* entry = catalog.find(dir.filename().string());
     const std::string sensor = entry ? entry->sensor : "DAVIS240C";
 
-    YAML::Node overrides;
-    if (!vio_file.empty()) {
-      const YAML::Node doc = es::io::load_yaml_file(vio_file);
-      overrides = doc["estimator"] ? doc["estimator"] : doc;
-    }
+    const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
     es::vio::VioConfig config = es::vio::make_vio_config(catalog, sensor, overrides, vio_file);
 
     es::io::ReadOptions options;

@@ -29,11 +29,7 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     const es::io::Catalog catalog = es::io::Catalog::load_default();
-    YAML::Node overrides;
-    if (!vio_file.empty()) {
-      const YAML::Node doc = es::io::load_yaml_file(vio_file);
-      overrides = doc["estimator"] ? doc["estimator"] : doc;
-    }
+    const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
     es::vio::VioConfig config = es::vio::make_vio_config(catalog, "DAVIS240C", overrides, vio_file);
     es::io::ReadOptions options;
     options.load_events = false;

@@ -83,6 +83,12 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
   return c;
 }
 
+YAML::Node read_vio_overrides(const std::string& file) {
+  if (file.empty()) return YAML::Node();
+  const YAML::Node doc = io::load_yaml_file(file);
+  return doc["estimator"] ? doc["estimator"] : doc;
+}
+
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
                      const ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();

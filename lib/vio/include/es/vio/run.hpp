@@ -39,6 +39,10 @@ struct VioConfig {
 VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
                           const std::string& overrides_file);
 
+/// The estimator settings of a --vio file: VINS names at the top level or under `estimator:`.
+/// An empty path gives an empty node.
+YAML::Node read_vio_overrides(const std::string& file);
+
 struct FrameInput {
   Nanoseconds t;
   cv::Mat gray;  ///< CV_8UC1, raw (distorted) sensor pixels
