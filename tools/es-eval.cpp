@@ -1,5 +1,7 @@
 // es-eval: scores an estimated trajectory against ground truth with the paper's protocol, and
 // renders the paper's Tables 1 and 2. One mode per run; each mode is one library call and printing.
+#include <unistd.h>
+
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -14,6 +16,8 @@
 #include "es/eval/tables.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/tum.hpp"
+#include "es/sweep/paper.hpp"
+#include "es/sweep/pipeline.hpp"
 
 namespace {
 
@@ -95,6 +99,8 @@ int main(int argc, char** argv) {
   std::string sequences_yaml = es::default_sequences_yaml().string();
   std::string table1_csv;
   bool table2 = false, markdown = false, csv_table = false;
+  std::string paper_root, paper_out;
+  int paper_jobs = 1;
 
   app.add_option("--groundtruth,-g", pair.groundtruth, "ground-truth TUM file");
   app.add_option("--estimate,-e", pair.estimate, "estimated TUM file");
@@ -117,6 +123,11 @@ int main(int argc, char** argv) {
   app.add_option("--table1", table1_csv,
                  "print Table 1 from a results CSV (sequence,mean_position_error_pct,mean_yaw_error_deg_per_m)");
   app.add_flag("--table2", table2, "print Table 2 (accumulator settings) from the catalog");
+  app.add_option("--paper", paper_root,
+                 "reproduce the paper: run every sequences.yaml sequence found under DATA_ROOT (ECD layout) with "
+                 "its Table 2 settings, print Table 1 beside the paper's columns, and Table 2");
+  app.add_option("--paper-out", paper_out, "with --paper: the sweep directory (default DATA_ROOT/.es-paper)");
+  app.add_option("-j,--jobs", paper_jobs, "with --paper: parallel run processes")->check(CLI::PositiveNumber);
   app.add_flag("--markdown", markdown, "tables as Markdown (default)");
   app.add_flag("--csv", csv_table, "CSV output: one header and row for a pair, or the table as CSV");
   CLI11_PARSE(app, argc, argv);
@@ -124,6 +135,19 @@ int main(int argc, char** argv) {
   return es::run_tool("es-eval", [&] {
     const es::io::Catalog catalog = es::io::Catalog::load(sequences_yaml);
     const bool as_csv = csv_table && !markdown;
+    if (!paper_root.empty()) {
+      // The same cached, resumable machinery as es-sweep paper: finished runs are reused.
+      es::sweep::PaperOptions options;
+      options.out_dir = paper_out;
+      options.execute.jobs = paper_jobs;
+      options.execute.progress = &std::cerr;
+      options.execute.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
+      const es::sweep::Runner runner{"pipeline",
+                                     es::sweep::make_pipeline_run(catalog, es::sweep::default_sim_cache_dir())};
+      const auto report = es::sweep::reproduce_paper(paper_root, catalog, runner, options);
+      std::cout << es::sweep::render_paper_report(report, catalog);
+      return 0;
+    }
     if (!table1_csv.empty()) {
       const auto scores = es::eval::read_scores_csv(table1_csv, catalog);
       std::cout << (as_csv ? es::eval::table1_csv(scores, catalog) : es::eval::table1_markdown(scores, catalog));

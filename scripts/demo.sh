@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job on the built-in default: installs the dependencies, builds es, renders the synthetic
+# twins of the paper's 10 sequences (es-sim, 8 s each) and prints Table 1 for them beside the
+# paper's two columns, and Table 2. Runs are cached: a second call only prints.
+#   scripts/demo.sh [DURATION_S]     (default 8)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+duration=${1:-8}
+scripts/install-deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j2 --target es-sim es-sweep es-eval es-vio es-info
+twins=build/twins-${duration}s
+build/bin/es-sweep render-twins "${twins}" --duration "${duration}"
+build/bin/es-eval --paper "${twins}" -j 2
