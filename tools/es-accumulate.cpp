@@ -6,6 +6,7 @@
 // sequence's own clock (as in events.txt).
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/sequence.hpp"
+#include "es/io/sequence_sensor.hpp"
 
 namespace {
 
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Accumulates a sequence's events into frames (PNG, frames.txt, stats.json) or a comparison picture"};
     std::string sequence_dir, out_dir, settings_file, start_text, end_text, compare_file, at_text;
     std::string catalog_file = es::default_sequences_yaml().string();
-    int width = 0, height = 0;
+    std::optional<int> width, height;
     app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence directory (events.txt)")->required();
     app.add_option("--out", out_dir, "output directory")->required();
     app.add_option("--settings", settings_file, "YAML file with an accumulator: map over the sequence's defaults");
@@ -68,12 +70,12 @@ int main(int argc, char** argv) {
     es::accumulator::AccumulatorSettings settings = es::accumulator::settings_for_directory(catalog, sequence_dir);
     if (!settings_file.empty()) settings = es::accumulator::load_settings_file(settings_file, settings);
 
-    std::filesystem::path dir(sequence_dir);
-    if (!dir.has_filename()) dir = dir.parent_path();
-    const es::io::SequenceEntry* entry = catalog.find(dir.filename().string());
+    const std::filesystem::path dir(sequence_dir);
+    const es::io::SensorSize size =
+        es::io::sensor_size_for(dir, catalog, width, height);
     es::io::ReadOptions options;
-    options.width = width > 0 ? width : entry ? catalog.sensor(entry->sensor).width : 240;
-    options.height = height > 0 ? height : entry ? catalog.sensor(entry->sensor).height : 180;
+    options.width = size.width;
+    options.height = size.height;
     options.require_events = true;
     const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
     if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "es/core/error.hpp"
+#include "es/io/sequence_sensor.hpp"
 #include "es/io/yaml.hpp"
 
 namespace es::accumulator {
@@ -127,10 +128,9 @@ AccumulatorSettings settings_for_unknown_sequence(const io::Catalog& catalog) {
 }
 
 AccumulatorSettings settings_for_directory(const io::Catalog& catalog, const std::filesystem::path& sequence_dir) {
-  std::filesystem::path dir = sequence_dir;
-  if (!dir.has_filename()) dir = dir.parent_path();  // "boxes_6dof/" names boxes_6dof
-  const std::string name = dir.filename().string();
-  if (catalog.find(name) != nullptr) return settings_for_sequence(catalog, name);
+  if (const io::SequenceEntry* entry = io::catalog_entry_for(sequence_dir, catalog)) {
+    return settings_for_sequence(catalog, entry->name);
+  }
   return settings_for_unknown_sequence(catalog);
 }
 
