@@ -1,6 +1,8 @@
 // The whole estimator on noise-free synthetic tracks: it initializes within the first window,
 // tracks the true trajectory with near-zero error, is bit-for-bit repeatable, and survives a
 // stretch without features by reporting a failure and initializing again.
+#include <cstdio>
+
 #include <gtest/gtest.h>
 
 #include "es/core/so3.hpp"
@@ -28,6 +30,7 @@ struct RunOutput {
   int reinitializations = 0;
   std::vector<std::string> failures;
   Nanoseconds initialized_at = -1;
+  double max_acc_bias = 0;  ///< largest |ba| while initialized
 };
 
 /// Feeds the scene frame by frame; frames whose time is in [gap_begin, gap_end) carry no features.
@@ -44,6 +47,7 @@ RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds 
     if (estimator.initialized()) {
       if (out.initialized_at < 0) out.initialized_at = frame.t;
       out.estimated.push_back(estimator.camera_pose());
+      out.max_acc_bias = std::max(out.max_acc_bias, estimator.acc_bias().norm());
     }
   }
   out.reinitializations = estimator.reinitializations();
@@ -111,6 +115,28 @@ TEST(Estimator, SurvivesAGapWithoutFeaturesByReinitializing) {
   while (after < out.estimated.size() && out.estimated[after].t < t0 + from_seconds(2.6)) ++after;
   ASSERT_LT(after + 10, out.estimated.size());
   EXPECT_LT(max_errors(scene, out.estimated, after).first, 0.05);
+}
+
+TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {
+  // 0.5 px pixel noise and the DAVIS IMU noise: the first solves must not push the accelerometer
+  // bias far from the truth (zero here) nor force reinitializations. Before the bias prior, |ba|
+  // reached 2.4 m/s^2 and it reinitialized twice. The error bounds are loose: the initialization
+  // under noise is the weak part (gyroscope bias off by ~0.1 rad/s even with exact IMU readings).
+  SceneOptions options;
+  options.duration_s = 4.0;
+  options.num_landmarks = 300;
+  options.pixel_noise_px = 0.5;
+  options.with_davis_imu_noise();
+  const SyntheticScene scene(options);
+  const RunOutput out = run(scene, config_for(scene));
+  EXPECT_EQ(out.reinitializations, 0) << (out.failures.empty() ? "" : out.failures.front());
+  EXPECT_LT(out.max_acc_bias, 1.0);
+  ASSERT_GT(out.estimated.size(), 60u);
+  const auto [max_p, max_r] = max_errors(scene, out.estimated);
+  EXPECT_LT(max_p, 0.3);
+  EXPECT_LT(max_r, 0.35);
+  std::printf("noisy: max |ba| %.3f m/s^2, max position error %.4f m, max rotation error %.4f rad\n",
+              out.max_acc_bias, max_p, max_r);
 }
 
 }  // namespace

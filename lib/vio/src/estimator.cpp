@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include <Eigen/SVD>
+#include <ceres/normal_prior.h>
 
 #include "es/core/so3.hpp"
 #include "es/vio/factors.hpp"
@@ -22,6 +23,17 @@ constexpr int kMinTrackedForParallax = 20;
 constexpr double kMinDepth = 0.1;
 // Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono uses the same rule).
 constexpr std::size_t kMinObservations = 4;
+// Until a marginalization prior exists nothing but the pre-integrations holds the accelerometer
+// bias, and over a short window it trades freely against the gravity direction: with noisy tracks
+// the first solves after initialization then push it to metres per second squared. A weak prior
+// (zero mean; real IMUs stay well inside this) keeps it plausible; marginalization carries it on.
+constexpr double kAccBiasPriorSigma = 0.2;  // m/s^2
+
+ceres::NormalPrior* make_acc_bias_prior() {
+  ceres::Matrix A = ceres::Matrix::Zero(3, kSpeedBiasSize);
+  A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / kAccBiasPriorSigma;
+  return new ceres::NormalPrior(A, ceres::Vector::Zero(kSpeedBiasSize));
+}
 
 class StageClock {
  public:
@@ -302,6 +314,7 @@ void Estimator::optimize() {
     problem.AddResidualBlock(new PriorFactor(prior_), nullptr, prior_->blocks);
   } else {
     problem.SetParameterBlockConstant(pose_[0].data());
+    problem.AddResidualBlock(make_acc_bias_prior(), nullptr, speed_bias_[0].data());
   }
   for (int k = 1; k <= newest(); ++k) {
     const ImuPreintegration* p = frames_[k].preintegration.get();
@@ -384,6 +397,9 @@ void Estimator::marginalize_and_slide(bool keyframe) {
             drop.push_back(static_cast<int>(b));
         }
         marginalizer.add_factor(std::make_unique<PriorFactor>(prior_), nullptr, prior_->blocks, drop);
+      } else {
+        marginalizer.add_factor(std::unique_ptr<ceres::CostFunction>(make_acc_bias_prior()), nullptr,
+                                {speed_bias_[0].data()}, {0});
       }
       const ImuPreintegration* p = frames_[1].preintegration.get();
       if (p && p->sum_dt > 0 && p->sum_dt <= 10.0) {
