@@ -13,11 +13,14 @@ ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& acc0, const Eigen::V
                                      const ImuNoiseParams& noise)
     : linearized_ba(ba), linearized_bg(bg), noise_(noise), acc0_(acc0), gyr0_(gyr0) {
   // Noise order: acc at the start and end of a step, gyro at start and end, then the bias walks.
+  // Each reading enters two midpoint steps, at half weight in each; treating the two ends of a step
+  // as independent would halve the variance the sum of all steps really has (n^2 T for a density
+  // n, as es-sim draws it), so each end carries twice the reading's variance.
   noise_cov_.setZero();
-  noise_cov_.block<3, 3>(0, 0) = noise.acc_n * noise.acc_n * kI3;
-  noise_cov_.block<3, 3>(3, 3) = noise.gyr_n * noise.gyr_n * kI3;
-  noise_cov_.block<3, 3>(6, 6) = noise.acc_n * noise.acc_n * kI3;
-  noise_cov_.block<3, 3>(9, 9) = noise.gyr_n * noise.gyr_n * kI3;
+  noise_cov_.block<3, 3>(0, 0) = 2.0 * noise.acc_n * noise.acc_n * kI3;
+  noise_cov_.block<3, 3>(3, 3) = 2.0 * noise.gyr_n * noise.gyr_n * kI3;
+  noise_cov_.block<3, 3>(6, 6) = 2.0 * noise.acc_n * noise.acc_n * kI3;
+  noise_cov_.block<3, 3>(9, 9) = 2.0 * noise.gyr_n * noise.gyr_n * kI3;
   noise_cov_.block<3, 3>(12, 12) = noise.acc_w * noise.acc_w * kI3;
   noise_cov_.block<3, 3>(15, 15) = noise.gyr_w * noise.gyr_w * kI3;
   readings_.push_back({0.0, acc0, gyr0});
