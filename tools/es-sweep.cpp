@@ -59,7 +59,7 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
   if (plots) plot_heatmaps(dir, results.plan);
   const auto best = best_runs(results, results.plan.metric);
   std::cout << "Best settings by " << results.plan.metric << " (Table 2)\n\n" << settings_table(results, best).markdown()
-            << "\nTable 1 for those settings\n\n" << scores_table(results, best, catalog).markdown() << "\n"
+            << "\nTable 1 for those settings\n\n" << es::eval::table1_markdown(best_scores(results, best), catalog) << "\n"
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
             << " not finished; " << (dir / "results.csv").string() << "\n";
   return results.missing() == 0 ? 0 : kExitFailure;

@@ -155,7 +155,9 @@ TEST(Results, BestRunPerSequenceIsTheLowestMetricAndFillsBothTables) {
   }
   const std::string table1 = read_text(dir / "best_table1.csv");
   EXPECT_NE(table1.find("poster_6dof,"), std::string::npos);
-  EXPECT_NE(table1.find(",0.21,0.02,0.40,0.16"), std::string::npos) << table1;  // the paper's poster_6dof columns
+  // The paper's poster_6dof columns, proposed then state of the art, for position and for yaw.
+  EXPECT_NE(table1.find(",0.21,0.40,"), std::string::npos) << table1;
+  EXPECT_NE(table1.find(",0.02,0.16,"), std::string::npos) << table1;
   const std::string table2 = read_text(dir / "best_table2.md");
   EXPECT_NE(table2.find("event_window_size"), std::string::npos);
   EXPECT_NE(table2.find("10000"), std::string::npos);

@@ -1,5 +1,7 @@
 #include "es/sweep/paper.hpp"
 
+#include "es/eval/tables.hpp"
+
 #include "es/core/error.hpp"
 
 namespace es::sweep {
@@ -38,7 +40,7 @@ PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Ca
 
 std::string render_paper_report(const PaperReport& report, const io::Catalog& catalog) {
   std::string text = "Table 1: mean position error (% of trajectory length) and mean yaw error (deg/m)\n\n";
-  text += scores_table(report.results, report.best, catalog).markdown();
+  text += eval::table1_markdown(best_scores(report.results, report.best), catalog);
   text += "\nTable 2: accumulator settings\n\n" + settings_table(report.results, report.best).markdown();
   for (std::size_t i = 0; i < report.results.records.size(); ++i) {
     const RunRecord& record = report.results.records[i];

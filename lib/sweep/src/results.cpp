@@ -120,32 +120,25 @@ TextTable settings_table(const Results& results, const std::vector<BestRun>& bes
   return table;
 }
 
-TextTable scores_table(const Results& results, const std::vector<BestRun>& best, const io::Catalog& catalog) {
-  TextTable table;
-  table.header = {"sequence", "es position %", "es yaw deg/m", "paper proposed position %", "paper proposed yaw deg/m",
-                  "paper state of the art position %", "paper state of the art yaw deg/m"};
+std::vector<eval::SequenceScore> best_scores(const Results& results, const std::vector<BestRun>& best) {
+  std::vector<eval::SequenceScore> scores;
   for (const auto& b : best) {
     const RunRecord& record = results.records[b.index];
-    std::vector<std::string> row{b.sequence, metric_cell(record, kPositionMetric, "%.3f"),
-                                 metric_cell(record, kYawMetric, "%.3f")};
-    if (const io::SequenceEntry* entry = catalog.find(b.sequence)) {
-      for (const double v : {entry->proposed.position_pct, entry->proposed.yaw_deg_per_m,
-                             entry->state_of_the_art.position_pct, entry->state_of_the_art.yaw_deg_per_m}) {
-        row.push_back(format_number("%.2f", v));
-      }
-    }
-    table.rows.push_back(std::move(row));
+    const auto position = record.metrics.find(kPositionMetric);
+    const auto yaw = record.metrics.find(kYawMetric);
+    if (position == record.metrics.end() || yaw == record.metrics.end()) continue;
+    scores.push_back({b.sequence, position->second, yaw->second});
   }
-  return table;
+  return scores;
 }
 
 void write_results(const std::filesystem::path& sweep_dir, const Results& results, const io::Catalog& catalog) {
   write_file_atomic(sweep_dir / "results.csv", results_table(results).csv());
   const std::vector<BestRun> best = best_runs(results, results.plan.metric);
-  const TextTable table1 = scores_table(results, best, catalog);
+  const std::vector<eval::SequenceScore> scores = best_scores(results, best);
   const TextTable table2 = settings_table(results, best);
-  write_file_atomic(sweep_dir / "best_table1.md", table1.markdown());
-  write_file_atomic(sweep_dir / "best_table1.csv", table1.csv());
+  write_file_atomic(sweep_dir / "best_table1.md", eval::table1_markdown(scores, catalog));
+  write_file_atomic(sweep_dir / "best_table1.csv", eval::table1_csv(scores, catalog));
   write_file_atomic(sweep_dir / "best_table2.md", table2.markdown());
   write_file_atomic(sweep_dir / "best_table2.csv", table2.csv());
 }

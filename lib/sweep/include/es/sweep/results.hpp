@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "es/eval/tables.hpp"
 #include "es/io/catalog.hpp"
 #include "es/sweep/plan.hpp"
 #include "es/sweep/run.hpp"
@@ -43,8 +44,9 @@ std::vector<BestRun> best_runs(const Results& results, const std::string& metric
 
 /// Table 2: the accumulator (and swept estimator) settings of each best run.
 TextTable settings_table(const Results& results, const std::vector<BestRun>& best);
-/// Table 1: each best run's mean position and yaw error beside the paper's two columns.
-TextTable scores_table(const Results& results, const std::vector<BestRun>& best, const io::Catalog& catalog);
+/// Each best run's mean position and yaw error, for Table 1 beside the paper's two columns
+/// (rendered by es::eval::table1_markdown / table1_csv, which mark the better value).
+std::vector<eval::SequenceScore> best_scores(const Results& results, const std::vector<BestRun>& best);
 
 /// Writes results.csv, best_table1.{md,csv} and best_table2.{md,csv} into the sweep directory.
 void write_results(const std::filesystem::path& sweep_dir, const Results& results, const io::Catalog& catalog);
