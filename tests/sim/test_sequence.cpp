@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "es/core/paths.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -123,4 +125,17 @@ TEST(SimSequence, EveryCatalogTwinConfigurationLoads) {
     EXPECT_EQ(config.name, name);
     EXPECT_DOUBLE_EQ(config.duration_s, 60);
   }
+}
+
+TEST(SimSequence, EveryConfigurationInConfigsSimLoads) {
+  // Beyond the catalog twins: the hdr translation scenes and anything added later must stay valid.
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string text = entry.path().string();
+    if (text.find("replay") != std::string::npos && !es::shared_dir()) continue;  // needs ../shared
+    EXPECT_NO_THROW(es::sim::load_sim_config(entry.path())) << text;
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 12);
 }
