@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fetches and unpacks the Event Camera Dataset sequences of the paper (Mueggler et al., IJRR 2017;
-# CC BY-NC-SA 4.0: for non-commercial research, never commit them) into DATA_ROOT/<sequence>/ in
+# CC BY-NC-SA 3.0: for non-commercial research, never commit them) into DATA_ROOT/<sequence>/ in
 # the layout es reads (events.txt, imu.txt, groundtruth.txt, calib.txt, images/).
 #   scripts/download-ecd.sh DATA_ROOT [SEQUENCE...]     (default: the ten sequences of sequences.yaml)
 # Then: es-sweep paper DATA_ROOT    (or es-eval --paper DATA_ROOT)
