@@ -13,6 +13,7 @@
 
 #include "es/accumulator/frame_generator.hpp"
 #include "es/core/tool.hpp"
+#include "bench_timing.hpp"
 
 namespace {
 
@@ -40,30 +41,6 @@ es::Events sweeping_edges(std::size_t count, std::uint64_t seed) {
   return events;
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-struct Timing {
-  double wall_s = 1e300;
-  double cpu_s = 1e300;  ///< this thread's CPU time: what one core costs on a machine shared with others
-};
-
-template <typename Body>
-Timing fastest_run(int repeats, Body body) {
-  Timing fastest;
-  for (int r = 0; r < repeats; ++r) {
-    const double cpu_begin = thread_cpu_seconds();
-    const auto begin = std::chrono::steady_clock::now();
-    body();
-    fastest.wall_s = std::min(fastest.wall_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
-    fastest.cpu_s = std::min(fastest.cpu_s, thread_cpu_seconds() - cpu_begin);
-  }
-  return fastest;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,7 +62,7 @@ int main(int argc, char** argv) {
                 kHeight);
     // Frame production events/s counts the events the frames used (N per frame at most); the
     // real-time factor is seconds of stream turned into frames per second. Figures are per second
-    // of this thread's CPU time (wall-clock figures in brackets: lower when the cores are shared).
+    // of this (single-threaded) process's CPU time (wall-clock figures in brackets: lower when the cores are shared).
     std::printf("%-12s %-8s %26s %28s %10s %10s\n", "decay", "polarity", "inner loop ev/s [wall]",
                 "frame production ev/s [wall]", "frames/s", "real-time");
     using es::accumulator::DecayFunction;
@@ -102,12 +79,12 @@ int main(int argc, char** argv) {
         es::accumulator::Accumulator accumulator(settings, kWidth, kHeight);
         // Short runs, many of them: on shared cores the fastest one is the one nobody interrupted.
         const std::size_t chunk = std::min<std::size_t>(events.size(), 1'000'000);
-        const Timing inner = fastest_run(10 * repeats, [&] {
+        const es::bench::Timing inner = es::bench::best_of(10 * repeats, [&] {
           accumulator.reset();
           accumulator.accumulate(events.data(), events.data() + chunk);
         });
         std::size_t frames = 0, events_used = 0;
-        const Timing production = fastest_run(repeats, [&] {
+        const es::bench::Timing production = es::bench::best_of(repeats, [&] {
           es::accumulator::FrameGenerator generator(settings, events, kWidth, kHeight);
           es::accumulator::Frame frame;
           frames = 0;

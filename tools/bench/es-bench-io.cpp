@@ -9,10 +9,10 @@
 #include <functional>
 #include <random>
 
-#include <sys/resource.h>
 
 #include <CLI/CLI.hpp>
 
+#include "bench_timing.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/event_cache.hpp"
 #include "es/io/events_text.hpp"
@@ -36,29 +36,8 @@ es::Events synthetic_events(std::size_t count, std::uint64_t seed) {
 
 // Wall-clock and CPU seconds of the fastest run. The machine is shared: CPU time (user + system of
 // this single-threaded process) is the figure for "one core"; wall time includes waiting for it.
-struct Timing {
-  double wall_s = 1e300;
-  double cpu_s = 1e300;
-};
-
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
-}
-
-Timing best_of(int repeats, const std::function<void()>& body) {
-  Timing best;
-  for (int i = 0; i < repeats; ++i) {
-    const double cpu_start = cpu_seconds();
-    const auto start = std::chrono::steady_clock::now();
-    body();
-    best.wall_s = std::min(best.wall_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    best.cpu_s = std::min(best.cpu_s, cpu_seconds() - cpu_start);
-  }
-  return best;
-}
+using es::bench::best_of;
+using es::bench::Timing;
 
 void print(const char* what, const Timing& timing, double million_events, double megabytes) {
   std::printf("%-44s wall %7.3f s %7.1f M events/s %8.1f MB/s | cpu %7.3f s %7.1f M events/s %8.1f MB/s\n", what,

@@ -12,17 +12,12 @@
 
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
+#include "bench_timing.hpp"
 #include "es/core/tool.hpp"
 #include "es/sim/simulate.hpp"
 
-namespace {
-
-double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
-double wall_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
+using es::bench::cpu_seconds;
+using es::bench::wall_seconds;
 
 int main(int argc, char** argv) {
   return es::run_tool("es-bench-sim", [&]() {
