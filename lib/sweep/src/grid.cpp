@@ -1,10 +1,12 @@
 #include "es/sweep/grid.hpp"
 
+
 #include <algorithm>
 #include <set>
 
 #include "es/core/error.hpp"
 #include "es/io/yaml.hpp"
+#include "es/vio/run.hpp"
 
 namespace es::sweep {
 namespace {
@@ -37,10 +39,8 @@ void check_settings_map(const std::string& file, const YAML::Node& map, const st
 }  // namespace
 
 const std::vector<std::string>& vio_setting_names() {
-  static const std::vector<std::string> names = {
-      "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
-      "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
-      "frame_rate_hz"};
+  // The estimator's own list, so a grid accepts exactly what make_vio_config does.
+  static const std::vector<std::string> names(vio::vio_setting_keys().begin(), vio::vio_setting_keys().end());
   return names;
 }
 

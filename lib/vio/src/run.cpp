@@ -11,9 +11,7 @@
 
 namespace es::vio {
 
-namespace {
-
-const std::set<std::string>& vio_keys() {
+const std::set<std::string>& vio_setting_keys() {
   static const std::set<std::string> keys = {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
@@ -21,11 +19,13 @@ const std::set<std::string>& vio_keys() {
   return keys;
 }
 
+namespace {
+
 /// Applies the VINS-named keys of `map` (all optional) over `c`, validating ranges.
 void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   if (!map || map.IsNull()) return;
   if (!map.IsMap()) io::yaml_fail(file, map, "estimator", "a map of estimator settings");
-  io::yaml_check_keys(file, map, vio_keys(), "estimator");
+  io::yaml_check_keys(file, map, vio_setting_keys(), "estimator");
   auto positive = [&](const char* key, double value) {
     if (!(value > 0)) io::yaml_fail(file, map[key], key, "a positive number");
     return value;

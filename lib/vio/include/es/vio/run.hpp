@@ -4,6 +4,7 @@
 // deterministic: a fixed number of solver iterations, single-threaded, no wall-clock limits.
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,9 @@ struct VioConfig {
   double td = 0.0025;  ///< seconds, t_imu = t_cam + td
   double frame_rate_hz = 30;
 };
+
+/// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
+const std::set<std::string>& vio_setting_keys();
 
 /// Builds a VioConfig from sequences.yaml defaults for `sensor`, then applies `overrides` (a map of
 /// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
