@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Runs the visual-inertial estimator on a sequence and writes its trajectory (TUM)"};
     std::string sequence_dir, out_file, settings_file, vio_file, frames_kind = "events", output_frame = "camera";
     std::string catalog_file = es::default_sequences_yaml().string();
+    std::string states_file;
     bool json = false;
     app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence directory")->required();
     app.add_option("--out", out_file, "trajectory file (TUM)")->required();
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     app.add_option("--output-frame", output_frame, "camera (as ECD ground truth) or body (IMU)")
         ->check(CLI::IsMember({"camera", "body"}));
     app.add_option("--sequences", catalog_file, "catalog (sequences.yaml)");
+    app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
     app.add_flag("--json", json, "print a JSON summary on stdout");
     try {
       app.parse(argc, argv);
@@ -107,6 +109,7 @@ int main(int argc, char** argv) {
 
     es::io::write_tum(out_file, output_frame == "camera" ? result.camera_trajectory : result.body_trajectory);
 
+    if (!states_file.empty()) es::vio::write_states_csv(states_file, result.states);
     const es::vio::VioRunStats& s = result.stats;
     if (json) {
       nlohmann::ordered_json j;

@@ -54,12 +54,22 @@ TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
 
   const fs::path traj = work / "traj.txt";
   const std::string vio_out =
-      run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() + " --json 2>/dev/null", status);
+      run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() +
+                      " --states " + (work / "states.csv").string() + " --json 2>/dev/null",
+                  status);
   ASSERT_EQ(status, 0) << vio_out;
   const nlohmann::json vio = nlohmann::json::parse(vio_out);
   EXPECT_GE(vio["initialized_at_s"].get<double>(), 0.0);
   EXPECT_LT(vio["initialized_at_s"].get<double>(), 3.0);
   EXPECT_GT(vio["poses"].get<int>(), 100);
+  // One state row per pose, after the header.
+  std::ifstream states(work / "states.csv");
+  std::string line;
+  std::getline(states, line);
+  EXPECT_EQ(line, "t,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,td");
+  int rows = 0;
+  while (std::getline(states, line)) ++rows;
+  EXPECT_EQ(rows, vio["poses"].get<int>());
 
   const std::string eval_out = run_capture((bin / "es-eval").string() + " --groundtruth " +
                                                (seq / "groundtruth.txt").string() + " --estimate " + traj.string() +

@@ -4,7 +4,9 @@
 #include <set>
 #include <sstream>
 
+#include "es/core/atomic_file.hpp"
 #include "es/core/error.hpp"
+#include "es/core/time.hpp"
 #include "es/io/yaml.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
@@ -89,6 +91,19 @@ YAML::Node read_vio_overrides(const std::string& file) {
   return doc["estimator"] ? doc["estimator"] : doc;
 }
 
+void write_states_csv(const std::string& file, const std::vector<VioFrameState>& states) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "t,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,td\n";
+  for (const VioFrameState& s : states) {
+    out << format_seconds(s.t);
+    for (const Eigen::Vector3d* v : {&s.velocity, &s.acc_bias, &s.gyr_bias})
+      for (int i = 0; i < 3; ++i) out << ',' << (*v)(i);
+    out << ',' << s.td << '\n';
+  }
+  write_file_atomic(file, out.str());
+}
+
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
                      const ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -121,6 +136,8 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       if (result.stats.initialized_at_s < 0) result.stats.initialized_at_s = to_seconds(frame.t - first_t);
       result.camera_trajectory.push_back(estimator.camera_pose());
       result.body_trajectory.push_back(estimator.body_pose());
+      result.states.push_back({result.body_trajectory.back().t, estimator.velocity(), estimator.acc_bias(),
+                               estimator.gyr_bias(), estimator.td()});
     }
     if (progress && imu_end > first_t) progress(std::min(1.0, to_seconds(frame.t - first_t) / to_seconds(imu_end - first_t)));
   }

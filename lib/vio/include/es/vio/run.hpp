@@ -67,11 +67,24 @@ struct VioRunStats {
   std::map<std::string, double> stage_ms;     ///< mean ms per frame: tracking, preintegration, optimization, marginalization
 };
 
+/// The estimator's state at one frame after initialization (es-vio --states writes these as CSV).
+struct VioFrameState {
+  Nanoseconds t = 0;  ///< physical time of the frame (stamp + td)
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< world frame, m/s
+  Eigen::Vector3d acc_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();
+  double td = 0;  ///< s
+};
+
 struct VioRunResult {
   Trajectory camera_trajectory;  ///< world_T_cam per frame after initialization (ECD convention)
   Trajectory body_trajectory;    ///< world_T_body, same stamps
+  std::vector<VioFrameState> states;  ///< same stamps
   VioRunStats stats;
 };
+
+/// Writes `states` as CSV (t,vx,vy,vz,bax,bay,baz,bgx,bgy,bgz,td; t in seconds), atomically.
+void write_states_csv(const std::string& file, const std::vector<VioFrameState>& states);
 
 using ProgressCallback = std::function<void(double done_fraction)>;
 
