@@ -16,7 +16,12 @@ sensors:
                  0.01194681, 0.99991433, 0.00534932, -0.00591917,
                  -0.00451823, -0.00529567, 0.99997577, 0.02987307,
                  0, 0, 0, 1]
+    # The estimator's IMU noise (continuous-time densities), from the authors' VINS configuration:
+    # inflated well above the device's, as VINS configurations are, for unmodelled errors.
     imu: {rate_hz: 1000, acc_n: 0.1, gyr_n: 0.05, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    # What the device (InvenSense MPU-6150) does, which es-sim draws: the datasheet's noise
+    # densities, 400 ug/sqrt(Hz) and 0.005 deg/s/sqrt(Hz); the random walks as above.
+    imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
     td: 0.0025            # camera-IMU time offset, s (t_imu = t_cam + td)
     estimate_td: true
     groundtruth_rate_hz: 200

@@ -22,6 +22,10 @@ TEST(Catalog, HoldsThePapersTenSequencesWithTable1And2) {
   EXPECT_DOUBLE_EQ(sensor.camera->fx, 200.9354865692783);
   EXPECT_DOUBLE_EQ(sensor.body_T_cam(2, 3), 0.02987307);
   EXPECT_DOUBLE_EQ(sensor.imu.g_norm, 9.81007);
+  // The estimator's tuning is inflated over what the device does (which es-sim draws).
+  EXPECT_DOUBLE_EQ(sensor.imu.acc_n, 0.1);
+  EXPECT_DOUBLE_EQ(sensor.imu_sensor.acc_n, 0.0039);
+  EXPECT_GT(sensor.imu.gyr_n, 100 * sensor.imu_sensor.gyr_n);
   EXPECT_EQ(catalog.estimator()["max_cnt"].as<int>(), 100);
 }
 
@@ -35,4 +39,13 @@ TEST(Catalog, SyntaxErrorNamesFileAndLine) {
     EXPECT_EQ(e.file(), path.string());
     EXPECT_GT(e.line(), 0u);
   }
+}
+
+TEST(Catalog, DeviceImuNoiseDefaultsToTheEstimatorsWhenAbsent) {
+  const auto path = std::filesystem::temp_directory_path() / "es_test_imu_sensor_catalog.yaml";
+  std::ofstream(path) << "sensors:\n  S:\n    width: 10\n    height: 10\n    imu: {acc_n: 0.3, gyr_n: 0.02}\n"
+                         "sequences: {}\n";
+  const auto catalog = es::io::Catalog::load(path);
+  EXPECT_DOUBLE_EQ(catalog.sensor("S").imu_sensor.acc_n, 0.3);
+  EXPECT_DOUBLE_EQ(catalog.sensor("S").imu_sensor.gyr_n, 0.02);
 }

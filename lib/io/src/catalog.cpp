@@ -34,14 +34,17 @@ SensorInfo parse_sensor(const std::string& file, const std::string& name, const 
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) s.body_T_cam(r, c) = m[static_cast<std::size_t>(4 * r + c)];
   }
-  if (const YAML::Node imu = node["imu"]) {
-    s.imu.rate_hz = yaml_get_or<double>(file, imu, "rate_hz", s.imu.rate_hz);
-    s.imu.acc_n = yaml_get_or<double>(file, imu, "acc_n", s.imu.acc_n);
-    s.imu.gyr_n = yaml_get_or<double>(file, imu, "gyr_n", s.imu.gyr_n);
-    s.imu.acc_w = yaml_get_or<double>(file, imu, "acc_w", s.imu.acc_w);
-    s.imu.gyr_w = yaml_get_or<double>(file, imu, "gyr_w", s.imu.gyr_w);
-    s.imu.g_norm = yaml_get_or<double>(file, imu, "g_norm", s.imu.g_norm);
-  }
+  auto read_imu = [&](const YAML::Node& imu, ImuNoise& n) {
+    n.rate_hz = yaml_get_or<double>(file, imu, "rate_hz", n.rate_hz);
+    n.acc_n = yaml_get_or<double>(file, imu, "acc_n", n.acc_n);
+    n.gyr_n = yaml_get_or<double>(file, imu, "gyr_n", n.gyr_n);
+    n.acc_w = yaml_get_or<double>(file, imu, "acc_w", n.acc_w);
+    n.gyr_w = yaml_get_or<double>(file, imu, "gyr_w", n.gyr_w);
+    n.g_norm = yaml_get_or<double>(file, imu, "g_norm", n.g_norm);
+  };
+  if (const YAML::Node imu = node["imu"]) read_imu(imu, s.imu);
+  s.imu_sensor = s.imu;
+  if (const YAML::Node imu = node["imu_sensor"]) read_imu(imu, s.imu_sensor);
   s.td_s = yaml_get_or<double>(file, node, "td", 0.0);
   s.estimate_td = yaml_get_or<bool>(file, node, "estimate_td", false);
   s.groundtruth_rate_hz = yaml_get_or<double>(file, node, "groundtruth_rate_hz", s.groundtruth_rate_hz);

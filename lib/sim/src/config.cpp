@@ -136,12 +136,12 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
                       {"rate_hz", "acc_n", "gyr_n", "acc_w", "gyr_w", "noise", "time_offset_s", "acc_bias", "gyr_bias", "acc_bias_sigma",
                        "gyr_bias_sigma"},
                       "imu");
-  c.imu.rate_hz = positive(file, imu, "rate_hz", sensor.imu.rate_hz);
-  c.imu.acc_n = non_negative(file, imu, "acc_n", sensor.imu.acc_n);
-  c.imu.gyr_n = non_negative(file, imu, "gyr_n", sensor.imu.gyr_n);
-  c.imu.acc_w = non_negative(file, imu, "acc_w", sensor.imu.acc_w);
-  c.imu.gyr_w = non_negative(file, imu, "gyr_w", sensor.imu.gyr_w);
-  c.imu.g_norm = sensor.imu.g_norm;
+  c.imu.rate_hz = positive(file, imu, "rate_hz", sensor.imu_sensor.rate_hz);
+  c.imu.acc_n = non_negative(file, imu, "acc_n", sensor.imu_sensor.acc_n);
+  c.imu.gyr_n = non_negative(file, imu, "gyr_n", sensor.imu_sensor.gyr_n);
+  c.imu.acc_w = non_negative(file, imu, "acc_w", sensor.imu_sensor.acc_w);
+  c.imu.gyr_w = non_negative(file, imu, "gyr_w", sensor.imu_sensor.gyr_w);
+  c.imu.g_norm = sensor.imu_sensor.g_norm;
   c.imu.noise = yaml_get_or<bool>(file, imu, "noise", true);
   c.imu.time_offset_s = yaml_get_or<double>(file, imu, "time_offset_s", 0.0);
   c.acc_bias = vector3(file, imu, "acc_bias");

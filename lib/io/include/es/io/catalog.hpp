@@ -26,7 +26,8 @@ struct SensorInfo {
   int height = 0;
   std::optional<PinholeRadtan> camera;  ///< absent for sensors without a calibration here
   Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();
-  ImuNoise imu;
+  ImuNoise imu;         ///< what the estimator assumes (VINS tuning, inflated for unmodelled errors)
+  ImuNoise imu_sensor;  ///< what the device does (datasheet), which es-sim draws; defaults to `imu`
   double td_s = 0.0;
   bool estimate_td = false;
   double groundtruth_rate_hz = 200;
