@@ -4,7 +4,7 @@
 # regression. Runs are cached by key, so a second call with the same build is instant.
 #   scripts/regression.sh                          check
 #   scripts/regression.sh --update-baseline        the one explicit way to rewrite the baseline
-#   scripts/regression.sh --override accumulator.event_contribution=0.01   (a deliberate degradation)
+#   scripts/regression.sh --override accumulator.event_window_size=500   (a deliberate degradation: too few events to track)
 # ES_BUILD_DIR (default build) is where es-sweep is built; ES_REGRESSION_OUT where runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -23,6 +23,7 @@
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/io/yaml.hpp"
+#include "es/vio/event_frames.hpp"
 #include "es/vio/run.hpp"
 
 int main(int argc, char** argv) {
@@ -77,13 +78,7 @@ int main(int argc, char** argv) {
       if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");
       generator = std::make_unique<es::accumulator::FrameGenerator>(settings, sequence.events, sequence.width,
                                                                      sequence.height);
-      source = [&](es::vio::FrameInput& frame) {
-        es::accumulator::Frame f;
-        if (!generator->next(f)) return false;
-        frame.t = f.t;
-        frame.gray = f.image;
-        return true;
-      };
+      source = es::vio::event_frame_source(*generator);
     } else {
       source = [&](es::vio::FrameInput& frame) {
         if (next_image >= sequence.images.size()) return false;

@@ -117,6 +117,9 @@ TEST(FrameGenerator, NoMotionRepeatsThePreviousFrame) {
   EXPECT_EQ(frames[1].events_in_interval, 1u);
   EXPECT_EQ(frames[1].events_in_slice, 0u);
   EXPECT_EQ(frames[1].t, 200 * kMs);
+  EXPECT_EQ(frames[0].content_t, 15 * kMs);  // mean of 0, 10, 20, 30 ms
+  EXPECT_EQ(frames[1].content_t, frames[0].content_t);  // a repeat shows the same instant
+  EXPECT_EQ(frames[2].content_t, 220 * kMs);
   EXPECT_EQ(cv::countNonZero(frames[0].image != frames[1].image), 0);
   EXPECT_EQ(px(frames[1], 0, 1), 0);  // the lone event is not shown
   EXPECT_EQ(px(frames[2], 1, 1), 128);
@@ -265,6 +268,11 @@ TEST(FrameGenerator, EveryMethodMatchesBruteForceOnARandomStream) {
         }
       }
       ASSERT_EQ(frame.events_in_slice, end - begin) << to_string(method) << " frame " << k;
+      // The content time is the slice's mean event time (in long double: exact at this size).
+      long double sum = 0;
+      for (std::size_t i = begin; i < end; ++i) sum += static_cast<long double>(events[i].t);
+      const Nanoseconds mean = end > begin ? static_cast<Nanoseconds>(sum / static_cast<long double>(end - begin)) : frame.t;
+      EXPECT_NEAR(static_cast<double>(frame.content_t), static_cast<double>(mean), 1.0) << to_string(method) << " frame " << k;
       EXPECT_EQ(cv::countNonZero(frame.image != brute_force_frame(events, begin, end, 0.25)), 0)
           << to_string(method) << " frame " << k;
     }

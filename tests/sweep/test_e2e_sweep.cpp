@@ -42,7 +42,7 @@ TEST(SweepEndToEnd, RealPipelineOnShortTwinsFinishesAndResumes) {
   EXPECT_EQ(execute(dir, plan, pipeline, options).ran, 0u);
 }
 
-TEST(SweepEndToEnd, RegressionGateFailsOnAWrongEventContribution) {
+TEST(SweepEndToEnd, RegressionGateFailsOnTooSmallAnEventWindow) {
   if (!pipeline_available() || !sim_available()) GTEST_SKIP() << pipeline_unavailable_reason() << " (or es_sim missing)";
   const io::Catalog catalog = io::Catalog::load_default();
   const std::filesystem::path dir = fresh_dir("e2e_gate");
@@ -56,7 +56,9 @@ TEST(SweepEndToEnd, RegressionGateFailsOnAWrongEventContribution) {
   ASSERT_FALSE(run_regression(options, catalog, pipeline).regressed);
   options.update_baseline = false;
   EXPECT_FALSE(run_regression(options, catalog, pipeline).regressed);
-  options.overrides = {"accumulator.event_contribution=0.01"};
+  // 500 events per frame are too few to track (an event contribution of 0.01, the first choice
+  // here, stopped degrading the estimate once frames were timed by their events).
+  options.overrides = {"accumulator.event_window_size=500"};
   EXPECT_TRUE(run_regression(options, catalog, pipeline).regressed);
 }
 

@@ -50,7 +50,7 @@ inline Eigen::Matrix4d davis240c_body_T_cam() {
   return T;
 }
 
-/// The DAVIS240C IMU noise (VINS-Mono continuous-time densities).
+/// The IMU noise the estimator assumes for the DAVIS240C (VINS-Mono continuous-time densities).
 inline ImuNoiseParams davis240c_imu_noise() {
   const io::ImuNoise& imu = davis240c().imu;
   ImuNoiseParams n;
@@ -98,13 +98,13 @@ struct SceneOptions {
 
   std::uint64_t seed = 42;
 
-  /// The DAVIS noise levels of sequences.yaml.
+  /// The noise the DAVIS240C's IMU really has (sequences.yaml imu_sensor, what es-sim draws).
   SceneOptions& with_davis_imu_noise() {
-    const ImuNoiseParams n = davis240c_imu_noise();
-    acc_n = n.acc_n;
-    gyr_n = n.gyr_n;
-    acc_w = n.acc_w;
-    gyr_w = n.gyr_w;
+    const io::ImuNoise& device = davis240c().imu_sensor;
+    acc_n = device.acc_n;
+    gyr_n = device.gyr_n;
+    acc_w = device.acc_w;
+    gyr_w = device.gyr_w;
     return *this;
   }
 };

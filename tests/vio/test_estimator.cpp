@@ -118,7 +118,7 @@ TEST(Estimator, SurvivesAGapWithoutFeaturesByReinitializing) {
 }
 
 TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {
-  // 0.5 px pixel noise and the DAVIS IMU noise: the first solves must not push the accelerometer
+  // 0.5 px pixel noise and the DAVIS IMU noise (the device's): the first solves must not push the accelerometer
   // bias far from the truth (zero here) nor force reinitializations. Before the bias prior, |ba|
   // reached 2.4 m/s^2 and it reinitialized twice. The error bounds are loose: the initialization
   // under noise is the weak part (gyroscope bias off by ~0.1 rad/s even with exact IMU readings).

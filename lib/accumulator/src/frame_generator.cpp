@@ -49,6 +49,19 @@ Nanoseconds FrameGenerator::frame_time(long long k) const {
   return t_start_ + static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / settings_.frame_rate_hz));
 }
 
+namespace {
+
+/// Mean of the events' times, exact in integer nanoseconds (offsets from the first event summed
+/// in 128 bits, so no rounding and no overflow); `none` when there are no events.
+Nanoseconds mean_time(const Event* begin, const Event* end, Nanoseconds none) {
+  if (begin == end) return none;
+  __int128 sum = 0;
+  for (const Event* e = begin; e != end; ++e) sum += e->t - begin->t;
+  return begin->t + static_cast<Nanoseconds>(sum / (end - begin));
+}
+
+}  // namespace
+
 bool FrameGenerator::next(Frame& out) {
   const std::size_t window = static_cast<std::size_t>(settings_.event_window_size);
   Nanoseconds t = 0;
@@ -78,6 +91,7 @@ bool FrameGenerator::next(Frame& out) {
   if (k_ > 1 && settings_.no_motion_threshold > 0 && interval < static_cast<std::size_t>(settings_.no_motion_threshold)) {
     out.repeated = true;
     out.image = previous_image_.clone();
+    out.content_t = previous_content_t_;
     return true;
   }
 
@@ -96,6 +110,8 @@ bool FrameGenerator::next(Frame& out) {
   used_end_ = std::max(used_end_, slice_end);
 
   out.events_in_slice = slice_end - slice_begin;
+  out.content_t = mean_time(data + slice_begin, data + slice_end, t);
+  previous_content_t_ = out.content_t;
   accumulator_.render(out.image);
   if (settings_.no_motion_threshold > 0) previous_image_ = out.image.clone();  // the caller may draw on its copy
   return true;

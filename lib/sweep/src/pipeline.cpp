@@ -14,6 +14,7 @@
 #include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/io/sequence.hpp"
+#include "es/vio/event_frames.hpp"
 #include "es/vio/run.hpp"
 #endif
 #if ES_SWEEP_HAS_SIM
@@ -84,13 +85,7 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
       vio::make_vio_config(catalog, run.sequence.sensor, json_to_yaml(run.settings.at("vio")), settings_file);
 
   accumulator::FrameGenerator frames(accumulator_settings, sequence.events, sequence.width, sequence.height);
-  const vio::FrameSource source = [&frames](vio::FrameInput& out) {
-    accumulator::Frame frame;
-    if (!frames.next(frame)) return false;
-    out.t = frame.t;
-    out.gray = frame.image;
-    return true;
-  };
+  const vio::FrameSource source = vio::event_frame_source(frames);
   const vio::VioRunResult result = vio::run_vio(vio_config, source, sequence.imu);
   context.log << "estimator: " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
               << "initialized at " << result.stats.initialized_at_s << " s, " << result.stats.reinitializations

@@ -181,6 +181,11 @@ void Estimator::add_features(const FeatureFrame& frame) {
   for (const FeatureObservation& f : frame.features) {
     Track& track = tracks_[f.id];
     track.observations.push_back({k, f.point, f.velocity});
+    // A corner has no velocity in the frame it was detected in. Its first observation anchors the
+    // track's depth and moves with td like every other, so it takes the velocity over its first
+    // interval instead of standing still while its neighbours move.
+    if (track.observations.size() == 2 && track.observations[0].velocity.isZero())
+      track.observations[0].velocity = f.velocity;
   }
   // A track whose id vanished and came back would not be consecutive: restart it.
   for (auto& [id, track] : tracks_) {
@@ -344,8 +349,11 @@ void Estimator::optimize() {
   options.max_num_iterations = config_.max_num_iterations;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
+  const Eigen::Matrix3d R0_before = R(0);
+  const Eigen::Vector3d P0_before = P(0);
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+  if (prior_) hold_gauge(R0_before, P0_before);
 
   // Tracks that ended up behind the camera lose their depth (re-triangulated later).
   for (auto& [id, track] : tracks_) {
@@ -353,6 +361,27 @@ void Estimator::optimize() {
   }
   for (auto& [id, track] : tracks_) {
     if (track.inv_depth <= 0) track.inv_depth = -1;
+  }
+}
+
+void Estimator::hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before) {
+  // Yaw and position are unobservable: the prior, linearized at older estimates, can still move
+  // the window along them a little on every solve, and over thousands of solves that walk is the
+  // drift. As VINS-Mono does, turn and shift the whole window back so that the oldest frame keeps
+  // the yaw and position it had before the solve; the relative motion and gravity are untouched.
+  const Eigen::Matrix3d R0_after = R(0);
+  const Eigen::Vector3d P0_after = P(0);
+  Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw_zyx(R0_before) - yaw_zyx(R0_after), Eigen::Vector3d::UnitZ())
+                             .toRotationMatrix();
+  // Near a pitch of 90 degrees yaw is undefined: undo the whole rotation of the oldest frame instead.
+  if (std::abs(std::abs(R0_before(2, 0)) - 1.0) < 1e-3 || std::abs(std::abs(R0_after(2, 0)) - 1.0) < 1e-3)
+    turn = R0_before * R0_after.transpose();
+  for (int k = 0; k <= newest(); ++k) {
+    const Eigen::Quaterniond q(turn * R(k));
+    const Eigen::Vector3d p = turn * (P(k) - P0_after) + P0_before;
+    pose_[k] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
+    Eigen::Map<Eigen::Vector3d> v(speed_bias_[k].data());
+    v = turn * v;
   }
 }
 

@@ -38,6 +38,10 @@ struct Frame {
   bool repeated = false;             ///< no motion: a copy of the previous frame's image
   std::size_t events_in_slice = 0;   ///< events the image shows (0 for a repeated frame)
   std::size_t events_in_interval = 0;  ///< events since the previous frame (what no motion tests)
+  /// Mean time of the events the image shows (t when it shows none; the previous frame's for a
+  /// repeated one): the instant an edge's image in the frame stands for, which lags t by about
+  /// half the slice. The estimator times the frame by it.
+  Nanoseconds content_t = 0;
 };
 
 class FrameGenerator {
@@ -71,6 +75,7 @@ class FrameGenerator {
   std::size_t used_end_ = 0;        ///< events before this index were counted in events_used_
   std::size_t events_used_ = 0;
   cv::Mat previous_image_;
+  Nanoseconds previous_content_t_ = 0;
 };
 
 /// Counts over a run of frames, for stats.json and sweep logs.

@@ -79,6 +79,7 @@ class Estimator {
   bool initialize();
   void triangulate();
   void optimize();
+  void hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before);
   bool detect_failure(std::string& reason) const;
   void marginalize_and_slide(bool keyframe);
   void drop_frame(int index);

@@ -1,0 +1,30 @@
+#include "es/vio/event_frames.hpp"
+
+#include <algorithm>
+#include <memory>
+
+namespace es::vio {
+
+FrameSource event_frame_source(accumulator::FrameGenerator& generator) {
+  struct Timing {
+    bool first = true;
+    Nanoseconds lag = 0;     ///< stamp - content time of the latest frame that showed new events
+    Nanoseconds last_t = 0;  ///< the previous time handed on
+  };
+  auto timing = std::make_shared<Timing>();
+  return [&generator, timing](FrameInput& in) {
+    accumulator::Frame frame;
+    if (!generator.next(frame)) return false;
+    const bool shows_new_events = !frame.repeated && frame.events_in_interval > 0;
+    if (shows_new_events) timing->lag = frame.t - frame.content_t;
+    Nanoseconds t = frame.t - timing->lag;
+    if (!timing->first) t = std::max(t, timing->last_t + 1'000'000);
+    timing->first = false;
+    timing->last_t = t;
+    in.t = t;
+    in.gray = frame.image;
+    return true;
+  };
+}
+
+}  // namespace es::vio
