@@ -1,6 +1,6 @@
 // The whole estimator on noise-free synthetic tracks: it initializes within the first window,
 // tracks the true trajectory with near-zero error, is bit-for-bit repeatable, and survives a
-// stretch without features by reporting a failure and initializing again.
+// stretch without features, or of repeated frames, by reporting a failure and initializing again.
 #include <cstdio>
 
 #include <gtest/gtest.h>
@@ -33,16 +33,26 @@ struct RunOutput {
   double max_acc_bias = 0;  ///< largest |ba| while initialized
 };
 
-/// Feeds the scene frame by frame; frames whose time is in [gap_begin, gap_end) carry no features.
-RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds gap_begin = 0, Nanoseconds gap_end = 0) {
+/// What the frames of a gap show: nothing, or the last features before the gap again (a frozen
+/// view: event frames sliced by number when no events arrive).
+enum class Gap { empty, repeated };
+
+/// Feeds the scene frame by frame; frames whose time is in [gap_begin, gap_end) show `gap`.
+RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds gap_begin = 0, Nanoseconds gap_end = 0,
+              Gap gap = Gap::empty) {
   Estimator estimator(config);
   RunOutput out;
   std::size_t next_imu = 0;
   const ImuSamples& imu = scene.imu();
+  std::vector<FeatureObservation> last_seen;
   for (FeatureFrame frame : scene.frames()) {
     const Nanoseconds t_imu = frame.t + from_seconds(config.td);
     while (next_imu < imu.size() && imu[next_imu].t <= t_imu + 5'000'000) estimator.add_imu(imu[next_imu++]);
-    if (frame.t >= gap_begin && frame.t < gap_end) frame.features.clear();
+    if (frame.t >= gap_begin && frame.t < gap_end) {
+      frame.features = gap == Gap::empty ? std::vector<FeatureObservation>{} : last_seen;
+      for (FeatureObservation& f : frame.features) f.velocity.setZero();
+    }
+    last_seen = frame.features;
     estimator.add_features(frame);
     if (estimator.initialized()) {
       if (out.initialized_at < 0) out.initialized_at = frame.t;
@@ -99,13 +109,22 @@ TEST(Estimator, TwoRunsAreBitIdentical) {
   }
 }
 
-TEST(Estimator, SurvivesAGapWithoutFeaturesByReinitializing) {
-  SceneOptions options;
-  options.duration_s = 5.0;
-  options.num_landmarks = 300;
-  const SyntheticScene scene(options);
+/// 5 s of the synthetic scene, with a gap in the frames' features from second 2 to 2.5.
+class EstimatorGap : public ::testing::Test {
+ protected:
+  static SceneOptions scene_options() {
+    SceneOptions options;
+    options.duration_s = 5.0;
+    options.num_landmarks = 300;
+    return options;
+  }
+  const SyntheticScene scene{scene_options()};
   const Nanoseconds t0 = scene.frames().front().t;
-  const RunOutput out = run(scene, config_for(scene), t0 + from_seconds(2.0), t0 + from_seconds(2.5));
+  const Nanoseconds gap_begin = t0 + from_seconds(2.0), gap_end = t0 + from_seconds(2.5);
+};
+
+TEST_F(EstimatorGap, SurvivesAGapWithoutFeaturesByReinitializing) {
+  const RunOutput out = run(scene, config_for(scene), gap_begin, gap_end);
   EXPECT_GE(out.reinitializations, 1);
   ASSERT_FALSE(out.failures.empty());
   // Initialized again after the gap, and accurate from there.
@@ -115,6 +134,23 @@ TEST(Estimator, SurvivesAGapWithoutFeaturesByReinitializing) {
   while (after < out.estimated.size() && out.estimated[after].t < t0 + from_seconds(2.6)) ++after;
   ASSERT_LT(after + 10, out.estimated.size());
   EXPECT_LT(max_errors(scene, out.estimated, after).first, 0.05);
+}
+
+TEST_F(EstimatorGap, RepeatedFramesWhileTurningAreAFailureAndClaimNoPoses) {
+  // The camera keeps turning but the frames keep showing the last features: the failure must be
+  // reported at the first repeated frame (not when the view changes again), no pose may come from
+  // the repeated frames, and it must initialize again afterwards.
+  const RunOutput out = run(scene, config_for(scene), gap_begin, gap_end, Gap::repeated);
+  ASSERT_EQ(out.reinitializations, 1);
+  EXPECT_NE(out.failures.front().find("frozen view"), std::string::npos) << out.failures.front();
+  const Nanoseconds frame_ns = from_seconds(1.0 / scene.options().frame_rate_hz);
+  std::size_t in_gap = 0, after = 0;
+  for (const StampedPose& pose : out.estimated) {
+    if (pose.t > gap_begin + frame_ns && pose.t < gap_end + frame_ns) ++in_gap;
+    if (pose.t >= gap_end + frame_ns) ++after;
+  }
+  EXPECT_EQ(in_gap, 0u);
+  EXPECT_GT(after, 30u);
 }
 
 TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {

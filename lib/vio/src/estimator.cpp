@@ -1,5 +1,6 @@
 #include "es/vio/estimator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -23,6 +24,14 @@ constexpr int kMinTrackedForParallax = 20;
 constexpr double kMinDepth = 0.1;
 // Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono uses the same rule).
 constexpr std::size_t kMinObservations = 4;
+// A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
+// gyroscope turned by more than kFrozenViewMinTurnPx (virtual px: angle x 460) repeats the previous
+// image: a turning camera cannot see that, whatever the depths. Event frames sliced by number repeat
+// when no events arrive (a blackout). 0.01 px is far below what KLT returns on a moving image (the
+// poster twin's smallest per-frame maximum is ~3.6 px, a repeated frame gives 1e-5 px); 2 px
+// (0.25 deg per frame) stays above a still camera's gyroscope noise plus a bias error of 0.1 rad/s.
+constexpr double kFrozenViewMaxMotionPx = 0.01;
+constexpr double kFrozenViewMinTurnPx = 2.0;
 // Until a marginalization prior exists nothing but the pre-integrations holds the accelerometer
 // bias, and over a short window it trades freely against the gravity direction: with noisy tracks
 // the first solves after initialization then push it to metres per second squared. A weak prior
@@ -359,12 +368,29 @@ void Estimator::optimize() {
 bool Estimator::detect_failure(std::string& reason) const {
   const int k = newest();
   int tracked = 0;
+  // The largest image motion of a feature between the two newest frames, px of the virtual camera.
+  double max_motion_px = 0;
   for (const auto& [id, track] : tracks_) {
-    if (track.observations.size() >= 2 && track.observations.back().frame == k) ++tracked;
+    const auto& obs = track.observations;
+    if (obs.size() < 2 || obs.back().frame != k) continue;
+    ++tracked;
+    const Observation& previous = obs[obs.size() - 2];
+    if (previous.frame == k - 1)
+      max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
   }
+  // What the gyroscope alone moves every feature by over the newest interval, whatever the depths.
+  const ImuPreintegration* newest_imu = frames_[k].preintegration.get();
+  const Eigen::Vector3d previous_bg(speed_bias_[std::max(k - 1, 0)].data() + 6);
+  const double turn_px =
+      newest_imu ? rotation_angle(newest_imu->corrected_delta_q(previous_bg).toRotationMatrix()) * kVirtualFocal : 0.0;
   std::ostringstream why;
   if (tracked < 10) {
     why << "only " << tracked << " tracked features";
+  } else if (turn_px > kFrozenViewMinTurnPx && max_motion_px < kFrozenViewMaxMotionPx) {
+    // A repeated frame, as an event camera without events gives (its frames keep showing the last
+    // events): vision would hold the pose still while the IMU says the camera turned.
+    why << "frozen view: no feature moved (max " << max_motion_px << " px) while the gyroscope turned "
+        << turn_px << " px";
   } else if (acc_bias().norm() > 2.5) {
     why << "accelerometer bias " << acc_bias().norm() << " m/s^2";
   } else if (gyr_bias().norm() > 1.0) {
