@@ -6,8 +6,6 @@
 
 #include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,32 +13,19 @@
 
 #include <nlohmann/json.hpp>
 
+#include "e2e_tools.hpp"
 #include "es/core/paths.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string run_capture(const std::string& command, int& status) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) {
-    status = -1;
-    return out;
-  }
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
-  status = pclose(pipe);
-  return out;
-}
+using es::vio::testing::run_capture;
 
 TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
-  const char* bin_env = std::getenv("ES_BIN_DIR");
-  if (!bin_env) GTEST_SKIP() << "ES_BIN_DIR is not set (run through ctest)";
-  const fs::path bin(bin_env);
-  for (const char* tool : {"es-sim", "es-vio", "es-eval"}) {
-    if (!fs::exists(bin / tool)) GTEST_SKIP() << tool << " is not built in " << bin;
-  }
+  fs::path bin;
+  const std::string skip = es::vio::testing::tools_dir(bin);
+  if (!skip.empty()) GTEST_SKIP() << skip;
   const fs::path work = fs::temp_directory_path() / ("es_e2e_vio_" + std::to_string(::getpid()));
   // Named after the catalog sequence so es-vio takes its Table 2 accumulator settings.
   const fs::path seq = work / "poster_6dof";
