@@ -1,0 +1,178 @@
+#!/usr/bin/env bash
+# Issue 5's acceptance, measured in one go: renders the 10 sim twins (cached), runs es-vio on event
+# frames (Table 2 settings) and on the rendered images, scores them with es-eval (SE3, 3-8 s; sim3
+# for the scale), checks two runs for bit-identity and runs the event blackout twin. Prints a
+# Markdown table and writes results.csv, results.json and table.md to the output directory.
+# It measures: it exits 0 when targets fail (the gate is scripts/regression.sh), 1 on a tool error,
+# 2 on bad arguments.
+#   scripts/vio-acceptance.sh [--out DIR] [--duration S] [--sequences a,b] [--twins DIR] [-j N]
+#     --out DIR         results (default $ES_ACCEPTANCE_OUT or BUILD/acceptance)
+#     --duration S      seconds to render (default 30; the blackout twin at least to 2 s after it)
+#     --sequences a,b   some twins only (catalog names; default all 10 of sequences.yaml)
+#     --twins DIR       take the twins from DIR/<name> (e.g. /tmp/t30r) instead of rendering them
+#     --no-blackout     skip the blackout twin
+#     -j N              parallel runs (default 1). Real-time factors measured with two jobs at once
+#                       on 2 cores are not one-core figures: use -j 1 for the speed item.
+# Renders are cached in $ES_CACHE_DIR (default ~/.cache/es)/twins/NAME-Ds-KEY/NAME, KEY a hash of
+# the config, the duration, the sensors of sequences.yaml and the es-sim binary. ES_BUILD_DIR
+# (default build) is where the tools are built (and built if missing).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
+die() { echo "vio-acceptance.sh: $*" >&2; exit 2; }
+
+duration=30 sequences="" twins_dir="" jobs=1 blackout=1
+build=${ES_BUILD_DIR:-build}
+out=${ES_ACCEPTANCE_OUT:-${build}/acceptance}
+while (($#)); do
+  case $1 in
+    --out) out=${2:?--out needs a directory}; shift 2 ;;
+    --duration) duration=${2:?--duration needs seconds}; shift 2 ;;
+    --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
+    --twins) twins_dir=${2:?--twins needs a directory}; shift 2 ;;
+    --no-blackout) blackout=0; shift ;;
+    -j) jobs=${2:?-j needs a number}; shift 2 ;;
+    -j*) jobs=${1#-j}; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || die "-j: expected a positive integer, got '$jobs'"
+[[ $duration =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--duration: expected seconds, got '$duration'"
+[[ -z $twins_dir || -d $twins_dir ]] || die "--twins: '$twins_dir' is not a directory"
+
+py=/usr/bin/python3
+helper=scripts/vio_acceptance.py
+catalog=sequences.yaml
+bin=${build}/bin
+if [[ ! -x ${bin}/es-sim || ! -x ${bin}/es-vio || ! -x ${bin}/es-eval ]]; then
+  cmake -S . -B "${build}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "${build}" -j2 --target es-sim es-vio es-eval
+fi
+cache=${ES_CACHE_DIR:-${HOME}/.cache/es}/twins
+runs=${out}/runs
+rm -rf "${runs}"
+mkdir -p "${runs}" "${cache}"
+
+IFS=, read -r -a requested <<<"${sequences}"
+mapfile -t twin_lines < <("${py}" "${helper}" twins "${catalog}" "${requested[@]}")
+((${#twin_lines[@]})) || die "no twins"
+names=()
+declare -A config_of seq_dir
+for line in "${twin_lines[@]}"; do
+  names+=("${line%% *}")
+  config_of[${line%% *}]=${line#* }
+done
+
+# A cached render of CONFIG for SECONDS as directory NAME (so es-vio takes NAME's Table 2
+# settings); prints its path.
+render() {
+  local config=$1 name=$2 seconds=$3 key dir tmp
+  key=$("${py}" "${helper}" key "${catalog}" "${config}" "${seconds}" "${bin}/es-sim")
+  dir=${cache}/$(basename "${config}" .yaml)-${seconds}s-${key}
+  if [[ ! -f ${dir}/${name}/sim.json ]]; then
+    tmp=$(mktemp -d "${dir}.tmp.XXXXXX")
+    "${bin}/es-sim" --config "${config}" --out "${tmp}/${name}" --duration "${seconds}" >"${tmp}/render.log" 2>&1 ||
+      { cat "${tmp}/render.log" >&2; rm -rf "${tmp}"; return 1; }
+    mv -T "${tmp}" "${dir}" 2>/dev/null || rm -rf "${tmp}"  # another run may have finished it first
+  fi
+  echo "${dir}/${name}"
+}
+
+# Runs at most $jobs commands at once; a failed command is remembered, not fatal here.
+tool_errors=0
+running=0
+spawn() {
+  while ((running >= jobs)); do
+    wait -n || tool_errors=$((tool_errors + 1))
+    running=$((running - 1))
+  done
+  "$@" &
+  running=$((running + 1))
+}
+wait_all() {
+  while ((running > 0)); do
+    wait -n || tool_errors=$((tool_errors + 1))
+    running=$((running - 1))
+  done
+}
+
+# es-vio on SEQ_DIR with FRAMES, then es-eval (SE3 and sim3) into runs/TAG.*. es-eval exit 2 (no
+# poses to score) is a measurement, shown in the table; any other failure is a tool error.
+measure() {
+  local base=${runs}/$1 dir=$2 frames=$3 status=0
+  "${bin}/es-vio" "${dir}" --frames "${frames}" --out "${base}.txt" --states "${base}.states.csv" --json \
+    >"${base}.json" 2>"${base}.log" || { echo "es-vio failed on ${dir} (${frames}), see ${base}.log" >&2; return 1; }
+  for align in se3 sim3; do
+    local file=${base}.eval.json
+    [[ ${align} == sim3 ]] && file=${base}.sim3.json
+    "${bin}/es-eval" -g "${dir}/groundtruth.txt" -e "${base}.txt" --align "${align}" --json >"${file}" \
+      2>"${base}.eval.err" || status=$?
+    if ((status == 2)); then rm -f "${file}"; status=0; elif ((status != 0)); then
+      echo "es-eval failed on ${base}.txt, see ${base}.eval.err" >&2; return 1
+    fi
+  done
+}
+
+echo "vio-acceptance: ${#names[@]} twins, ${twins_dir:-${duration} s renders in ${cache}}, -j ${jobs} -> ${out}" >&2
+for name in "${names[@]}"; do
+  if [[ -n ${twins_dir} ]]; then
+    seq_dir[${name}]=${twins_dir}/${name}
+    [[ -f ${twins_dir}/${name}/groundtruth.txt ]] || die "--twins: no ${twins_dir}/${name}/groundtruth.txt"
+  else
+    echo "vio-acceptance: render ${name}" >&2
+    seq_dir[${name}]=$(render "${config_of[${name}]}" "${name}" "${duration}") || exit 1
+  fi
+done
+blackout_config=configs/sim/poster_6dof_blackout.yaml
+if ((blackout)); then
+  read -r blackout_start blackout_end < <("${py}" "${helper}" blackout "${blackout_config}")
+  # Long enough for the blackout and 2 s after it, whatever --duration says.
+  blackout_seconds=$("${py}" -c "print('%g' % max(float('${duration}'), float('${blackout_end}') + 2.0))")
+  echo "vio-acceptance: render the blackout twin (${blackout_seconds} s)" >&2
+  blackout_dir=$(render "${blackout_config}" poster_6dof "${blackout_seconds}") || exit 1
+fi
+
+for name in "${names[@]}"; do
+  for frames in events images; do
+    echo "vio-acceptance: es-vio ${name} ${frames}" >&2
+    spawn measure "${name}.${frames}" "${seq_dir[${name}]}" "${frames}"
+  done
+done
+# The determinism check: the first twin's event run once more, compared byte for byte.
+determinism_twin=${names[0]}
+for name in "${names[@]}"; do [[ ${name} == poster_6dof ]] && determinism_twin=poster_6dof; done
+spawn "${bin}/es-vio" "${seq_dir[${determinism_twin}]}" --out "${runs}/determinism.txt" \
+  --states "${runs}/determinism.states.csv" --json >"${runs}/determinism.log" 2>&1
+if ((blackout)); then
+  blackout_run() {
+    local status=0
+    "${bin}/es-vio" "${blackout_dir}" --out "${runs}/blackout.txt" --states "${runs}/blackout.states.csv" --json \
+      >"${runs}/blackout.json" 2>"${runs}/blackout.log" || status=$?
+    printf '{"start_s": %s, "end_s": %s, "exit_status": %d, "sequence": "%s"}\n' "${blackout_start}" "${blackout_end}" "${status}" \
+      "${blackout_dir}" >"${runs}/blackout.info.json"
+  }
+  spawn blackout_run
+fi
+wait_all
+
+first=${runs}/${determinism_twin}.events
+difference=""
+for suffix in txt states.csv; do
+  [[ -f ${first}.${suffix} && -f ${runs}/determinism.${suffix} ]] || { difference="missing ${suffix}"; break; }
+  cmp -s "${first}.${suffix}" "${runs}/determinism.${suffix}" || difference="${difference:+${difference}, }${suffix} differs"
+done
+printf '{"sequence": "%s", "identical": %s, "difference": "%s"}\n' "${determinism_twin}" \
+  "$([[ -z ${difference} ]] && echo true || echo false)" "${difference}" >"${runs}/determinism.json"
+
+revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+git diff --quiet HEAD 2>/dev/null || revision="${revision}+changes"
+twins_json=$(printf '"%s",' "${names[@]}")
+printf '{"revision": "%s", "duration": "%s", "jobs": %d, "twins": [%s]}\n' "${revision}" \
+  "${twins_dir:-${duration} s}" "${jobs}" "${twins_json%,}" >"${out}/meta.json"
+"${py}" "${helper}" report "${out}"
+if ((tool_errors)); then
+  echo "vio-acceptance: ${tool_errors} tool error(s); see ${runs}/*.log" >&2
+  exit 1
+fi

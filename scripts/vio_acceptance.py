@@ -1,0 +1,271 @@
+#!/usr/bin/python3
+"""The Python half of scripts/vio-acceptance.sh (bash runs the tools; this knows the catalog, the
+render cache keys, the targets of issue 5 and the report). Subcommands:
+  twins SEQUENCES_YAML [NAME...]        'name config' per twin (all of the catalog's, or NAME...)
+  key SEQUENCES_YAML CONFIG DURATION ES_SIM   the render cache key of one twin
+  blackout CONFIG                       'start end' (s) of the config's first blackout
+  report OUT_DIR                        results.csv, results.json, table.md from OUT_DIR/runs/
+Needs /usr/bin/python3 with PyYAML (Debian's python3-yaml)."""
+import csv
+import hashlib
+import json
+import math
+import os
+import sys
+
+import yaml
+
+# Issue 5's acceptance. Event frames with the Table 2 settings of the twin: position (% of length)
+# and yaw (deg/m) bounds; the same twins with the rendered images: a position bound. No accuracy
+# target for the dynamic and hdr twins (initialization and speed still apply).
+EVENT_TARGETS = {
+    "poster_6dof": (0.5, 0.1), "poster_translation": (0.5, 0.1),
+    "boxes_6dof": (0.5, 0.1), "boxes_translation": (0.5, 0.1),
+    "shapes_6dof": (1.0, None), "shapes_translation": (1.0, None),
+}
+IMAGE_POSITION_TARGET = 0.3
+INITIALIZED_BEFORE_S = 3.0  # every twin, both kinds of frames
+REALTIME_AT_LEAST = 3.0     # event frames (30 Hz), one core
+STAGES = ("tracking", "preintegration", "optimization", "marginalization")
+
+
+def fail(message):
+    print("vio_acceptance.py: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
+def load_yaml(path):
+    try:
+        with open(path) as f:
+            return yaml.safe_load(f)
+    except (OSError, yaml.YAMLError) as e:
+        fail(f"{path}: {e}")
+
+
+def twins(catalog_file, names):
+    catalog = load_yaml(catalog_file)
+    sequences = catalog.get("sequences") or {}
+    known = [n for n, s in sequences.items() if s.get("sim_twin")]
+    for name in names:
+        if name not in known:
+            fail(f"{name}: not a twin of {catalog_file}; expected one of {', '.join(known)}")
+    root = os.path.dirname(os.path.abspath(catalog_file))
+    for name in names or known:
+        print(name, os.path.join(root, sequences[name]["sim_twin"]))
+
+
+def sha256_file(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def key(catalog_file, config, duration, es_sim):
+    # What a render depends on: the config, the duration, the sensors es-sim takes from the catalog
+    # (camera, extrinsics, IMU noise, rates) and es-sim itself.
+    sensors = json.dumps(load_yaml(catalog_file).get("sensors"), sort_keys=True)
+    h = hashlib.sha256()
+    for part in (sha256_file(config), f"{float(duration):.9g}", sensors, sha256_file(es_sim)):
+        h.update(part.encode() + b"\0")
+    print(h.hexdigest()[:16])
+
+
+def blackout(config):
+    intervals = load_yaml(config).get("blackout") or []
+    if not intervals:
+        fail(f"{config}: no blackout: [{{start_s, end_s}}] interval")
+    print(intervals[0]["start_s"], intervals[0]["end_s"])
+
+
+def read_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def read_states(path):
+    """Frame times (pose stamp - td, s) of the rows of an es-vio --states CSV."""
+    times = []
+    with open(path) as f:
+        rows = csv.DictReader(f)
+        for row in rows:
+            times.append(float(row["t"]) - float(row["td"]))
+    return times
+
+
+def fmt(value, digits):
+    return "—" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+
+
+def run_row(runs, name, frames):
+    base = os.path.join(runs, f"{name}.{frames}")
+    vio = read_json(base + ".json")
+    if vio is None:
+        return {"sequence": name, "frames": frames, "checks": 1, "failed_checks": "es-vio", "verdict": "ERROR",
+                "note": f"no es-vio result, see runs/{name}.{frames}.log"}
+    se3 = read_json(base + ".eval.json") or {}
+    sim3 = read_json(base + ".sim3.json") or {}
+    frames_n = max(vio.get("frames", 0), 1)
+    stage = {s: vio.get("stage_ms", {}).get(s, 0.0) for s in STAGES}
+    ms_per_frame = 1e3 * vio.get("wall_s", 0.0) / frames_n
+    row = {
+        "sequence": name, "frames": frames,
+        "position_pct": se3.get("mean_position_error_pct"),
+        "yaw_deg_per_m": se3.get("mean_yaw_error_deg_per_m"),
+        "sim3_scale": (sim3.get("alignment") or {}).get("s"),
+        "initialized_at_s": vio.get("initialized_at_s"),
+        "reinitializations": vio.get("reinitializations"),
+        "failures": len(vio.get("failures", [])),
+        "poses": vio.get("poses"),
+        "realtime_factor": vio.get("realtime_factor"),
+        **{f"ms_{s}": stage[s] for s in STAGES},
+        "ms_other": ms_per_frame - sum(stage.values()),
+        "ms_per_frame": ms_per_frame,
+    }
+    eval_error = base + ".eval.err"
+    row["note"] = open(eval_error).read().strip().splitlines()[-1] if not se3 and os.path.exists(eval_error) else ""
+    # The checks of issue 5 that apply to this run.
+    checks = []
+    position_target, yaw_target = (EVENT_TARGETS.get(name, (None, None)) if frames == "events" else
+                                   ((IMAGE_POSITION_TARGET, None) if name in EVENT_TARGETS else (None, None)))
+    if position_target is not None:
+        checks.append((f"pos<={position_target}", row["position_pct"] is not None and row["position_pct"] <= position_target))
+    if yaw_target is not None:
+        checks.append((f"yaw<={yaw_target}", row["yaw_deg_per_m"] is not None and row["yaw_deg_per_m"] <= yaw_target))
+    init = row["initialized_at_s"]
+    checks.append((f"init<{INITIALIZED_BEFORE_S:g}s", init is not None and 0 <= init < INITIALIZED_BEFORE_S))
+    if frames == "events":
+        checks.append((f"rt>={REALTIME_AT_LEAST:g}", (row["realtime_factor"] or 0) >= REALTIME_AT_LEAST))
+    row["position_target_pct"], row["yaw_target_deg_per_m"] = position_target, yaw_target
+    row["checks"] = len(checks)
+    row["failed_checks"] = " ".join(c for c, ok in checks if not ok)
+    row["verdict"] = "PASS" if not row["failed_checks"] else "FAIL"
+    return row
+
+
+def blackout_result(runs):
+    info = read_json(os.path.join(runs, "blackout.info.json"))
+    vio = read_json(os.path.join(runs, "blackout.json"))
+    if info is None:
+        return None
+    if vio is None:  # es-vio did not finish: not survived
+        return {"blackout_s": [info["start_s"], info["end_s"]], "exit_status": info["exit_status"], "failures": [],
+                "failures_in_blackout": 0, "reinitializations": 0, "poses_during_blackout": 0,
+                "poses_after_blackout": 0, "first_pose_after_s": None, "checks": 1,
+                "failed_checks": "es-vio gave no result, see runs/blackout.log", "verdict": "FAIL"}
+    start, end, frame_s = info["start_s"], info["end_s"], 1.0 / 30
+    failure_times = [float(f.split(" ", 1)[0]) for f in vio.get("failures", [])]
+    frame_times = read_states(os.path.join(runs, "blackout.states.csv"))
+    # The frame at the blackout's start still shows events from before it, the first frame after
+    # its end shows new ones; the frames in between show none.
+    during = sum(1 for t in frame_times if start + 0.5 * frame_s < t < end + 0.5 * frame_s)
+    after = [t for t in frame_times if t > end]
+    r = {
+        "blackout_s": [start, end], "exit_status": info["exit_status"],
+        "failures": vio.get("failures", []),
+        "failures_in_blackout": sum(1 for t in failure_times if start <= t < end),
+        "reinitializations": vio.get("reinitializations", 0),
+        "poses_during_blackout": during, "poses_after_blackout": len(after),
+        "first_pose_after_s": round(min(after) - end, 3) if after else None,
+        "last_pose_s": round(max(frame_times), 3) if frame_times else None,
+    }
+    checks = [("exit 0", r["exit_status"] == 0), ("failure in blackout", r["failures_in_blackout"] >= 1),
+              ("reinitialized", r["reinitializations"] >= 1), ("no poses from blackout frames", during == 0),
+              ("poses after", len(after) > 0)]
+    r["checks"] = len(checks)
+    r["failed_checks"] = ", ".join(c for c, ok in checks if not ok)
+    r["verdict"] = "PASS" if not r["failed_checks"] else "FAIL"
+    return r
+
+
+def report(out):
+    runs = os.path.join(out, "runs")
+    meta = read_json(os.path.join(out, "meta.json")) or {}
+    rows = [run_row(runs, name, frames) for name in meta.get("twins", []) for frames in ("events", "images")]
+    determinism = read_json(os.path.join(runs, "determinism.json"))
+    black = blackout_result(runs)
+
+    lines = [f"# Issue 5 acceptance ({meta.get('revision', '?')}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
+             "", "| twin | frames | pos % | yaw deg/m | sim3 s | init s | reinit | poses | RT x | ms/frame: track pre opt marg other | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["verdict"] == "ERROR":
+            lines.append(f"| {r['sequence']} | {r['frames']} |" + " |" * 8 + f" ERROR: {r['note']} |")
+            continue
+        ms = " ".join(fmt(r[f"ms_{s}"], 1) for s in (*STAGES, "other"))
+        verdict = r["verdict"] + (f" ({r['failed_checks']})" if r["failed_checks"] else "")
+        if r["note"]:
+            verdict += f"; es-eval: {r['note']}"
+        lines.append(f"| {r['sequence']} | {r['frames']} | {fmt(r['position_pct'], 3)} | {fmt(r['yaw_deg_per_m'], 3)} | "
+                     f"{fmt(r['sim3_scale'], 2)} | {fmt(r['initialized_at_s'], 2)} | {r['reinitializations']} | {r['poses']} | "
+                     f"{fmt(r['realtime_factor'], 2)} | {ms} | {verdict} |")
+    lines.append("")
+    checks = sum(r["checks"] for r in rows)
+    passed = sum(r["checks"] - len(r["failed_checks"].split()) for r in rows)
+    if determinism:
+        ok = determinism["identical"]
+        checks, passed = checks + 1, passed + (1 if ok else 0)
+        lines.append(f"Determinism ({determinism['sequence']}, events, two runs, trajectory and states): "
+                     f"{'PASS, bit-identical' if ok else 'FAIL, ' + determinism['difference']}")
+    if black:
+        checks += black["checks"]
+        passed += black["checks"] - (len(black["failed_checks"].split(", ")) if black["failed_checks"] else 0)
+        s, e = black["blackout_s"]
+        lines.append(f"Blackout (poster_6dof, no events {s:g}-{e:g} s): {black['verdict']}"
+                     + (f" ({black['failed_checks']})" if black["failed_checks"] else "")
+                     + f"; failures in it {black['failures_in_blackout']}, reinitializations {black['reinitializations']}, "
+                     f"poses from its frames {black['poses_during_blackout']}, first pose "
+                     f"{fmt(black['first_pose_after_s'], 2)} s after it, {black['poses_after_blackout']} poses after it")
+        for f in black["failures"]:
+            lines.append(f"  - failure at {f}")
+    if int(meta.get("jobs", 1)) > 1:
+        lines.append(f"Real-time factors measured with -j {meta['jobs']}: runs shared the cores, not one-core figures.")
+    lines.append(f"Checks passed: {passed} of {checks}")
+    table = "\n".join(lines) + "\n"
+
+    columns = ["sequence", "frames", "position_pct", "yaw_deg_per_m", "sim3_scale", "initialized_at_s",
+               "reinitializations", "failures", "poses", "realtime_factor", *[f"ms_{s}" for s in STAGES], "ms_other",
+               "ms_per_frame", "position_target_pct", "yaw_target_deg_per_m", "verdict", "failed_checks", "note"]
+    write_atomic(os.path.join(out, "results.csv"), lambda f: write_csv(f, columns, rows))
+    summary = {"meta": meta, "runs": rows, "determinism": determinism, "blackout": black,
+               "checks": checks, "passed": passed}
+    write_atomic(os.path.join(out, "results.json"), lambda f: json.dump(summary, f, indent=2))
+    write_atomic(os.path.join(out, "table.md"), lambda f: f.write(table))
+    sys.stdout.write(table)
+
+
+def write_csv(f, columns, rows):
+    w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore", lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+
+
+def write_atomic(path, write):
+    tmp = f"{path}.tmp.{os.getpid()}"
+    with open(tmp, "w") as f:
+        write(f)
+    os.replace(tmp, path)
+
+
+def main(argv):
+    if len(argv) < 2:
+        fail(__doc__)
+    command, args = argv[1], argv[2:]
+    if command == "twins" and args:
+        twins(args[0], args[1:])
+    elif command == "key" and len(args) == 4:
+        key(*args)
+    elif command == "blackout" and len(args) == 1:
+        blackout(args[0])
+    elif command == "report" and len(args) == 1:
+        report(args[0])
+    else:
+        fail(__doc__)
+
+
+if __name__ == "__main__":
+    main(sys.argv)
