@@ -112,15 +112,32 @@ TEST(Estimator, TwoRunsAreBitIdentical) {
 /// 5 s of the synthetic scene, with a gap in the frames' features from second 2 to 2.5.
 class EstimatorGap : public ::testing::Test {
  protected:
-  static SceneOptions scene_options() {
+  static SceneOptions scene_options(double rotation_amplitude_rad = SceneOptions().rotation_amplitude_rad) {
     SceneOptions options;
     options.duration_s = 5.0;
     options.num_landmarks = 300;
+    options.rotation_amplitude_rad = rotation_amplitude_rad;
     return options;
   }
   const SyntheticScene scene{scene_options()};
   const Nanoseconds t0 = scene.frames().front().t;
   const Nanoseconds gap_begin = t0 + from_seconds(2.0), gap_end = t0 + from_seconds(2.5);
+
+  /// Checks a run with repeated frames in the gap: one failure, a frozen view, reported at the
+  /// first repeated frame (no pose from the gap), and poses again after it.
+  void expect_frozen_view_survived(const SyntheticScene& s) const {
+    const RunOutput out = run(s, config_for(s), gap_begin, gap_end, Gap::repeated);
+    ASSERT_EQ(out.reinitializations, 1);
+    EXPECT_NE(out.failures.front().find("frozen view"), std::string::npos) << out.failures.front();
+    const Nanoseconds frame_ns = from_seconds(1.0 / s.options().frame_rate_hz);
+    std::size_t in_gap = 0, after = 0;
+    for (const StampedPose& pose : out.estimated) {
+      if (pose.t > gap_begin + frame_ns && pose.t < gap_end + frame_ns) ++in_gap;
+      if (pose.t >= gap_end + frame_ns) ++after;
+    }
+    EXPECT_EQ(in_gap, 0u);
+    EXPECT_GT(after, 30u);
+  }
 };
 
 TEST_F(EstimatorGap, SurvivesAGapWithoutFeaturesByReinitializing) {
@@ -140,17 +157,12 @@ TEST_F(EstimatorGap, RepeatedFramesWhileTurningAreAFailureAndClaimNoPoses) {
   // The camera keeps turning but the frames keep showing the last features: the failure must be
   // reported at the first repeated frame (not when the view changes again), no pose may come from
   // the repeated frames, and it must initialize again afterwards.
-  const RunOutput out = run(scene, config_for(scene), gap_begin, gap_end, Gap::repeated);
-  ASSERT_EQ(out.reinitializations, 1);
-  EXPECT_NE(out.failures.front().find("frozen view"), std::string::npos) << out.failures.front();
-  const Nanoseconds frame_ns = from_seconds(1.0 / scene.options().frame_rate_hz);
-  std::size_t in_gap = 0, after = 0;
-  for (const StampedPose& pose : out.estimated) {
-    if (pose.t > gap_begin + frame_ns && pose.t < gap_end + frame_ns) ++in_gap;
-    if (pose.t >= gap_end + frame_ns) ++after;
-  }
-  EXPECT_EQ(in_gap, 0u);
-  EXPECT_GT(after, 30u);
+  expect_frozen_view_survived(scene);
+}
+
+TEST_F(EstimatorGap, RepeatedFramesWhileOnlyTranslatingAreAFailureToo) {
+  // No rotation at all: the gyroscope sees nothing, the IMU's translation must give it away.
+  expect_frozen_view_survived(SyntheticScene(scene_options(0.0)));
 }
 
 TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {

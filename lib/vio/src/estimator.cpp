@@ -25,13 +25,14 @@ constexpr double kMinDepth = 0.1;
 // Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono uses the same rule).
 constexpr std::size_t kMinObservations = 4;
 // A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
-// gyroscope turned by more than kFrozenViewMinTurnPx (virtual px: angle x 460) repeats the previous
-// image: a turning camera cannot see that, whatever the depths. Event frames sliced by number repeat
+// IMU moved them by more than kFrozenViewMinImuMotionPx (virtual px: normalized plane x 460)
+// repeats the previous image: a moving camera cannot see that. Event frames sliced by number repeat
 // when no events arrive (a blackout). 0.01 px is far below what KLT returns on a moving image (the
-// poster twin's smallest per-frame maximum is ~3.6 px, a repeated frame gives 1e-5 px); 2 px
-// (0.25 deg per frame) stays above a still camera's gyroscope noise plus a bias error of 0.1 rad/s.
+// poster twin's smallest per-frame maximum is ~3.6 px, a repeated frame gives 1e-5 px); 2 px (a
+// turn of 0.25 deg per frame) stays above what a still camera's IMU noise and a gyroscope bias
+// error of 0.1 rad/s predict.
 constexpr double kFrozenViewMaxMotionPx = 0.01;
-constexpr double kFrozenViewMinTurnPx = 2.0;
+constexpr double kFrozenViewMinImuMotionPx = 2.0;
 // Until a marginalization prior exists nothing but the pre-integrations holds the accelerometer
 // bias, and over a short window it trades freely against the gravity direction: with noisy tracks
 // the first solves after initialization then push it to metres per second squared. A weak prior
@@ -367,30 +368,48 @@ void Estimator::optimize() {
 
 bool Estimator::detect_failure(std::string& reason) const {
   const int k = newest();
+  // Where the IMU puts camera k, propagated from frame k-1's state (as add_features starts it).
+  const ImuPreintegration* newest_imu = k > 0 ? frames_[k].preintegration.get() : nullptr;
+  Eigen::Matrix3d R_imu = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_imu = Eigen::Vector3d::Zero();
+  if (newest_imu) {
+    const Eigen::Vector3d V(speed_bias_[k - 1].data()), ba(speed_bias_[k - 1].data() + 3),
+        bg(speed_bias_[k - 1].data() + 6);
+    const double T = newest_imu->sum_dt;
+    R_imu = R(k - 1) * newest_imu->corrected_delta_q(bg).toRotationMatrix();
+    p_imu = P(k - 1) + V * T + 0.5 * g_world_ * T * T + R(k - 1) * newest_imu->corrected_delta_p(ba, bg);
+  }
   int tracked = 0;
-  // The largest image motion of a feature between the two newest frames, px of the virtual camera.
-  double max_motion_px = 0;
+  // Between the two newest frames, px of the virtual camera: the largest image motion of a feature,
+  // and the mean motion the IMU predicts for the features with a depth.
+  double max_motion_px = 0, predicted_sum_px = 0;
+  int predicted = 0;
   for (const auto& [id, track] : tracks_) {
     const auto& obs = track.observations;
     if (obs.size() < 2 || obs.back().frame != k) continue;
     ++tracked;
     const Observation& previous = obs[obs.size() - 2];
-    if (previous.frame == k - 1)
-      max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
+    if (previous.frame != k - 1) continue;
+    max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
+    if (!newest_imu || track.inv_depth <= 0) continue;
+    const int a = obs.front().frame;
+    const Eigen::Vector3d world = R(a) * (R_bc_ * (obs.front().point / track.inv_depth) + p_bc_) + P(a);
+    const Eigen::Vector3d cam = R_bc_.transpose() * (R_imu.transpose() * (world - p_imu) - p_bc_);
+    if (cam.z() <= kMinDepth) continue;
+    predicted_sum_px += (cam.head<2>() / cam.z() - previous.point.head<2>()).norm() * kVirtualFocal;
+    ++predicted;
   }
-  // What the gyroscope alone moves every feature by over the newest interval, whatever the depths.
-  const ImuPreintegration* newest_imu = frames_[k].preintegration.get();
-  const Eigen::Vector3d previous_bg(speed_bias_[std::max(k - 1, 0)].data() + 6);
-  const double turn_px =
-      newest_imu ? rotation_angle(newest_imu->corrected_delta_q(previous_bg).toRotationMatrix()) * kVirtualFocal : 0.0;
+  // The gyroscope alone moves every feature by the turn, whatever the depths (and the velocity).
+  const double turn_px = newest_imu ? rotation_angle(R(k - 1).transpose() * R_imu) * kVirtualFocal : 0.0;
+  const double imu_motion_px = std::max(turn_px, predicted > 0 ? predicted_sum_px / predicted : 0.0);
   std::ostringstream why;
   if (tracked < 10) {
     why << "only " << tracked << " tracked features";
-  } else if (turn_px > kFrozenViewMinTurnPx && max_motion_px < kFrozenViewMaxMotionPx) {
+  } else if (imu_motion_px > kFrozenViewMinImuMotionPx && max_motion_px < kFrozenViewMaxMotionPx) {
     // A repeated frame, as an event camera without events gives (its frames keep showing the last
-    // events): vision would hold the pose still while the IMU says the camera turned.
-    why << "frozen view: no feature moved (max " << max_motion_px << " px) while the gyroscope turned "
-        << turn_px << " px";
+    // events): vision would hold the pose still while the IMU says the camera moved.
+    why << "frozen view: no feature moved (max " << max_motion_px << " px) while the IMU moved them "
+        << imu_motion_px << " px";
   } else if (acc_bias().norm() > 2.5) {
     why << "accelerometer bias " << acc_bias().norm() << " m/s^2";
   } else if (gyr_bias().norm() > 1.0) {
