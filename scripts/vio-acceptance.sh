@@ -98,23 +98,31 @@ wait_all() {
   done
 }
 
-# es-vio on SEQ_DIR with FRAMES, then es-eval (SE3 and sim3) into runs/TAG.*. es-eval exit 2 (no
-# poses to score) is a measurement, shown in the table; any other failure is a tool error.
+# es-vio on SEQ_DIR with FRAMES, then es-eval (SE3 and sim3) into runs/TAG.*. es-eval exiting 1 or
+# 2 with a message (no poses, or none in the 3-8 s window: initialized late) is a measurement,
+# shown in the table; a crash or a missing tool is a tool error.
 measure() {
   local base=${runs}/$1 dir=$2 frames=$3 status=0
   "${bin}/es-vio" "${dir}" --frames "${frames}" --out "${base}.txt" --states "${base}.states.csv" --json \
     >"${base}.json" 2>"${base}.log" || { echo "es-vio failed on ${dir} (${frames}), see ${base}.log" >&2; return 1; }
   for align in se3 sim3; do
-    local file=${base}.eval.json
-    [[ ${align} == sim3 ]] && file=${base}.sim3.json
-    "${bin}/es-eval" -g "${dir}/groundtruth.txt" -e "${base}.txt" --align "${align}" --json >"${file}" \
-      2>"${base}.eval.err" || status=$?
-    if ((status == 2)); then rm -f "${file}"; status=0; elif ((status != 0)); then
-      echo "es-eval failed on ${base}.txt, see ${base}.eval.err" >&2; return 1
+    local file=${base}.eval
+    [[ ${align} == sim3 ]] && file=${base}.sim3
+    status=0
+    "${bin}/es-eval" -g "${dir}/groundtruth.txt" -e "${base}.txt" --align "${align}" --json >"${file}.json" \
+      2>"${file}.err" || status=$?
+    if ((status == 1 || status == 2)) && [[ -s ${file}.err ]]; then
+      rm -f "${file}.json"
+    elif ((status != 0)); then
+      echo "es-eval failed on ${base}.txt, see ${file}.err" >&2
+      return 1
     fi
   done
 }
 
+# The revision measured (the tools are those of ${build}, built from it unless rebuilt since).
+revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+git diff --quiet HEAD 2>/dev/null || revision="${revision}+changes"
 echo "vio-acceptance: ${#names[@]} twins, ${twins_dir:-${duration} s renders in ${cache}}, -j ${jobs} -> ${out}" >&2
 for name in "${names[@]}"; do
   if [[ -n ${twins_dir} ]]; then
@@ -166,8 +174,6 @@ done
 printf '{"sequence": "%s", "identical": %s, "difference": "%s"}\n' "${determinism_twin}" \
   "$([[ -z ${difference} ]] && echo true || echo false)" "${difference}" >"${runs}/determinism.json"
 
-revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-git diff --quiet HEAD 2>/dev/null || revision="${revision}+changes"
 twins_json=$(printf '"%s",' "${names[@]}")
 printf '{"revision": "%s", "duration": "%s", "jobs": %d, "twins": [%s]}\n' "${revision}" \
   "${twins_dir:-${duration} s}" "${jobs}" "${twins_json%,}" >"${out}/meta.json"

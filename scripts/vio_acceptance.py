@@ -127,7 +127,10 @@ def run_row(runs, name, frames):
         "ms_per_frame": ms_per_frame,
     }
     eval_error = base + ".eval.err"
-    row["note"] = open(eval_error).read().strip().splitlines()[-1] if not se3 and os.path.exists(eval_error) else ""
+    row["note"] = ""
+    if not se3 and os.path.exists(eval_error):
+        message = open(eval_error).read().strip().splitlines()
+        row["note"] = message[-1].removeprefix("es-eval: ") if message else "es-eval gave no result"
     # The checks of issue 5 that apply to this run.
     checks = []
     position_target, yaw_target = (EVENT_TARGETS.get(name, (None, None)) if frames == "events" else
