@@ -1,6 +1,5 @@
 #include "es/vio/estimator.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 
@@ -11,6 +10,7 @@
 #include "es/vio/factors.hpp"
 #include "es/vio/initial_alignment.hpp"
 #include "es/vio/initial_sfm.hpp"
+#include "es/vio/stage_clock.hpp"
 
 namespace es::vio {
 
@@ -34,18 +34,6 @@ ceres::NormalPrior* make_acc_bias_prior() {
   A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / kAccBiasPriorSigma;
   return new ceres::NormalPrior(A, ceres::Vector::Zero(kSpeedBiasSize));
 }
-
-class StageClock {
- public:
-  explicit StageClock(double& total_ms) : total_(total_ms), start_(std::chrono::steady_clock::now()) {}
-  ~StageClock() {
-    total_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  double& total_;
-  std::chrono::steady_clock::time_point start_;
-};
 
 ImuSample interpolate(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
   const double s = b.t == a.t ? 0.0 : static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
@@ -197,7 +185,12 @@ void Estimator::add_features(const FeatureFrame& frame) {
 
   if (!initialized_) {
     if (k == config_.window_size) {
-      if (initialize()) {
+      bool success = false;
+      {
+        StageClock clock(timing_.initialization_ms);
+        success = initialize();
+      }
+      if (success) {
         initialized_ = true;
         optimize();
         last_p_ = P(newest());
@@ -208,7 +201,10 @@ void Estimator::add_features(const FeatureFrame& frame) {
     return;
   }
 
-  triangulate();
+  {
+    StageClock clock(timing_.triangulation_ms);
+    triangulate();
+  }
   optimize();
   std::string reason;
   if (detect_failure(reason)) {

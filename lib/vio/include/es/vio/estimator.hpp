@@ -23,7 +23,9 @@
 namespace es::vio {
 
 struct EstimatorTiming {
-  double preintegration_ms = 0;  ///< totals over the run
+  double preintegration_ms = 0;  ///< totals over the run, thread CPU time (stage_clock.hpp)
+  double initialization_ms = 0;  ///< initialize() attempts, including their solve
+  double triangulation_ms = 0;   ///< after initialization
   double optimization_ms = 0;
   double marginalization_ms = 0;
 };
