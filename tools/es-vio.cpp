@@ -117,6 +117,7 @@ int main(int argc, char** argv) {
       j["keyframes"] = s.keyframes;
       j["poses"] = result.camera_trajectory.size();
       j["wall_s"] = s.wall_s;
+      j["cpu_s"] = s.cpu_s;
       j["sequence_s"] = s.sequence_s;
       j["realtime_factor"] = s.realtime_factor;
       j["initialized_at_s"] = s.initialized_at_s;

@@ -10,6 +10,7 @@
 #include "es/io/yaml.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
+#include "es/vio/stage_clock.hpp"
 
 namespace es::vio {
 
@@ -60,10 +61,6 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   }
 }
 
-double ms_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
 }  // namespace
 
 VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
@@ -107,6 +104,7 @@ void write_states_csv(const std::string& file, const std::vector<VioFrameState>&
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
                      const ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start_ms = thread_cpu_ms();
   TrackerOptions tracker_options;
   tracker_options.max_cnt = config.max_cnt;
   tracker_options.min_dist = config.min_dist;
@@ -116,18 +114,24 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
   Estimator estimator(config);
 
   VioRunResult result;
-  double tracking_ms = 0;
+  double frame_generation_ms = 0, tracking_ms = 0;
   std::size_t next_imu = 0;
   Nanoseconds first_t = 0, last_t = 0;
   const Nanoseconds imu_end = imu.empty() ? 0 : imu.back().t;
   FrameInput frame;
-  while (frames(frame)) {
+  for (;;) {
+    {
+      StageClock clock(frame_generation_ms);
+      if (!frames(frame)) break;
+    }
     if (result.stats.frames == 0) first_t = frame.t;
     last_t = frame.t;
     ++result.stats.frames;
-    const auto track_start = std::chrono::steady_clock::now();
-    const FeatureFrame features = tracker.track(frame.t, frame.gray);
-    tracking_ms += ms_since(track_start);
+    FeatureFrame features;
+    {
+      StageClock clock(tracking_ms);
+      features = tracker.track(frame.t, frame.gray);
+    }
     // IMU a little past the frame (plus td), so the interval can be interpolated at its end.
     const Nanoseconds t_imu = frame.t + from_seconds(estimator.td()) + 5'000'000;
     while (next_imu < imu.size() && imu[next_imu].t <= t_imu) estimator.add_imu(imu[next_imu++]);
@@ -144,14 +148,24 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
   result.stats.keyframes = static_cast<std::size_t>(estimator.keyframes());
   result.stats.reinitializations = estimator.reinitializations();
   result.stats.failures = estimator.failures();
-  result.stats.wall_s = ms_since(wall_start) * 1e-3;
+  result.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.stats.cpu_s = (thread_cpu_ms() - cpu_start_ms) * 1e-3;
   result.stats.sequence_s = result.stats.frames > 1 ? to_seconds(last_t - first_t) + 1.0 / config.frame_rate_hz : 0;
   result.stats.realtime_factor = result.stats.wall_s > 0 ? result.stats.sequence_s / result.stats.wall_s : 0;
   const double n = result.stats.frames > 0 ? static_cast<double>(result.stats.frames) : 1.0;
-  result.stats.stage_ms["tracking"] = tracking_ms / n;
-  result.stats.stage_ms["preintegration"] = estimator.timing().preintegration_ms / n;
-  result.stats.stage_ms["optimization"] = estimator.timing().optimization_ms / n;
-  result.stats.stage_ms["marginalization"] = estimator.timing().marginalization_ms / n;
+  const EstimatorTiming& timing = estimator.timing();
+  std::map<std::string, double>& stage = result.stats.stage_ms;
+  stage["frame_generation"] = frame_generation_ms / n;
+  stage["tracking"] = tracking_ms / n;
+  stage["preintegration"] = timing.preintegration_ms / n;
+  stage["initialization"] = timing.initialization_ms / n;
+  stage["triangulation"] = timing.triangulation_ms / n;
+  stage["optimization"] = timing.optimization_ms / n;
+  stage["marginalization"] = timing.marginalization_ms / n;
+  double measured_ms = 0;
+  for (const auto& [name, ms] : stage) measured_ms += ms;
+  // Bookkeeping between the stages: the tracks container, keyframe and failure tests, the run loop.
+  stage["other"] = result.stats.cpu_s * 1e3 / n - measured_ms;
   return result;
 }
 

@@ -59,12 +59,15 @@ struct VioRunStats {
   std::size_t frames = 0;
   std::size_t keyframes = 0;
   double wall_s = 0;
+  double cpu_s = 0;               ///< CPU time of run_vio (single-threaded); wall_s minus time others held the core
   double sequence_s = 0;
   double realtime_factor = 0;     ///< sequence_s / wall_s
   double initialized_at_s = -1;   ///< seconds after the first frame; -1 if never
   int reinitializations = 0;
   std::vector<std::string> failures;          ///< one line per detected failure (time and reason)
-  std::map<std::string, double> stage_ms;     ///< mean ms per frame: tracking, preintegration, optimization, marginalization
+  /// Mean CPU ms per frame by stage: frame_generation, tracking, preintegration, initialization,
+  /// triangulation, optimization, marginalization, and other (the rest of cpu_s); they sum to cpu_s.
+  std::map<std::string, double> stage_ms;
 };
 
 /// The estimator's state at one frame after initialization (es-vio --states writes these as CSV).
