@@ -64,7 +64,10 @@ bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
 }
 
 ImuFactor::ImuFactor(const ImuPreintegration* preintegration, const Eigen::Vector3d& g_world)
-    : pre_(preintegration), g_world_(g_world) {}
+    : pre_(preintegration),
+      g_world_(g_world),
+      // Whitening by the Cholesky factor of the information: |L^T r|^2 = r^T cov^-1 r.
+      sqrt_info_(Eigen::LLT<Matrix15d>(preintegration->covariance.inverse()).matrixL().transpose()) {}
 
 bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Vec3 Pi(parameters[0]);
@@ -74,8 +77,7 @@ bool ImuFactor::Evaluate(double const* const* parameters, double* residuals, dou
   const Eigen::Quaterniond Qj(Eigen::Map<const Eigen::Quaterniond>(parameters[2] + 3));
   const Vec3 Vj(parameters[3]), Baj(parameters[3] + 3), Bgj(parameters[3] + 6);
 
-  // Whitening by the Cholesky factor of the information: |L^T r|^2 = r^T cov^-1 r.
-  const Matrix15d sqrt_info = Eigen::LLT<Matrix15d>(pre_->covariance.inverse()).matrixL().transpose();
+  const Matrix15d& sqrt_info = sqrt_info_;
   Eigen::Map<Vector15d> r(residuals);
   r = sqrt_info * pre_->evaluate(Pi, Qi, Vi, Bai, Bgi, Pj, Qj, Vj, Baj, Bgj, g_world_);
   if (!jacobians) return true;

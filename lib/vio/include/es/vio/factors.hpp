@@ -35,13 +35,15 @@ class PoseManifold : public ceres::Manifold {
 /// Parameters: pose_i, speed_bias_i, pose_j, speed_bias_j.
 class ImuFactor : public ceres::SizedCostFunction<15, kPoseSize, kSpeedBiasSize, kPoseSize, kSpeedBiasSize> {
  public:
-  /// `preintegration` must outlive the factor.
+  /// `preintegration` must outlive the factor and not be re-propagated while the factor is used
+  /// (the whitening is computed here, once, rather than at every evaluation).
   ImuFactor(const ImuPreintegration* preintegration, const Eigen::Vector3d& g_world);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:
   const ImuPreintegration* pre_;
   Eigen::Vector3d g_world_;
+  Matrix15d sqrt_info_;  ///< L^T of the information's Cholesky factor L
 };
 
 /// Reprojection of a feature anchored in frame i (inverse depth along its normalized ray) into
