@@ -3,6 +3,7 @@
 // small pose problem.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "es/core/so3.hpp"
@@ -91,6 +92,85 @@ TEST(Marginalization, LinearProblemKeepsTheFullSolution) {
   EXPECT_NEAR(y[0], fy[0], 1e-6);
   EXPECT_NEAR(y[1], fy[1], 1e-6);
   EXPECT_NEAR(z[0], fz[0], 1e-6);
+}
+
+TEST(Marginalization, LandmarksSharingAPoseGiveTheDenseSchurComplement) {
+  // x (3, dropped) is shared by the dropped 1-d blocks l1..l3, which the marginalizer eliminates
+  // one by one before x; y, z (2 each) are kept. Brute force: the dense Schur complement of all.
+  std::mt19937_64 rng(11);
+  double x[3] = {0.1, -0.2, 0.3}, l[3] = {0.5, 0.7, -0.4}, y[2] = {1.0, 2.0}, z[2] = {-1.0, 0.5};
+  struct Use {
+    double* a;
+    int na;
+    double* b;
+    int nb;
+  };
+  const std::vector<Use> uses = {{x, 3, &l[0], 1}, {&l[0], 1, y, 2}, {&l[1], 1, z, 2},
+                                 {x, 3, y, 2},     {&l[2], 1, x, 3}, {y, 2, z, 2}, {&l[1], 1, x, 3}};
+  // Dense order [x 3, l1, l2, l3 | y 2, z 2].
+  const std::map<const double*, int> column = {{x, 0}, {&l[0], 3}, {&l[1], 4}, {&l[2], 5}, {y, 6}, {z, 8}};
+  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(10, 10);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(10);
+  Marginalizer marginalizer;
+  for (const Use& u : uses) {
+    auto f = random_factor(rng, 4, u.na, u.nb);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4, 10);
+    Eigen::VectorXd r(4);
+    using RM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    RM Ja(4, u.na), Jb(4, u.nb);
+    double* jac[2] = {Ja.data(), Jb.data()};
+    const double* params[2] = {u.a, u.b};
+    f->Evaluate(params, r.data(), jac);
+    J.middleCols(column.at(u.a), u.na) = Ja;
+    J.middleCols(column.at(u.b), u.nb) = Jb;
+    H += J.transpose() * J;
+    g += J.transpose() * r;
+    std::vector<int> drop;
+    if (column.at(u.a) < 6) drop.push_back(0);
+    if (column.at(u.b) < 6) drop.push_back(1);
+    marginalizer.add_factor(std::move(f), nullptr, {u.a, u.b}, drop);
+  }
+  const auto prior = marginalizer.marginalize();
+  ASSERT_TRUE(prior);
+  ASSERT_EQ(prior->blocks.size(), 2u);
+  ASSERT_EQ(prior->blocks[0], y);  // the order the factors name the kept blocks
+  const Eigen::MatrixXd Hmm_inv = H.topLeftCorner(6, 6).inverse();
+  const Eigen::MatrixXd A = H.bottomRightCorner(4, 4) - H.bottomLeftCorner(4, 6) * Hmm_inv * H.topRightCorner(6, 4);
+  const Eigen::VectorXd b = g.tail(4) - H.bottomLeftCorner(4, 6) * Hmm_inv * g.head(6);
+  EXPECT_LT((prior->J0.transpose() * prior->J0 - A).norm(), 1e-9 * A.norm());
+  EXPECT_LT((prior->J0.transpose() * prior->r0 - b).norm(), 1e-9 * b.norm());
+}
+
+TEST(FactorPrior, FactorsARankDeficientMatrixAtItsRank) {
+  // A = X^T X of rank 5 in 9 dimensions, columns of very different scales; b in its range.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::MatrixXd X(5, 9);
+  for (int i = 0; i < X.size(); ++i) X.data()[i] = n(rng);
+  X.col(2) *= 1e3;
+  X.col(7) *= 1e-2;
+  const Eigen::MatrixXd A = X.transpose() * X;
+  Eigen::VectorXd z(9);
+  for (int i = 0; i < 9; ++i) z(i) = n(rng);
+  const Eigen::VectorXd b = A * z;
+  Eigen::MatrixXd J0;
+  Eigen::VectorXd r0;
+  factor_prior(A, b, 1e-8, J0, r0);
+  EXPECT_EQ(J0.rows(), 5);
+  EXPECT_EQ(r0.size(), 5);
+  EXPECT_LT((J0.transpose() * J0 - A).norm(), 1e-10 * A.norm());
+  EXPECT_LT((J0.transpose() * r0 - b).norm(), 1e-8 * b.norm());
+}
+
+TEST(FactorPrior, FullRankMatrixKeepsEveryRow) {
+  const Eigen::MatrixXd A = (Eigen::MatrixXd(3, 3) << 4, 1, 0.5, 1, 3, 0.2, 0.5, 0.2, 2).finished();
+  const Eigen::VectorXd b = Eigen::Vector3d(1, -2, 0.5);
+  Eigen::MatrixXd J0;
+  Eigen::VectorXd r0;
+  factor_prior(A, b, 1e-8, J0, r0);
+  ASSERT_EQ(J0.rows(), 3);
+  EXPECT_LT((J0.transpose() * J0 - A).norm(), 1e-12);
+  EXPECT_LT((J0.transpose() * r0 - b).norm(), 1e-12);
 }
 
 TEST(Marginalization, PriorIsTheSchurComplementOfThePoseProblem) {

@@ -24,6 +24,11 @@ struct MarginalizationPrior {
   int tangent_size() const { return static_cast<int>(J0.cols()); }
 };
 
+/// Factors a symmetric positive semi-definite A and a b in its range as J0^T J0 = A, J0^T r0 = b,
+/// with J0 of as many rows as A has eigen-directions above about eps (pivoted Cholesky).
+void factor_prior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double eps, Eigen::MatrixXd& J0,
+                  Eigen::VectorXd& r0);
+
 /// dx of one block on its manifold: x - x0, or [p - p0, log(q0^-1 q)] for poses.
 Eigen::VectorXd block_minus(const double* x, const double* x0, int size);
 
