@@ -1,12 +1,20 @@
-// es-bench-vio: the estimator's speed on a sequence's images (tracking + estimation, one core),
-// as a real-time factor and mean milliseconds per frame and stage. Nothing is asserted.
-//   es-bench-vio SEQ_DIR [--vio V.yaml] [--seconds S]
+// es-bench-vio: the estimator's speed on a sequence (frame generation, tracking and estimation,
+// one core), as real-time factors (wall and CPU) and mean CPU milliseconds per frame and stage.
+// Nothing is asserted.
+//   es-bench-vio SEQ_DIR [--frames events|images] [--vio V.yaml] [--seconds S]
+// Events are accumulated with the catalog's settings for the sequence named by SEQ_DIR's basename
+// (Table 2 for a twin such as .../poster_6dof), frame by frame inside the timed run, as es-vio does;
+// images are decoded before timing so that the figure is the estimator's own.
+#include <iomanip>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "es/accumulator/frame_generator.hpp"
+#include "es/accumulator/settings.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
@@ -17,10 +25,11 @@
 
 int main(int argc, char** argv) {
   return es::run_tool("es-bench-vio", [&] {
-    CLI::App app{"Benchmarks the estimator on a sequence's images"};
-    std::string sequence_dir, vio_file;
+    CLI::App app{"Benchmarks the estimator on a sequence's event frames or images"};
+    std::string sequence_dir, vio_file, frames_kind = "events";
     double seconds = 0;
-    app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence with images.txt and imu.txt")->required();
+    app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence with events.txt or images.txt, and imu.txt")->required();
+    app.add_option("--frames", frames_kind, "events (accumulated) or images")->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
     app.add_option("--seconds", seconds, "only the first S seconds of frames (default: all)");
     try {
@@ -31,27 +40,55 @@ int main(int argc, char** argv) {
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
     es::vio::VioConfig config = es::vio::make_vio_config(catalog, "DAVIS240C", overrides, vio_file);
+    const bool events = frames_kind == "events";
     es::io::ReadOptions options;
-    options.load_events = false;
-    options.require_images = true;
+    options.load_events = events;
+    options.require_events = events;
+    options.require_images = !events;
     options.require_imu = true;
     const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
     if (sequence.calib) config.camera = *sequence.calib;
-    // Images are decoded before timing so the figure is the estimator's own.
-    std::vector<es::vio::FrameInput> frames;
-    for (const es::io::ImageEntry& image : sequence.images) {
-      if (seconds > 0 && es::to_seconds(image.t - sequence.images.front().t) > seconds) break;
-      frames.push_back({image.t, cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE)});
-      if (frames.back().gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
-    }
+
+    es::vio::FrameSource source;
+    std::unique_ptr<es::accumulator::FrameGenerator> generator;
+    std::vector<es::vio::FrameInput> images;
     std::size_t next = 0;
-    const es::vio::VioRunResult result = es::vio::run_vio(
-        config, [&](es::vio::FrameInput& f) { return next < frames.size() ? (f = frames[next++], true) : false; },
-        sequence.imu);
+    es::Nanoseconds first_t = -1;
+    auto within = [&](es::Nanoseconds t) {
+      if (first_t < 0) first_t = t;
+      return seconds <= 0 || es::to_seconds(t - first_t) <= seconds;
+    };
+    if (events) {
+      if (sequence.events.empty()) throw es::InputError(sequence_dir + "/events.txt", "no events");
+      generator = std::make_unique<es::accumulator::FrameGenerator>(
+          es::accumulator::settings_for_directory(catalog, sequence_dir), sequence.events, sequence.width,
+          sequence.height);
+      source = [&](es::vio::FrameInput& frame) {
+        es::accumulator::Frame f;
+        if (!generator->next(f) || !within(f.t)) return false;
+        frame = {f.t, f.image};
+        return true;
+      };
+    } else {
+      for (const es::io::ImageEntry& image : sequence.images) {
+        if (!within(image.t)) break;
+        images.push_back({image.t, cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE)});
+        if (images.back().gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
+      }
+      source = [&](es::vio::FrameInput& f) { return next < images.size() ? (f = images[next++], true) : false; };
+    }
+    const es::vio::VioRunResult result = es::vio::run_vio(config, source, sequence.imu);
     const es::vio::VioRunStats& s = result.stats;
-    std::cout << "frames " << s.frames << ", sequence " << s.sequence_s << " s, wall " << s.wall_s << " s, real-time factor "
-              << s.realtime_factor << "\n";
-    for (const auto& [stage, ms] : s.stage_ms) std::cout << "  " << stage << ": " << ms << " ms/frame\n";
+    std::cout << std::fixed << std::setprecision(3) << sequence_dir << " (" << frames_kind << "): " << s.frames
+              << " frames, sequence " << s.sequence_s << " s, wall " << s.wall_s << " s, CPU " << s.cpu_s
+              << " s\n  real-time factor " << s.realtime_factor << " (wall), "
+              << (s.cpu_s > 0 ? s.sequence_s / s.cpu_s : 0) << " (CPU)\n  CPU ms per frame:\n";
+    double sum = 0;
+    for (const auto& [stage, ms] : s.stage_ms) {
+      std::cout << "    " << std::left << std::setw(18) << stage << std::right << std::setw(8) << ms << "\n";
+      sum += ms;
+    }
+    std::cout << "    " << std::left << std::setw(18) << "total" << std::right << std::setw(8) << sum << "\n";
     return 0;
   });
 }
