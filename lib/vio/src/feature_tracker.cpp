@@ -37,6 +37,10 @@ void keep_where(std::vector<T>& values, const std::vector<unsigned char>& keep) 
 
 struct FeatureTracker::State {
   cv::Mat previous_image;  // after pre-processing
+  // Its KLT pyramid with the Scharr derivatives: built once, when the image arrives, and used by
+  // the backward check of that frame and the forward tracking of the next. Passed an image,
+  // calcOpticalFlowPyrLK builds both pyramids and the first one's derivatives at every call.
+  std::vector<cv::Mat> previous_pyramid;
   Nanoseconds previous_t = 0;
   bool has_previous = false;
   // Parallel arrays, one entry per live track.
@@ -92,17 +96,19 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
   const cv::Size window(options_.window_px, options_.window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
 
+  std::vector<cv::Mat> pyramid;
+  cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
   if (s.has_previous && !s.pixels.empty()) {
     std::vector<cv::Point2f> tracked;
     std::vector<unsigned char> status;
     std::vector<float> error;
-    cv::calcOpticalFlowPyrLK(s.previous_image, image, s.pixels, tracked, status, error, window,
+    cv::calcOpticalFlowPyrLK(s.previous_pyramid, pyramid, s.pixels, tracked, status, error, window,
                              options_.pyramid_levels, criteria);
     if (options_.flow_back) {
       // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
       std::vector<cv::Point2f> back = s.pixels;
       std::vector<unsigned char> back_status;
-      cv::calcOpticalFlowPyrLK(image, s.previous_image, tracked, back, back_status, error, window,
+      cv::calcOpticalFlowPyrLK(pyramid, s.previous_pyramid, tracked, back, back_status, error, window,
                                options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
       for (std::size_t i = 0; i < status.size(); ++i)
         status[i] = status[i] && back_status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
@@ -141,6 +147,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
             [](const FeatureObservation& a, const FeatureObservation& b) { return a.id < b.id; });
 
   s.previous_image = image;
+  s.previous_pyramid = std::move(pyramid);
   s.previous_t = t;
   s.has_previous = true;
   s.total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
