@@ -61,10 +61,25 @@ SfmErrors compare_with_truth(const SyntheticScene& scene, const std::vector<Feat
   return e;
 }
 
-/// SfM on the window starting at frame `first`, compared with the truth.
-::testing::AssertionResult solve_and_compare(const SyntheticScene& scene, std::size_t first, SfmErrors& errors) {
+/// The camera orientations of `window` relative to its first camera, as a gyroscope with a
+/// constant bias (rad/s, camera frame) would integrate them.
+std::vector<Eigen::Matrix3d> gyro_rotations(const SyntheticScene& scene, const std::vector<FeatureFrame>& window,
+                                            const Eigen::Vector3d& bias = Eigen::Vector3d::Zero()) {
+  const Eigen::Matrix3d R_w_first = scene.camera_pose(window.front().t).q.toRotationMatrix();
+  std::vector<Eigen::Matrix3d> rotations;
+  for (const FeatureFrame& frame : window)
+    rotations.push_back(R_w_first.transpose() * scene.camera_pose(frame.t).q.toRotationMatrix() *
+                        so3_exp(bias * to_seconds(frame.t - window.front().t)));
+  return rotations;
+}
+
+/// SfM on the window starting at frame `first` (with the gyroscope's rotations when `gyro`),
+/// compared with the truth.
+::testing::AssertionResult solve_and_compare(const SyntheticScene& scene, std::size_t first, SfmErrors& errors,
+                                             bool gyro = false) {
   const std::vector<FeatureFrame> window = window_of(scene, first);
-  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
+  const SfmResult sfm =
+      solve_initial_sfm(window, SfmOptions{}, gyro ? gyro_rotations(scene, window) : std::vector<Eigen::Matrix3d>{});
   if (!sfm.success) return ::testing::AssertionFailure() << "window from frame " << first << ": " << sfm.failure;
   errors = compare_with_truth(scene, window, sfm);
   return ::testing::AssertionSuccess();
@@ -102,6 +117,42 @@ TEST(InitialSfm, ResolvesThePlanarSceneAmbiguityWithTheWholeWindow) {
     EXPECT_LT(e.max_rotation_rad, 1e-6) << "window from frame " << first;
     EXPECT_LT(e.max_position_rel, 1e-6) << "window from frame " << first;
   }
+}
+
+TEST(InitialSfm, WithTheGyroscopeRecoversThePlanarScene) {
+  // The gyroscope's rotation leaves one translation for the reference pair: no ambiguity, exact
+  // without noise. With noise a plane seen through a narrow field of view trades rotation for
+  // translation (bas-relief) in the vision-only bundle adjustment: up to 0.05 rad here.
+  SceneOptions options;
+  options.depth_min_m = options.depth_max_m = 2.5;
+  for (const double noise_px : {0.0, 0.5}) {
+    options.pixel_noise_px = noise_px;
+    const SyntheticScene scene(options);
+    for (const std::size_t first : {0u, 30u, 60u, 90u}) {
+      SfmErrors e;
+      ASSERT_TRUE(solve_and_compare(scene, first, e, true)) << noise_px << " px";
+      EXPECT_LT(e.max_rotation_rad, noise_px > 0 ? 0.06 : 1e-6) << "window from frame " << first << ", " << noise_px << " px";
+      EXPECT_LT(e.max_position_rel_best_scale, noise_px > 0 ? 0.15 : 1e-6)
+          << "window from frame " << first << ", " << noise_px << " px";
+    }
+  }
+}
+
+TEST(InitialSfm, WithTheGyroscopeToleratesItsBiasButNotAContradiction) {
+  SceneOptions options;
+  options.pixel_noise_px = 0.5;
+  const SyntheticScene scene(options);
+  const std::vector<FeatureFrame> window = window_of(scene, 40);
+  // 0.03 rad/s is a MEMS gyroscope's uncalibrated bias: the images still decide the rotations, as
+  // close as vision alone gets (0.003-0.011 rad on these windows, 0.026 on this one).
+  const SfmResult biased = solve_initial_sfm(window, SfmOptions{}, gyro_rotations(scene, window, {0.03, -0.02, 0.01}));
+  ASSERT_TRUE(biased.success) << biased.failure;
+  EXPECT_LT(compare_with_truth(scene, window, biased).max_rotation_rad, 0.03);
+  // 0.5 rad/s over the window's second is 30 degrees the images cannot agree with.
+  const SfmResult wrong = solve_initial_sfm(window, SfmOptions{}, gyro_rotations(scene, window, {0.5, 0, 0}));
+  EXPECT_FALSE(wrong.success);
+  EXPECT_NE(wrong.failure.find("gyroscope"), std::string::npos) << wrong.failure;
+  EXPECT_THROW(solve_initial_sfm(window, SfmOptions{}, {Eigen::Matrix3d::Identity()}), std::invalid_argument);
 }
 
 TEST(InitialSfm, StaysCloseToTheTruthWithHalfAPixelOfNoise) {

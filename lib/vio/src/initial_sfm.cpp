@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <stdexcept>
 
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
@@ -124,6 +125,27 @@ std::vector<CameraFromReference> relative_pose_candidates(const Correspondences&
   return candidates;
 }
 
+/// With the gyroscope's rotation between the pair, the one pose it allows; empty, with a reason,
+/// when too few correspondences support it in front of both cameras.
+std::vector<CameraFromReference> gyro_pose_candidate(const Correspondences& c, const Eigen::Matrix3d& R,
+                                                     const SfmOptions& options, std::string& why) {
+  std::vector<Eigen::Vector2d> a, b;
+  for (std::size_t i = 0; i < c.a.size(); ++i) {
+    a.emplace_back(c.a[i].x, c.a[i].y);
+    b.emplace_back(c.b[i].x, c.b[i].y);
+  }
+  CameraFromReference pose;
+  const int support =
+      sfm_detail::translation_given_rotation(a, b, R, options.essential_threshold_px / options.focal_px, pose);
+  if (support < options.min_essential_inliers) {
+    why = "only " + std::to_string(support) + " of " + std::to_string(c.a.size()) +
+          " correspondences support the translation under the gyroscope's rotation (need " +
+          std::to_string(options.min_essential_inliers) + ")";
+    return {};
+  }
+  return {pose};
+}
+
 /// Linear (DLT) triangulation from every posed view; accepted when in front of all of them and
 /// re-projecting within max_px (at focal_px).
 bool triangulate(const Track& track, const std::vector<CameraFromReference>& poses, double max_error,
@@ -214,8 +236,24 @@ struct Reconstruction {
   double rms_px = 0;
 };
 
+/// R_{cam_k, cam_l} (x_k = R x_l + t) from the gyroscope's camera orientations.
+Eigen::Matrix3d gyro_rotation_from(const std::vector<Eigen::Matrix3d>& gyro_R_first_cam, int l, int k) {
+  return gyro_R_first_cam[k].transpose() * gyro_R_first_cam[l];
+}
+
+/// The largest angle between a reconstruction's rotations from l and the gyroscope's, degrees.
+double gyro_disagreement_deg(const std::vector<CameraFromReference>& poses,
+                             const std::vector<Eigen::Matrix3d>& gyro_R_first_cam, int l) {
+  double worst = 0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const Eigen::AngleAxisd error(poses[k].R * gyro_rotation_from(gyro_R_first_cam, l, static_cast<int>(k)).transpose());
+    worst = std::max(worst, std::abs(error.angle()) * 180.0 / M_PI);
+  }
+  return worst;
+}
+
 Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const CameraFromReference& newest_from_l,
-                           const SfmOptions& options) {
+                           const SfmOptions& options, const std::vector<Eigen::Matrix3d>& gyro_R_first_cam) {
   Reconstruction r;
   const int newest = frames - 1;
   const double max_error = options.max_reprojection_px / options.focal_px;
@@ -223,15 +261,19 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
   poses[l].known = true;  // identity
   poses[newest] = newest_from_l;
   triangulate_all(tracks, poses, max_error);
-  // PnP outwards from l, each frame starting from its neighbour's pose, triangulating as we go.
-  for (int i = l + 1; i < newest; ++i) {
-    if (!solve_pnp(tracks, i, poses[i - 1], options.min_pnp_points, poses[i], r.failure)) return r;
+  // PnP outwards from l, each frame starting from its neighbour's pose (and the gyroscope's
+  // rotation, when known), triangulating as we go.
+  auto pnp = [&](int i, int neighbour) {
+    CameraFromReference guess = poses[neighbour];
+    if (!gyro_R_first_cam.empty()) guess.R = gyro_rotation_from(gyro_R_first_cam, l, i);
+    if (!solve_pnp(tracks, i, guess, options.min_pnp_points, poses[i], r.failure)) return false;
     triangulate_all(tracks, poses, max_error);
-  }
-  for (int i = l - 1; i >= 0; --i) {
-    if (!solve_pnp(tracks, i, poses[i + 1], options.min_pnp_points, poses[i], r.failure)) return r;
-    triangulate_all(tracks, poses, max_error);
-  }
+    return true;
+  };
+  for (int i = l + 1; i < newest; ++i)
+    if (!pnp(i, i - 1)) return r;
+  for (int i = l - 1; i >= 0; --i)
+    if (!pnp(i, i + 1)) return r;
   const sfm_detail::BundleAdjustmentReport ba = sfm_detail::bundle_adjust(tracks, poses, l, newest, options);
   r.rms_px = ba.rms_px;
   if (!ba.usable) {
@@ -241,6 +283,16 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
     r.failure = s.str();
     return r;
   }
+  if (!gyro_R_first_cam.empty()) {
+    const double disagreement = gyro_disagreement_deg(poses, gyro_R_first_cam, l);
+    if (!(disagreement <= options.max_gyro_disagreement_deg)) {
+      std::ostringstream s;
+      s << "the reconstruction's rotations differ from the gyroscope's by up to " << disagreement << " deg (at most "
+        << options.max_gyro_disagreement_deg << ")";
+      r.failure = s.str();
+      return r;
+    }
+  }
   r.ok = true;
   r.poses = std::move(poses);
   r.tracks = std::move(tracks);
@@ -249,13 +301,17 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
 
 }  // namespace
 
-SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options) {
+SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options,
+                            const std::vector<Eigen::Matrix3d>& gyro_R_first_cam) {
   SfmResult result;
   const int n = static_cast<int>(window.size());
   if (n < 2) {
     result.failure = "the window holds " + std::to_string(n) + " frames (need at least 2)";
     return result;
   }
+  if (!gyro_R_first_cam.empty() && static_cast<int>(gyro_R_first_cam.size()) != n)
+    throw std::invalid_argument("solve_initial_sfm: " + std::to_string(gyro_R_first_cam.size()) +
+                                " gyroscope rotations for " + std::to_string(n) + " frames");
   const std::vector<Track> tracks = collect_tracks(window);
   const int newest = n - 1;
 
@@ -267,7 +323,9 @@ SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOp
     const Correspondences c = correspondences(tracks, i, newest);
     if (static_cast<int>(c.a.size()) < options.min_correspondences) continue;
     if (c.mean_parallax * options.focal_px <= options.min_parallax_px) continue;
-    candidates = relative_pose_candidates(c, options, last_pose_failure);
+    candidates = gyro_R_first_cam.empty()
+                     ? relative_pose_candidates(c, options, last_pose_failure)
+                     : gyro_pose_candidate(c, gyro_rotation_from(gyro_R_first_cam, i, newest), options, last_pose_failure);
     if (!candidates.empty()) l = i;
   }
   if (l < 0) {
@@ -280,7 +338,7 @@ SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOp
   Reconstruction best;
   std::string failures;
   for (const CameraFromReference& candidate : candidates) {
-    Reconstruction r = reconstruct(tracks, n, l, candidate, options);
+    Reconstruction r = reconstruct(tracks, n, l, candidate, options, gyro_R_first_cam);
     if (!r.ok) {
       failures += (failures.empty() ? "" : "; ") + r.failure;
       continue;

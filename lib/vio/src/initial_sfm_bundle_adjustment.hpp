@@ -36,4 +36,11 @@ struct BundleAdjustmentReport {
 BundleAdjustmentReport bundle_adjust(std::vector<Track>& tracks, std::vector<CameraFromReference>& poses,
                                      int reference, int scale_frame, const SfmOptions& options);
 
+/// The pose of b from a (x_b = R x_a + t, |t| = 1) when R is known, from normalized
+/// correspondences: RANSAC over pairs at `threshold` (epipolar distance, normalized units), then
+/// reweighted least squares on the inliers. Returns the number of inliers in front of both cameras
+/// (0 when t cannot be found).
+int translation_given_rotation(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                               const Eigen::Matrix3d& R, double threshold, CameraFromReference& pose);
+
 }  // namespace es::vio::sfm_detail

@@ -27,6 +27,10 @@ struct SfmOptions {
   int min_pnp_points = 15;              ///< triangulated points a frame must see for its PnP
   double max_reprojection_px = 10;      ///< px at focal_px: a triangulated point must re-project this well in every view
   double max_reprojection_rms_px = 5;   ///< px at focal_px, after bundle adjustment, or the SfM is rejected
+  /// With gyroscope rotations: the most any frame's SfM rotation from the reference may differ
+  /// from the gyroscope's. It leaves room for the uncorrected gyroscope bias (0.05 rad/s over a
+  /// 1.5 s window is 4.3 deg); a wrong reconstruction is off by far more.
+  double max_gyro_disagreement_deg = 6;
 };
 
 struct SfmResult {
@@ -43,6 +47,12 @@ struct SfmResult {
 };
 
 /// `window` holds the frames in time order (oldest first), as the tracker produced them.
-SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options);
+/// `gyro_R_first_cam`, if not empty, holds per window frame the camera's orientation relative to
+/// the first frame's camera as the gyroscope integrates it. Then the reference pair's rotation is
+/// taken from it and only the translation direction is solved for (no planar-scene ambiguity, and
+/// one reconstruction instead of several candidates); the bundle adjustment still refines every
+/// rotation from the images alone, so the gyroscope bias stays observable against them.
+SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options,
+                            const std::vector<Eigen::Matrix3d>& gyro_R_first_cam = {});
 
 }  // namespace es::vio
