@@ -2,6 +2,7 @@
 // camera poses in the first camera frame c0 with positions divided by a known scale, the IMU
 // deltas are pre-integrated from the scene's readings.
 #include <memory>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -283,6 +284,57 @@ TEST(Alignment, OnTheVisionOnlySfmOfIdealTracks) {
   EXPECT_LT(angle_deg(r.gravity_c0, R_ref_world * scene.gravity()), 0.3);
   for (std::size_t k = 0; k < c.frames.size(); ++k)
     EXPECT_LT((r.velocities_c0[k] - R_ref_world * scene.body_state(window[k].t).v).norm(), 0.03) << k;
+}
+
+// The SfM's positions are the noisy input (a millimetre or more on event frames): the alignment
+// must not shrink the scale for it (errors in variables), only grow less certain.
+TEST(Alignment, ScaleIsNotShrunkByNoisySfmPositions) {
+  const SyntheticScene scene;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.003 / kTrueScale);  // 3 mm
+  double sum_relative_error = 0;
+  const int trials = 40;
+  for (int trial = 0; trial < trials; ++trial) {
+    AlignmentCase c = make_case(scene, 5 * static_cast<std::size_t>(trial % 8), 2, 11);
+    for (AlignmentFrame& f : c.frames) f.p_c0_cam += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), scene.options().g_norm);
+    ASSERT_TRUE(r.success) << "trial " << trial << ": " << r.failure;
+    EXPECT_LT(std::abs(r.scale / kTrueScale - 1), 4 * r.scale_relative_std + 0.01) << "trial " << trial;
+    sum_relative_error += r.scale / kTrueScale - 1;
+  }
+  EXPECT_LT(std::abs(sum_relative_error / trials), 0.02);
+}
+
+// The chain on noisy tracks as the estimator runs it: SfM with the gyroscope's rotations, the
+// bias from the SfM rotations, then the alignment. Half a pixel of noise on a 240-pixel camera.
+TEST(GyroBias, BoundedOnTheSfmOfNoisyTracks) {
+  SceneOptions o;
+  o.pixel_noise_px = 0.5;
+  o.gyr_bias = Eigen::Vector3d(0.01, -0.02, 0.015);
+  const SyntheticScene scene(o);
+  for (const std::size_t first : {0u, 30u, 60u}) {
+    AlignmentCase c = make_case(scene, first, 3, 11);
+    std::vector<FeatureFrame> window;
+    std::vector<Eigen::Matrix3d> gyro_R_first_cam{Eigen::Matrix3d::Identity()};
+    Eigen::Matrix3d R_first_body = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d R_bc = scene.R_body_cam();
+    for (std::size_t n = 0; n < c.frames.size(); ++n) {
+      window.push_back(scene.frames()[first + 3 * n]);
+      if (n == 0) continue;
+      R_first_body = R_first_body * c.frames[n].preintegration->delta_q.toRotationMatrix();
+      gyro_R_first_cam.push_back(R_bc.transpose() * R_first_body * R_bc);
+    }
+    const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro_R_first_cam);
+    ASSERT_TRUE(sfm.success) << sfm.failure;
+    for (std::size_t k = 0; k < c.frames.size(); ++k) {
+      c.frames[k].R_c0_body = sfm.q_ref_cam[k].toRotationMatrix() * R_bc.transpose();
+      c.frames[k].p_c0_cam = sfm.p_ref_cam[k];
+    }
+    const Eigen::Vector3d bg = estimate_gyro_bias_correction(c.frames);
+    // The SfM rotations' error (0.003-0.011 rad, InitialSfm tests) over the window's second leaves
+    // 0.005-0.019 rad/s here.
+    EXPECT_LT((bg - o.gyr_bias).norm(), 0.03) << "window from frame " << first << ": " << bg.transpose();
+  }
 }
 
 }  // namespace

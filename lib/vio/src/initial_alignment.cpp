@@ -1,6 +1,7 @@
 // Visual-inertial alignment (VINS-Mono, Qin et al. 2018, section V-B): the SfM rotations fix the
-// gyroscope bias, then the pre-integrated position and velocity deltas, written in the SfM frame
-// c0, are linear in the body velocities, the gravity vector and the metric scale.
+// gyroscope bias, then the pre-integrated position and velocity deltas, chained from the first
+// frame and written in the SfM frame c0, are linear in the first body velocity, the gravity vector
+// and the metric scale.
 #include "es/vio/initial_alignment.hpp"
 
 #include <cmath>
@@ -37,42 +38,62 @@ Eigen::Matrix<double, 3, 2> tangent_basis(const Eigen::Vector3d& g) {
   return B;
 }
 
-/// The stacked linear system for x = [v_0 .. v_n, y, s], with gravity g = g0 + G y.
-///   position, interval k: -T v_k - T^2/2 g + (p_{k+1} - p_k) s = R_k dp + (R_{k+1} - R_k) p_bc
-///   velocity, interval k: -v_k + v_{k+1} - T g = R_k dv
-/// (from dp = R_k^T (P_{k+1} - P_k - v_k T - g T^2/2), dv = R_k^T (v_{k+1} - v_k - g T), with the
-/// body position P_k = s p_k - R_k p_bc).
+/// The IMU's part of each frame's motion from the first, in c0 and without gravity: the
+/// velocity gained, V_k = sum_{i<k} R_i dv_i, the position D_k = sum_{i<k} (V_i T_i + R_i dp_i),
+/// and the time t_k = sum_{i<k} T_i.
+struct ImuChain {
+  std::vector<Eigen::Vector3d> V, D;
+  std::vector<double> t;
+};
+
+ImuChain chain_imu(const std::vector<AlignmentFrame>& frames) {
+  ImuChain c;
+  c.V.push_back(Eigen::Vector3d::Zero());
+  c.D.push_back(Eigen::Vector3d::Zero());
+  c.t.push_back(0);
+  for (std::size_t i = 0; i + 1 < frames.size(); ++i) {
+    const ImuPreintegration& pre = *frames[i + 1].preintegration;
+    const Eigen::Matrix3d& Ri = frames[i].R_c0_body;
+    c.D.push_back(c.D.back() + c.V.back() * pre.sum_dt + Ri * pre.delta_p);
+    c.V.push_back(c.V.back() + Ri * pre.delta_v);
+    c.t.push_back(c.t.back() + pre.sum_dt);
+  }
+  return c;
+}
+
+/// The stacked linear system for x = [a, b, y, mu] (mu = 1/s, the SfM units per metre; a = mu P_0,
+/// b = mu v_0, gravity g = g0 + G y / mu): every frame's SfM camera position on the metric curve
+/// the IMU predicts, shrunk to SfM units,
+///   a + t_k b + t_k^2/2 G y + (D_k + R_k p_bc + t_k^2/2 g0) mu = p_k,
+/// from P_k = s p_k - R_k p_bc = P_0 + v_0 t_k + g t_k^2/2 + D_k; the velocities follow as
+/// v_k = v_0 + g t_k + V_k. The SfM positions are the noisy side (a millimetre or more on event
+/// frames), the IMU's chain is precise, so they are the regressand: with them as the regressor, as
+/// in VINS-Mono's per-interval system where the scale multiplies frame-to-frame SfM displacements
+/// of a centimetre, their error shrinks the scale (errors in variables: by a half on event frames,
+/// since only the part of the motion that gravity, P_0 and v_0 cannot explain pins the scale).
 struct LinearSystem {
   Eigen::MatrixXd A;
   Eigen::VectorXd b;
-  int gravity_col = 0;
-  int scale_col = 0;
+  int gravity_col = 6;
+  int inverse_scale_col = 0;
 };
 
-LinearSystem build_system(const std::vector<AlignmentFrame>& frames, const Eigen::Vector3d& p_body_cam,
-                          const Eigen::Vector3d& g0, const Eigen::MatrixXd& G) {
+LinearSystem build_system(const std::vector<AlignmentFrame>& frames, const ImuChain& imu,
+                          const Eigen::Vector3d& p_body_cam, const Eigen::Vector3d& g0, const Eigen::MatrixXd& G) {
   const int n_frames = static_cast<int>(frames.size());
-  const int n_intervals = n_frames - 1;
   LinearSystem sys;
-  sys.gravity_col = 3 * n_frames;
-  sys.scale_col = sys.gravity_col + static_cast<int>(G.cols());
-  sys.A = Eigen::MatrixXd::Zero(6 * n_intervals, sys.scale_col + 1);
-  sys.b = Eigen::VectorXd::Zero(6 * n_intervals);
+  sys.inverse_scale_col = sys.gravity_col + static_cast<int>(G.cols());
+  sys.A = Eigen::MatrixXd::Zero(3 * n_frames, sys.inverse_scale_col + 1);
+  sys.b = Eigen::VectorXd::Zero(3 * n_frames);
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  for (int k = 0; k < n_intervals; ++k) {
-    const ImuPreintegration& pre = *frames[k + 1].preintegration;
-    const double T = pre.sum_dt;
-    const Eigen::Matrix3d& Rk = frames[k].R_c0_body;
-    const Eigen::Matrix3d& Rj = frames[k + 1].R_c0_body;
-    const int row = 6 * k;
-    sys.A.block<3, 3>(row, 3 * k) = -T * I;
-    sys.A.block(row, sys.gravity_col, 3, G.cols()) = -0.5 * T * T * G;
-    sys.A.block<3, 1>(row, sys.scale_col) = frames[k + 1].p_c0_cam - frames[k].p_c0_cam;
-    sys.b.segment<3>(row) = Rk * pre.delta_p + (Rj - Rk) * p_body_cam + 0.5 * T * T * g0;
-    sys.A.block<3, 3>(row + 3, 3 * k) = -I;
-    sys.A.block<3, 3>(row + 3, 3 * (k + 1)) = I;
-    sys.A.block(row + 3, sys.gravity_col, 3, G.cols()) = -T * G;
-    sys.b.segment<3>(row + 3) = Rk * pre.delta_v + T * g0;
+  for (int k = 0; k < n_frames; ++k) {
+    const double t = imu.t[k];
+    const int row = 3 * k;
+    sys.A.block<3, 3>(row, 0) = I;
+    sys.A.block<3, 3>(row, 3) = t * I;
+    sys.A.block(row, sys.gravity_col, 3, G.cols()) = 0.5 * t * t * G;
+    sys.A.block<3, 1>(row, sys.inverse_scale_col) = imu.D[k] + frames[k].R_c0_body * p_body_cam + 0.5 * t * t * g0;
+    sys.b.segment<3>(row) = frames[k].p_c0_cam;
   }
   return sys;
 }
@@ -81,15 +102,15 @@ struct LinearSolution {
   bool ok = false;
   std::string failure;
   Eigen::VectorXd x;
-  double scale_relative_std = 0;
+  double scale_relative_std = 0;  ///< of mu, which is the scale's to first order
 };
 
-/// Least squares by SVD on equilibrated columns (velocities in m/s and a scale of any magnitude
-/// meet on equal terms), with the rank and the scale's standard deviation from the residual.
+/// Least squares by SVD on equilibrated columns (positions and a scale of any magnitude meet on
+/// equal terms), with the rank and the scale's standard deviation from the residual.
 LinearSolution solve(const LinearSystem& sys) {
   LinearSolution out;
   const Eigen::VectorXd norms = sys.A.colwise().norm().transpose();
-  if ((norms.array() == 0).any()) {
+  if ((norms.array() == 0).any() || sys.b.norm() == 0) {
     out.failure = "scale unobservable: the camera did not move";
     return out;
   }
@@ -107,10 +128,9 @@ LinearSolution solve(const LinearSystem& sys) {
   out.x = z.cwiseQuotient(norms);
   const Eigen::Index dof = sys.A.rows() - sys.A.cols();
   const double sigma2 = (sys.b - sys.A * out.x).squaredNorm() / static_cast<double>(dof);
-  const Eigen::VectorXd v_scale = svd.matrixV().row(sys.scale_col).transpose();
-  const double var_z = sigma2 * v_scale.cwiseQuotient(S).squaredNorm();
-  const double s = out.x(sys.scale_col);
-  out.scale_relative_std = std::sqrt(var_z) / norms(sys.scale_col) / std::abs(s);
+  const Eigen::VectorXd v_mu = svd.matrixV().row(sys.inverse_scale_col).transpose();
+  const double var_z = sigma2 * v_mu.cwiseQuotient(S).squaredNorm();
+  out.scale_relative_std = std::sqrt(var_z) / norms(sys.inverse_scale_col) / std::abs(out.x(sys.inverse_scale_col));
   out.ok = true;
   return out;
 }
@@ -156,14 +176,23 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
   if (frames.size() < 4) return fail("too few frames for the alignment: " + std::to_string(frames.size()) + " < 4");
 
   // Unconstrained gravity first: g = y.
-  LinearSolution linear = solve(build_system(frames, p_body_cam, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()));
+  const ImuChain imu = chain_imu(frames);
+  LinearSolution linear =
+      solve(build_system(frames, imu, p_body_cam, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity()));
   if (!linear.ok) return fail(linear.failure);
-  const int gravity_col = 3 * static_cast<int>(frames.size());
-  Eigen::Vector3d g = linear.x.segment<3>(gravity_col);
-  const double scale = linear.x(linear.x.size() - 1);
+  const int gravity_col = 6;
+  const double scale = 1.0 / linear.x(linear.x.size() - 1);
+  Eigen::Vector3d g = linear.x.segment<3>(gravity_col) * scale;
   AlignmentResult result;
   result.unrefined_gravity_norm = g.norm();
-  if (!(scale > 0)) return fail("non-positive scale " + std::to_string(scale) + " from the linear alignment");
+  // Within two standard deviations of zero, 1/s has no sign: nothing here is worth refining.
+  if (!(linear.scale_relative_std <= 0.5)) {
+    std::ostringstream why;
+    why << "scale unobservable: relative standard deviation " << linear.scale_relative_std
+        << " of the unconstrained solve (too little acceleration)";
+    return fail(why.str());
+  }
+  if (!(scale > 0) || !std::isfinite(scale)) return fail("non-positive scale " + std::to_string(scale) + " from the linear alignment");
   if (!(std::abs(g.norm() - g_norm) <= options.max_gravity_norm_error)) {
     std::ostringstream why;
     why << "implausible gravity: |g| = " << g.norm() << " m/s^2 against " << g_norm;
@@ -175,14 +204,14 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
   for (int iteration = 0; iteration < options.gravity_refinement_iterations; ++iteration) {
     const Eigen::Vector3d g0 = g.normalized() * g_norm;
     const Eigen::Matrix<double, 3, 2> B = tangent_basis(g0);
-    refined = solve(build_system(frames, p_body_cam, g0, B));
+    refined = solve(build_system(frames, imu, p_body_cam, g0, B));
     if (!refined.ok) return fail(refined.failure);
-    g = (g0 + B * refined.x.segment<2>(gravity_col)).normalized() * g_norm;
+    g = (g0 + B * refined.x.segment<2>(gravity_col) / refined.x(refined.x.size() - 1)).normalized() * g_norm;
   }
 
-  result.scale = refined.x(refined.x.size() - 1);
+  result.scale = 1.0 / refined.x(refined.x.size() - 1);
   result.scale_relative_std = refined.scale_relative_std;
-  if (!(result.scale > 0)) return fail("non-positive scale " + std::to_string(result.scale) + " after gravity refinement");
+  if (!(result.scale > 0) || !std::isfinite(result.scale)) return fail("non-positive scale " + std::to_string(result.scale) + " after gravity refinement");
   if (!(refined.scale_relative_std <= options.max_scale_relative_std)) {
     std::ostringstream why;
     why << "scale unobservable: relative standard deviation " << refined.scale_relative_std << " > "
@@ -190,7 +219,8 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
     return fail(why.str());
   }
   result.gravity_c0 = g;
-  for (std::size_t k = 0; k < frames.size(); ++k) result.velocities_c0.push_back(refined.x.segment<3>(3 * k));
+  const Eigen::Vector3d v0 = refined.x.segment<3>(3) * result.scale;
+  for (std::size_t k = 0; k < frames.size(); ++k) result.velocities_c0.push_back(v0 + g * imu.t[k] + imu.V[k]);
   result.success = true;
   return result;
 }
