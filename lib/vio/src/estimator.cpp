@@ -28,6 +28,9 @@ constexpr std::size_t kMinObservations = 4;
 // the first solves after initialization then push it to metres per second squared. A weak prior
 // (zero mean; real IMUs stay well inside this) keeps it plausible; marginalization carries it on.
 constexpr double kAccBiasPriorSigma = 0.2;  // m/s^2
+// After a failed initialization the next attempt waits this long (frame time): the window changes
+// little from one frame to the next, and an attempt costs a bundle adjustment (VINS-Mono: 0.1 s).
+constexpr Nanoseconds kInitializationRetryPeriod = 100'000'000;
 
 ceres::NormalPrior* make_acc_bias_prior() {
   ceres::Matrix A = ceres::Matrix::Zero(3, kSpeedBiasSize);
@@ -221,9 +224,21 @@ void Estimator::add_features(const FeatureFrame& frame) {
 }
 
 bool Estimator::initialize() {
+  // A failed attempt is not repeated on every frame: the window changes little in a frame period.
+  const Nanoseconds t = frames_.back().features.t;
+  if (timing_.initialization_attempts > 0 && t - last_initialization_attempt_t_ < kInitializationRetryPeriod) return false;
+  last_initialization_attempt_t_ = t;
+  StageClock clock(timing_.initialization_ms);
+  ++timing_.initialization_attempts;
+
+  const std::vector<Eigen::Matrix3d> gyro_R_first_cam = gyro_camera_rotations();
+  if (gyro_R_first_cam.empty()) {
+    init_failure_ = "a window frame has no pre-integration";
+    return false;
+  }
   std::vector<FeatureFrame> window;
   for (const Frame& f : frames_) window.push_back(f.features);
-  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{});
+  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro_R_first_cam);
   if (!sfm.success) {
     init_failure_ = "structure from motion: " + sfm.failure;
     return false;
@@ -235,31 +250,44 @@ bool Estimator::initialize() {
     align[k].R_c0_body = sfm.q_ref_cam[k].toRotationMatrix() * R_bc_.transpose();
     align[k].p_c0_cam = sfm.p_ref_cam[k];
     align[k].preintegration = k == 0 ? nullptr : frames_[k].preintegration.get();
-    if (k > 0 && !align[k].preintegration) return false;
   }
-  const Eigen::Vector3d bg = estimate_gyro_bias_correction(align);
+  // The correction is relative to the first pre-integration's linearization, which an earlier
+  // failed attempt may have moved.
+  const Eigen::Vector3d bg = frames_[1].preintegration->linearized_bg + estimate_gyro_bias_correction(align);
   for (std::size_t k = 1; k < frames_.size(); ++k) frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), bg);
   const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.g_norm);
-  if (!result.success || result.scale <= 0) {
+  if (!result.success) {
     init_failure_ = "visual-inertial alignment: " + result.failure;
     return false;
   }
 
-  // World: gravity along -z, the origin at the first window frame's body.
-  const Eigen::Matrix3d R_w_c0 =
-      Eigen::Quaterniond::FromTwoVectors(result.gravity_c0.normalized(), Eigen::Vector3d(0, 0, -1)).toRotationMatrix();
-  const Eigen::Vector3d p0 = result.scale * sfm.p_ref_cam[0] - align[0].R_c0_body * p_bc_;
+  const AlignedStates states = gravity_aligned_states(align, result, p_bc_);
+  initial_window_ = {{}, result.scale_relative_std, result.unrefined_gravity_norm};
   for (std::size_t k = 0; k < frames_.size(); ++k) {
-    const Eigen::Matrix3d Rk = R_w_c0 * align[k].R_c0_body;
-    const Eigen::Vector3d pk = R_w_c0 * (result.scale * sfm.p_ref_cam[k] - align[k].R_c0_body * p_bc_ - p0);
-    const Eigen::Vector3d vk = R_w_c0 * result.velocities_c0[k];
-    const Eigen::Quaterniond q(Rk);
-    pose_[k] = {pk.x(), pk.y(), pk.z(), q.x(), q.y(), q.z(), q.w()};
-    speed_bias_[k] = {vk.x(), vk.y(), vk.z(), 0, 0, 0, bg.x(), bg.y(), bg.z()};
+    const Eigen::Vector3d& p = states.p_world_body[k];
+    const Eigen::Vector3d& v = states.v_world_body[k];
+    const Eigen::Quaterniond q(states.R_world_body[k]);
+    pose_[k] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
+    speed_bias_[k] = {v.x(), v.y(), v.z(), 0, 0, 0, bg.x(), bg.y(), bg.z()};
+    initial_window_.frames.push_back({frames_[k].features.t + from_seconds(frames_[k].td), R(static_cast<int>(k)),
+                               P(static_cast<int>(k)), v, bg});
   }
   for (auto& [id, track] : tracks_) track.inv_depth = -1;
   triangulate();
   return true;
+}
+
+std::vector<Eigen::Matrix3d> Estimator::gyro_camera_rotations() const {
+  // The pre-integrated rotations at their linearization bias, turned into the camera frame.
+  std::vector<Eigen::Matrix3d> R_first_cam{Eigen::Matrix3d::Identity()};
+  Eigen::Matrix3d R_first_body = Eigen::Matrix3d::Identity();
+  for (std::size_t k = 1; k < frames_.size(); ++k) {
+    const ImuPreintegration* p = frames_[k].preintegration.get();
+    if (!p || !(p->sum_dt > 0)) return {};
+    R_first_body = R_first_body * p->delta_q.toRotationMatrix();
+    R_first_cam.push_back(R_bc_.transpose() * R_first_body * R_bc_);
+  }
+  return R_first_cam;
 }
 
 void Estimator::triangulate() {

@@ -26,6 +26,24 @@ struct EstimatorTiming {
   double preintegration_ms = 0;  ///< totals over the run
   double optimization_ms = 0;
   double marginalization_ms = 0;
+  double initialization_ms = 0;  ///< initialize() calls, failed ones included
+  int initialization_attempts = 0;
+};
+
+/// One window frame's state as initialize() set it, before any back-end solve (diagnostics).
+struct InitialFrameState {
+  Nanoseconds t = 0;  ///< physical time of the frame (stamp + td)
+  Eigen::Matrix3d R_world_body = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_world_body = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_world_body = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();
+};
+
+/// What initialize() produced, for diagnostics (es-bench-vio-init).
+struct InitialWindow {
+  std::vector<InitialFrameState> frames;  ///< oldest first
+  double scale_relative_std = 0;          ///< of the visual-inertial alignment
+  double unrefined_gravity_norm = 0;      ///< |g| before it was constrained, m/s^2
 };
 
 class Estimator {
@@ -56,6 +74,8 @@ class Estimator {
   const EstimatorTiming& timing() const { return timing_; }
   /// Why the latest initialization attempt failed (empty if none failed).
   const std::string& init_failure() const { return init_failure_; }
+  /// The window of the latest successful initialization (no frames before one).
+  const InitialWindow& initial_window() const { return initial_window_; }
 
  private:
   struct Observation {
@@ -77,6 +97,9 @@ class Estimator {
   std::unique_ptr<ImuPreintegration> integrate_to(Nanoseconds t_imu);
   bool is_keyframe(const FeatureFrame& frame) const;
   bool initialize();
+  /// Per window frame the camera orientation relative to the first frame's, from the
+  /// pre-integrated gyroscope; empty if a pre-integration is missing.
+  std::vector<Eigen::Matrix3d> gyro_camera_rotations() const;
   void triangulate();
   void optimize();
   bool detect_failure(std::string& reason) const;
@@ -111,6 +134,8 @@ class Estimator {
   std::vector<std::string> failures_;
   EstimatorTiming timing_;
   std::string init_failure_;
+  InitialWindow initial_window_;
+  Nanoseconds last_initialization_attempt_t_ = 0;
   Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
   Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
 };

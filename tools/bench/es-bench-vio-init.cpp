@@ -1,0 +1,223 @@
+// es-bench-vio-init: the estimator's initialization by itself. Runs the tracker and the estimator
+// on a sequence until initialize() succeeds and prints the window it produced against the ground
+// truth, before any back-end solve: scale, gravity direction, rotation, gyroscope bias and
+// velocity errors, plus when it succeeded and what the attempts cost. Nothing is asserted.
+//   es-bench-vio-init SEQ_DIR [--frames events|images] [--vio V.yaml]
+// The sequence needs groundtruth.txt (camera poses); sim.json's truth.gyr_bias_start, when
+// present, gives the true gyroscope bias.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/SVD>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "es/accumulator/frame_generator.hpp"
+#include "es/accumulator/settings.hpp"
+#include "es/core/error.hpp"
+#include "es/core/so3.hpp"
+#include "es/core/tool.hpp"
+#include "es/io/catalog.hpp"
+#include "es/io/sequence.hpp"
+#include "es/io/sequence_sensor.hpp"
+#include "es/vio/estimator.hpp"
+#include "es/vio/feature_tracker.hpp"
+#include "es/vio/run.hpp"
+
+namespace {
+
+constexpr double kDeg = 180.0 / M_PI;
+
+/// The ground-truth body pose at t, linear in position and slerp in rotation between the
+/// neighbouring camera poses (body = camera * inverse(body_T_cam)).
+struct BodyTruth {
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+};
+
+BodyTruth body_truth_at(const es::Trajectory& groundtruth, es::Nanoseconds t, const Eigen::Matrix4d& body_T_cam) {
+  std::size_t i = 1;
+  while (i + 1 < groundtruth.size() && groundtruth[i].t < t) ++i;
+  const es::StampedPose& a = groundtruth[i - 1];
+  const es::StampedPose& b = groundtruth[i];
+  const double s = std::clamp(static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t), 0.0, 1.0);
+  const Eigen::Matrix3d R_w_c = a.q.slerp(s, b.q).toRotationMatrix();
+  const Eigen::Vector3d p_w_c = a.p + s * (b.p - a.p);
+  const Eigen::Matrix3d R_b_c = body_T_cam.topLeftCorner<3, 3>();
+  const Eigen::Vector3d p_b_c = body_T_cam.topRightCorner<3, 1>();
+  BodyTruth truth;
+  truth.R = R_w_c * R_b_c.transpose();
+  truth.p = p_w_c - truth.R * p_b_c;
+  return truth;
+}
+
+Eigen::Vector3d true_gyr_bias(const std::filesystem::path& dir, bool& known) {
+  known = false;
+  std::ifstream in(dir / "sim.json");
+  if (!in) return Eigen::Vector3d::Zero();
+  const nlohmann::json j = nlohmann::json::parse(in);
+  if (!j.contains("truth") || !j["truth"].contains("gyr_bias_start")) return Eigen::Vector3d::Zero();
+  const auto& b = j["truth"]["gyr_bias_start"];
+  known = true;
+  return {b[0].get<double>(), b[1].get<double>(), b[2].get<double>()};
+}
+
+/// The rotation taking estimated world vectors into the ground-truth world: the chordal mean of
+/// R_gt_k R_est_k^T over the window (yaw is unobservable, so the two worlds differ by it).
+Eigen::Matrix3d world_alignment(const std::vector<es::vio::InitialFrameState>& window,
+                                const std::vector<BodyTruth>& truth) {
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (std::size_t k = 0; k < window.size(); ++k) sum += truth[k].R * window[k].R_world_body.transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
+  D(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1 : 1;
+  return svd.matrixU() * D * svd.matrixV().transpose();
+}
+
+void report(const std::vector<es::vio::InitialFrameState>& window, const es::Trajectory& groundtruth,
+            const Eigen::Matrix4d& body_T_cam, const Eigen::Vector3d& bg_true, bool bg_known) {
+  std::vector<BodyTruth> truth;
+  for (const auto& f : window) truth.push_back(body_truth_at(groundtruth, f.t, body_T_cam));
+  const Eigen::Matrix3d A = world_alignment(window, truth);
+
+  // Scale: least squares of the true displacements from the first frame onto the estimated ones.
+  double num = 0, den = 0, path = 0;
+  for (std::size_t k = 1; k < window.size(); ++k) {
+    const Eigen::Vector3d est = A * (window[k].p_world_body - window[0].p_world_body);
+    num += est.dot(truth[k].p - truth[0].p);
+    den += est.squaredNorm();
+    path += (truth[k].p - truth[k - 1].p).norm();
+  }
+  const double true_per_estimated = den > 0 ? num / den : 0;
+  // What the best scale leaves: the error of the window's shape (the SfM's), not of its scale.
+  double shape_sq = 0;
+  for (std::size_t k = 1; k < window.size(); ++k) {
+    const Eigen::Vector3d est = A * (window[k].p_world_body - window[0].p_world_body);
+    shape_sq += (true_per_estimated * est - (truth[k].p - truth[0].p)).squaredNorm();
+  }
+
+  double gravity_deg = 0, rotation_deg = 0, velocity_sq = 0, speed_sq = 0;
+  const es::Nanoseconds h = 5'000'000;  // central difference over +-5 ms of the 200 Hz truth
+  for (std::size_t k = 0; k < window.size(); ++k) {
+    const Eigen::Vector3d up_est = window[k].R_world_body.transpose() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d up_true = truth[k].R.transpose() * Eigen::Vector3d::UnitZ();
+    gravity_deg += std::acos(std::clamp(up_est.dot(up_true), -1.0, 1.0)) * kDeg;
+    rotation_deg += es::rotation_angle(truth[k].R.transpose() * A * window[k].R_world_body) * kDeg;
+    const Eigen::Vector3d v_true = (body_truth_at(groundtruth, window[k].t + h, body_T_cam).p -
+                                    body_truth_at(groundtruth, window[k].t - h, body_T_cam).p) /
+                                   es::to_seconds(2 * h);
+    velocity_sq += (A * window[k].v_world_body - v_true).squaredNorm();
+    speed_sq += v_true.squaredNorm();
+  }
+  const double n = static_cast<double>(window.size());
+  std::cout << "window: " << window.size() << " frames over " << es::to_seconds(window.back().t - window.front().t)
+            << " s, true path " << path << " m\n";
+  std::cout << "scale error: " << (true_per_estimated > 0 ? 100.0 * (1.0 / true_per_estimated - 1.0) : 0)
+            << " % (estimated / true - 1)\n";
+  std::cout << "shape error at the best scale: " << std::sqrt(shape_sq / (n - 1)) * 1000 << " mm RMS\n";
+  std::cout << "gravity direction error: " << gravity_deg / n << " deg (mean over the window)\n";
+  std::cout << "rotation error after yaw alignment: " << rotation_deg / n << " deg (mean)\n";
+  if (bg_known) {
+    std::cout << "gyroscope bias error: " << (window.back().gyr_bias - bg_true).norm() << " rad/s (estimate "
+              << window.back().gyr_bias.transpose() << ", truth " << bg_true.transpose() << ")\n";
+  }
+  std::cout << "velocity error: " << std::sqrt(velocity_sq / n) << " m/s RMS (true speed " << std::sqrt(speed_sq / n)
+            << " m/s RMS)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return es::run_tool("es-bench-vio-init", [&] {
+    CLI::App app{"Measures the estimator's initialization against the ground truth"};
+    std::string sequence_dir, vio_file, frames_kind = "events";
+    app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence with groundtruth.txt and imu.txt")->required();
+    app.add_option("--frames", frames_kind, "events (accumulated, catalog settings) or images")
+        ->check(CLI::IsMember({"events", "images"}));
+    app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    const es::io::Catalog catalog = es::io::Catalog::load_default();
+    const std::filesystem::path dir(sequence_dir);
+    const es::io::SequenceEntry* entry = es::io::catalog_entry_for(dir, catalog);
+    es::vio::VioConfig config = es::vio::make_vio_config(catalog, entry ? entry->sensor : "DAVIS240C",
+                                                         es::vio::read_vio_overrides(vio_file), vio_file);
+    const es::io::SensorSize size = es::io::sensor_size_for(dir, catalog);
+    es::io::ReadOptions options;
+    options.width = size.width;
+    options.height = size.height;
+    options.load_events = options.require_events = frames_kind == "events";
+    options.require_images = frames_kind == "images";
+    options.require_imu = options.require_groundtruth = true;
+    const es::io::Sequence sequence = es::io::read_sequence(dir, options);
+    if (sequence.calib) config.camera = *sequence.calib;
+
+    std::unique_ptr<es::accumulator::FrameGenerator> generator;
+    if (frames_kind == "events")
+      generator = std::make_unique<es::accumulator::FrameGenerator>(
+          es::accumulator::settings_for_directory(catalog, dir), sequence.events, sequence.width, sequence.height);
+    std::size_t next_image = 0;
+    auto next_frame = [&](es::vio::FrameInput& frame) {
+      if (generator) {
+        es::accumulator::Frame f;
+        if (!generator->next(f)) return false;
+        frame = {f.t, f.image};
+        return true;
+      }
+      if (next_image >= sequence.images.size()) return false;
+      const es::io::ImageEntry& image = sequence.images[next_image++];
+      frame = {image.t, cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE)};
+      if (frame.gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
+      return true;
+    };
+
+    es::vio::TrackerOptions tracker_options;
+    tracker_options.max_cnt = config.max_cnt;
+    tracker_options.min_dist = config.min_dist;
+    tracker_options.F_threshold = config.F_threshold;
+    tracker_options.flow_back = config.flow_back;
+    es::vio::FeatureTracker tracker(config.camera, tracker_options);
+    es::vio::Estimator estimator(config);
+    std::size_t next_imu = 0;
+    es::vio::FrameInput frame;
+    es::Nanoseconds first_t = -1;
+    std::map<std::string, int> failures;
+    int last_attempts = 0;
+    while (!estimator.initialized() && next_frame(frame)) {
+      if (first_t < 0) first_t = frame.t;
+      const es::vio::FeatureFrame features = tracker.track(frame.t, frame.gray);
+      const es::Nanoseconds t_imu = frame.t + es::from_seconds(estimator.td()) + 5'000'000;
+      while (next_imu < sequence.imu.size() && sequence.imu[next_imu].t <= t_imu)
+        estimator.add_imu(sequence.imu[next_imu++]);
+      estimator.add_features(features);
+      if (estimator.timing().initialization_attempts > last_attempts && !estimator.initialized()) {
+        // The reason's text up to its first digit, so that attempts failing alike count together.
+        const std::string& why = estimator.init_failure();
+        ++failures[why.substr(0, why.find_first_of("0123456789"))];
+      }
+      last_attempts = estimator.timing().initialization_attempts;
+    }
+    const es::vio::EstimatorTiming& timing = estimator.timing();
+    std::cout << "attempts: " << timing.initialization_attempts << ", " << timing.initialization_ms << " ms in total\n";
+    for (const auto& [why, count] : failures) std::cout << "  failed " << count << "x: " << why << "...\n";
+    if (!estimator.initialized()) {
+      std::cout << "not initialized (" << estimator.init_failure() << ")\n";
+      return 1;
+    }
+    std::cout << "initialized at " << es::to_seconds(frame.t - first_t) << " s\n";
+    bool bg_known = false;
+    const Eigen::Vector3d bg_true = true_gyr_bias(dir, bg_known);
+    const es::vio::InitialWindow& initial = estimator.initial_window();
+    std::cout << "alignment: scale relative std " << initial.scale_relative_std << ", unconstrained |g| "
+              << initial.unrefined_gravity_norm << " m/s^2\n";
+    report(initial.frames, sequence.groundtruth, config.body_T_cam, bg_true, bg_known);
+    return 0;
+  });
+}
