@@ -231,14 +231,21 @@ bool Estimator::initialize() {
   StageClock clock(timing_.initialization_ms);
   ++timing_.initialization_attempts;
 
-  const std::vector<Eigen::Matrix3d> gyro_R_first_cam = gyro_camera_rotations();
-  if (gyro_R_first_cam.empty()) {
-    init_failure_ = "a window frame has no pre-integration";
-    return false;
+  for (std::size_t k = 1; k < frames_.size(); ++k) {
+    if (!frames_[k].preintegration || !(frames_[k].preintegration->sum_dt > 0)) {
+      init_failure_ = "window frame " + std::to_string(k) + " has no pre-integration";
+      return false;
+    }
   }
+  // One linearization bias for the whole window (an earlier failed attempt moved the older
+  // intervals'): the SfM estimates its correction.
+  const Eigen::Vector3d linearized_bg = frames_[1].preintegration->linearized_bg;
+  for (std::size_t k = 2; k < frames_.size(); ++k)
+    if (frames_[k].preintegration->linearized_bg != linearized_bg)
+      frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), linearized_bg);
   std::vector<FeatureFrame> window;
   for (const Frame& f : frames_) window.push_back(f.features);
-  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro_R_first_cam);
+  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro_intervals());
   if (!sfm.success) {
     init_failure_ = "structure from motion: " + sfm.failure;
     return false;
@@ -251,9 +258,7 @@ bool Estimator::initialize() {
     align[k].p_c0_cam = sfm.p_ref_cam[k];
     align[k].preintegration = k == 0 ? nullptr : frames_[k].preintegration.get();
   }
-  // The correction is relative to the first pre-integration's linearization, which an earlier
-  // failed attempt may have moved.
-  const Eigen::Vector3d bg = frames_[1].preintegration->linearized_bg + estimate_gyro_bias_correction(align);
+  const Eigen::Vector3d bg = linearized_bg + sfm.gyro_bias_correction;
   for (std::size_t k = 1; k < frames_.size(); ++k) frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), bg);
   const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.g_norm);
   if (!result.success) {
@@ -277,17 +282,10 @@ bool Estimator::initialize() {
   return true;
 }
 
-std::vector<Eigen::Matrix3d> Estimator::gyro_camera_rotations() const {
-  // The pre-integrated rotations at their linearization bias, turned into the camera frame.
-  std::vector<Eigen::Matrix3d> R_first_cam{Eigen::Matrix3d::Identity()};
-  Eigen::Matrix3d R_first_body = Eigen::Matrix3d::Identity();
-  for (std::size_t k = 1; k < frames_.size(); ++k) {
-    const ImuPreintegration* p = frames_[k].preintegration.get();
-    if (!p || !(p->sum_dt > 0)) return {};
-    R_first_body = R_first_body * p->delta_q.toRotationMatrix();
-    R_first_cam.push_back(R_bc_.transpose() * R_first_body * R_bc_);
-  }
-  return R_first_cam;
+std::vector<GyroInterval> Estimator::gyro_intervals() const {
+  std::vector<GyroInterval> intervals;
+  for (std::size_t k = 1; k < frames_.size(); ++k) intervals.push_back(gyro_interval(*frames_[k].preintegration, R_bc_));
+  return intervals;
 }
 
 void Estimator::triangulate() {

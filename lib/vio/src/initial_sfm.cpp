@@ -234,6 +234,7 @@ struct Reconstruction {
   std::vector<CameraFromReference> poses;
   std::vector<Track> tracks;
   double rms_px = 0;
+  Eigen::Vector3d gyro_bias_correction = Eigen::Vector3d::Zero();
 };
 
 /// R_{cam_k, cam_l} (x_k = R x_l + t) from the gyroscope's camera orientations.
@@ -253,7 +254,8 @@ double gyro_disagreement_deg(const std::vector<CameraFromReference>& poses,
 }
 
 Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const CameraFromReference& newest_from_l,
-                           const SfmOptions& options, const std::vector<Eigen::Matrix3d>& gyro_R_first_cam) {
+                           const SfmOptions& options, const std::vector<GyroInterval>& gyro,
+                           const std::vector<Eigen::Matrix3d>& gyro_R_first_cam) {
   Reconstruction r;
   const int newest = frames - 1;
   const double max_error = options.max_reprojection_px / options.focal_px;
@@ -274,7 +276,7 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
     if (!pnp(i, i - 1)) return r;
   for (int i = l - 1; i >= 0; --i)
     if (!pnp(i, i + 1)) return r;
-  const sfm_detail::BundleAdjustmentReport ba = sfm_detail::bundle_adjust(tracks, poses, l, newest, options);
+  const sfm_detail::BundleAdjustmentReport ba = sfm_detail::bundle_adjust(tracks, poses, l, newest, options, gyro);
   r.rms_px = ba.rms_px;
   if (!ba.usable) {
     std::ostringstream s;
@@ -294,6 +296,7 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
     }
   }
   r.ok = true;
+  r.gyro_bias_correction = ba.gyro_bias_correction;
   r.poses = std::move(poses);
   r.tracks = std::move(tracks);
   return r;
@@ -301,17 +304,31 @@ Reconstruction reconstruct(std::vector<Track> tracks, int frames, int l, const C
 
 }  // namespace
 
+GyroInterval gyro_interval(const ImuPreintegration& preintegration, const Eigen::Matrix3d& R_body_cam) {
+  GyroInterval interval;
+  interval.R_prev_cur = R_body_cam.transpose() * preintegration.delta_q.toRotationMatrix() * R_body_cam;
+  interval.d_rotation_d_bias = R_body_cam.transpose() * preintegration.jacobian.block<3, 3>(kR, kBg);
+  interval.covariance = R_body_cam.transpose() * preintegration.covariance.block<3, 3>(kR, kR) * R_body_cam;
+  return interval;
+}
+
 SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options,
-                            const std::vector<Eigen::Matrix3d>& gyro_R_first_cam) {
+                            const std::vector<GyroInterval>& gyro) {
   SfmResult result;
   const int n = static_cast<int>(window.size());
   if (n < 2) {
     result.failure = "the window holds " + std::to_string(n) + " frames (need at least 2)";
     return result;
   }
-  if (!gyro_R_first_cam.empty() && static_cast<int>(gyro_R_first_cam.size()) != n)
-    throw std::invalid_argument("solve_initial_sfm: " + std::to_string(gyro_R_first_cam.size()) +
-                                " gyroscope rotations for " + std::to_string(n) + " frames");
+  if (!gyro.empty() && static_cast<int>(gyro.size()) != n - 1)
+    throw std::invalid_argument("solve_initial_sfm: " + std::to_string(gyro.size()) + " gyroscope intervals for " +
+                                std::to_string(n) + " frames");
+  // Each camera's orientation relative to the first one's, as the gyroscope integrates it.
+  std::vector<Eigen::Matrix3d> gyro_R_first_cam;
+  if (!gyro.empty()) {
+    gyro_R_first_cam.push_back(Eigen::Matrix3d::Identity());
+    for (const GyroInterval& interval : gyro) gyro_R_first_cam.push_back(gyro_R_first_cam.back() * interval.R_prev_cur);
+  }
   const std::vector<Track> tracks = collect_tracks(window);
   const int newest = n - 1;
 
@@ -338,7 +355,7 @@ SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOp
   Reconstruction best;
   std::string failures;
   for (const CameraFromReference& candidate : candidates) {
-    Reconstruction r = reconstruct(tracks, n, l, candidate, options, gyro_R_first_cam);
+    Reconstruction r = reconstruct(tracks, n, l, candidate, options, gyro, gyro_R_first_cam);
     if (!r.ok) {
       failures += (failures.empty() ? "" : "; ") + r.failure;
       continue;
@@ -353,6 +370,7 @@ SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOp
   result.success = true;
   result.reference_index = l;
   result.reprojection_rms_px = best.rms_px;
+  result.gyro_bias_correction = best.gyro_bias_correction;
   for (const CameraFromReference& pose : best.poses) {
     // The pose maps reference points into the camera; the result gives the camera in the reference.
     result.q_ref_cam.emplace_back(Eigen::Quaterniond(pose.R.transpose()).normalized());

@@ -27,14 +27,18 @@ struct CameraFromReference {
 struct BundleAdjustmentReport {
   bool usable = false;
   double rms_px = 0;  ///< after the solve, at focal_px
-  int residuals = 0;
+  int residuals = 0;  ///< re-projection residuals
+  Eigen::Vector3d gyro_bias_correction = Eigen::Vector3d::Zero();  ///< with gyroscope intervals
 };
 
 /// Refines every pose and triangulated point by minimising the normalized-plane re-projection
-/// error. Frame `reference`'s pose and frame `scale_frame`'s position stay fixed: they hold the
-/// gauge (origin, orientation) and the scale.
+/// error, and with `gyro` (one interval per frame after the first) the gyroscope's rotation
+/// between consecutive frames under one bias correction it estimates too. Frame `reference`'s pose
+/// and frame `scale_frame`'s position stay fixed: they hold the gauge (origin, orientation) and
+/// the scale.
 BundleAdjustmentReport bundle_adjust(std::vector<Track>& tracks, std::vector<CameraFromReference>& poses,
-                                     int reference, int scale_frame, const SfmOptions& options);
+                                     int reference, int scale_frame, const SfmOptions& options,
+                                     const std::vector<GyroInterval>& gyro);
 
 /// The pose of b from a (x_b = R x_a + t, |t| = 1) when R is known, from normalized
 /// correspondences: RANSAC over pairs at `threshold` (epipolar distance, normalized units), then

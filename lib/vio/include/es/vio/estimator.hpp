@@ -17,6 +17,7 @@
 #include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
 #include "es/vio/imu_preintegration.hpp"
+#include "es/vio/initial_sfm.hpp"
 #include "es/vio/marginalization.hpp"
 #include "es/vio/run.hpp"
 
@@ -97,9 +98,9 @@ class Estimator {
   std::unique_ptr<ImuPreintegration> integrate_to(Nanoseconds t_imu);
   bool is_keyframe(const FeatureFrame& frame) const;
   bool initialize();
-  /// Per window frame the camera orientation relative to the first frame's, from the
-  /// pre-integrated gyroscope; empty if a pre-integration is missing.
-  std::vector<Eigen::Matrix3d> gyro_camera_rotations() const;
+  /// The gyroscope between consecutive window frames, in the camera frame, for the SfM; every
+  /// frame after the first must have its pre-integration.
+  std::vector<GyroInterval> gyro_intervals() const;
   void triangulate();
   void optimize();
   bool detect_failure(std::string& reason) const;

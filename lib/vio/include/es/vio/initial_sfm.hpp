@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "es/vio/feature_frame.hpp"
+#include "es/vio/imu_preintegration.hpp"
 
 namespace es::vio {
 
@@ -44,15 +45,32 @@ struct SfmResult {
   std::map<int, Eigen::Vector3d> points;
   /// RMS re-projection error after the bundle adjustment, px at focal_px.
   double reprojection_rms_px = 0;
+  /// With gyroscope intervals: the bundle adjustment's gyroscope bias correction (body frame,
+  /// relative to the intervals' linearization).
+  Eigen::Vector3d gyro_bias_correction = Eigen::Vector3d::Zero();
 };
 
+/// The gyroscope's rotation between two consecutive window frames, in the camera frame, as the
+/// pre-integration gives it at its linearization bias, with its first-order bias dependence:
+/// R_prev_cur(bg) = R_prev_cur * exp(d_rotation_d_bias * (bg - linearized_bg)).
+struct GyroInterval {
+  Eigen::Matrix3d R_prev_cur = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d d_rotation_d_bias = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< of the rotation, rad^2
+};
+
+/// The interval of a pre-integration, turned into the camera frame (R_cam = R_bc^T R_body R_bc; a
+/// body perturbation exp(J db) on the right becomes exp(R_bc^T J db)).
+GyroInterval gyro_interval(const ImuPreintegration& preintegration, const Eigen::Matrix3d& R_body_cam);
+
 /// `window` holds the frames in time order (oldest first), as the tracker produced them.
-/// `gyro_R_first_cam`, if not empty, holds per window frame the camera's orientation relative to
-/// the first frame's camera as the gyroscope integrates it. Then the reference pair's rotation is
-/// taken from it and only the translation direction is solved for (no planar-scene ambiguity, and
-/// one reconstruction instead of several candidates); the bundle adjustment still refines every
-/// rotation from the images alone, so the gyroscope bias stays observable against them.
+/// `gyro`, if not empty, holds for every window frame after the first the gyroscope's interval
+/// from the frame before. Then the reference pair's rotation is taken from it and only the
+/// translation direction is solved for (no planar-scene ambiguity, and one reconstruction instead
+/// of several candidates), and the bundle adjustment weighs the intervals against the images,
+/// with one gyroscope bias correction of its own: the bias stays observable, and a plane seen
+/// through a narrow field of view cannot trade rotation for translation (bas-relief).
 SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options,
-                            const std::vector<Eigen::Matrix3d>& gyro_R_first_cam = {});
+                            const std::vector<GyroInterval>& gyro = {});
 
 }  // namespace es::vio
