@@ -1,8 +1,9 @@
 #pragma once
-// Vision-only structure from motion over the sliding window, the first step of VINS-Mono's
-// initialization: pick a reference frame l with enough parallax to the newest frame, relative pose
-// by the five-point algorithm, triangulation, PnP for the other frames, then bundle adjustment.
-// The result is up to scale, in the reference camera frame.
+// Structure from motion over the sliding window, the first step of VINS-Mono's initialization:
+// pick a reference frame l with enough parallax to the newest frame, relative pose by the
+// five-point algorithm (or, given the gyroscope, the translation under its rotation),
+// triangulation, PnP for the other frames, then bundle adjustment (with the gyroscope's rotations
+// when given). The result is up to scale, in the reference camera frame.
 #include <map>
 #include <string>
 #include <vector>
@@ -45,8 +46,8 @@ struct SfmResult {
   std::map<int, Eigen::Vector3d> points;
   /// RMS re-projection error after the bundle adjustment, px at focal_px.
   double reprojection_rms_px = 0;
-  /// With gyroscope intervals: the bundle adjustment's gyroscope bias correction (body frame,
-  /// relative to the intervals' linearization).
+  /// With gyroscope intervals: the bundle adjustment's gyroscope bias correction, relative to the
+  /// intervals' linearization, in the frame d_rotation_d_bias takes (the body's, from gyro_interval).
   Eigen::Vector3d gyro_bias_correction = Eigen::Vector3d::Zero();
 };
 
@@ -69,7 +70,8 @@ GyroInterval gyro_interval(const ImuPreintegration& preintegration, const Eigen:
 /// translation direction is solved for (no planar-scene ambiguity, and one reconstruction instead
 /// of several candidates), and the bundle adjustment weighs the intervals against the images,
 /// with one gyroscope bias correction of its own: the bias stays observable, and a plane seen
-/// through a narrow field of view cannot trade rotation for translation (bas-relief).
+/// through a narrow field of view trades rotation for translation (bas-relief) less freely. (It
+/// still can along the bias: see the known limits in the tests.)
 SfmResult solve_initial_sfm(const std::vector<FeatureFrame>& window, const SfmOptions& options,
                             const std::vector<GyroInterval>& gyro = {});
 
