@@ -16,14 +16,22 @@ sensors:
                  0.01194681, 0.99991433, 0.00534932, -0.00591917,
                  -0.00451823, -0.00529567, 0.99997577, 0.02987307,
                  0, 0, 0, 1]
-    # The estimator's IMU noise (continuous-time densities), from the authors' VINS configuration:
-    # inflated well above the device's, as VINS configurations are, for unmodelled errors.
-    imu: {rate_hz: 1000, acc_n: 0.1, gyr_n: 0.05, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    # The estimator's IMU noise (continuous-time densities): the device's (imu_sensor) inflated
+    # 5x for the accelerometer and 23x for the gyroscope, for what the model leaves out. The
+    # authors' VINS configuration had acc_n 0.1 and gyr_n 0.05: with those the IMU weighs so little
+    # against 200 px pixels that pixel noise shrinks the scale (x0.6 on 1 px synthetic tracks) and
+    # the gravity direction wanders (issue 5 note). Put them back with --vio to run their setting.
+    imu: {rate_hz: 1000, acc_n: 0.02, gyr_n: 0.002, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
     # What the device (InvenSense MPU-6150) does, which es-sim draws: the datasheet's noise
     # densities, 400 ug/sqrt(Hz) and 0.005 deg/s/sqrt(Hz); the random walks as above.
     imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
-    td: 0.0025            # camera-IMU time offset, s (t_imu = t_cam + td)
-    estimate_td: true
+    # Camera-IMU time offset, s (t_imu = t_cam + td). The DAVIS stamps events, frames and IMU on
+    # one clock, so it is 0; event frames reach the estimator at the mean time of their events
+    # (lib/vio/event_frames.hpp), which takes out the slice's lag. Estimating td online (the
+    # authors' estimate_td: true, from 0.0025) drifted by 10-30 ms on the twins (boxes_6dof: yaw
+    # error 0.094 against 0.022 deg/m); the option stays for sensors without a common clock.
+    td: 0.0
+    estimate_td: false
     groundtruth_rate_hz: 200
     aps_rate_hz: 24
   DAVIS346:               # the paper's UAV flight; no ECD sequence uses it

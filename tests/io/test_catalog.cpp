@@ -23,9 +23,9 @@ TEST(Catalog, HoldsThePapersTenSequencesWithTable1And2) {
   EXPECT_DOUBLE_EQ(sensor.body_T_cam(2, 3), 0.02987307);
   EXPECT_DOUBLE_EQ(sensor.imu.g_norm, 9.81007);
   // The estimator's tuning is inflated over what the device does (which es-sim draws).
-  EXPECT_DOUBLE_EQ(sensor.imu.acc_n, 0.1);
+  EXPECT_DOUBLE_EQ(sensor.imu.acc_n, 0.02);
   EXPECT_DOUBLE_EQ(sensor.imu_sensor.acc_n, 0.0039);
-  EXPECT_GT(sensor.imu.gyr_n, 100 * sensor.imu_sensor.gyr_n);
+  EXPECT_GT(sensor.imu.gyr_n, 10 * sensor.imu_sensor.gyr_n);
   EXPECT_EQ(catalog.estimator()["max_cnt"].as<int>(), 100);
 }
 

@@ -326,8 +326,9 @@ TEST(GyroBias, FromTheSfmOfIdealAndNoisyTracks) {
       }
       const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro);
       ASSERT_TRUE(sfm.success) << sfm.failure;
-      // The pre-integrations are linearized at zero bias.
-      EXPECT_LT((sfm.gyro_bias_correction - o.gyr_bias).norm(), first == 60 ? 0.08 : noise_px > 0 ? 0.005 : 1e-4)
+      // The pre-integrations are linearized at zero bias; their covariance (the gyroscope's weight
+      // against the tracks) is the catalog's. The window from frame 60 settles in a local minimum.
+      EXPECT_LT((sfm.gyro_bias_correction - o.gyr_bias).norm(), first == 60 ? 0.12 : noise_px > 0 ? 0.005 : 5e-4)
           << noise_px << " px, window from frame " << first << ": " << sfm.gyro_bias_correction.transpose();
     }
   }

@@ -29,9 +29,9 @@ struct VioConfig {
   double keyframe_parallax = 10;
   int max_num_iterations = 10;
   int window_size = 10;
-  double acc_n = 0.1, gyr_n = 0.05, acc_w = 0.002, gyr_w = 4e-5, g_norm = 9.81007;
-  bool estimate_td = true;
-  double td = 0.0025;  ///< seconds, t_imu = t_cam + td
+  double acc_n = 0.02, gyr_n = 0.002, acc_w = 0.002, gyr_w = 4e-5, g_norm = 9.81007;
+  bool estimate_td = false;
+  double td = 0.0;  ///< seconds, t_imu = t_cam + td
   double frame_rate_hz = 30;
 };
 
