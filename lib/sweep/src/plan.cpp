@@ -5,6 +5,7 @@
 
 #include "es/core/atomic_file.hpp"
 #include "es/core/error.hpp"
+#include "es/core/paths.hpp"
 #include "es/core/text_file.hpp"
 #include "es/io/yaml.hpp"
 #include "es/sweep/sha256.hpp"
@@ -80,6 +81,9 @@ json sequence_identity(const SequenceRef& sequence) {
   json identity = {{"name", sequence.name}, {"source", source_name(sequence.source)}, {"sensor", sequence.sensor}};
   if (sequence.source == SequenceSource::sim) {
     identity["config"] = read_text(sequence.path);
+    // es-sim takes the sensor (camera, IMU noise) from the default catalog: a twin rendered under
+    // another catalog is another twin.
+    identity["catalog"] = read_text(default_sequences_yaml());
     identity["duration_s"] = sequence.sim_duration_s;
     return identity;
   }
