@@ -27,7 +27,7 @@ sensors:
     imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
     # Camera-IMU time offset, s (t_imu = t_cam + td). The DAVIS stamps events, frames and IMU on
     # one clock, so it is 0; event frames reach the estimator at the mean time of their events
-    # (lib/vio/event_frames.hpp), which takes out the slice's lag. Estimating td online (the
+    # (lib/vio/include/es/vio/frame_sources.hpp), which takes out the slice's lag. Estimating td online (the
     # authors' estimate_td: true, from 0.0025) drifted by 10-30 ms on the twins (boxes_6dof: yaw
     # error 0.094 against 0.022 deg/m); the option stays for sensors without a common clock.
     td: 0.0

@@ -12,7 +12,6 @@
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "es/accumulator/frame_generator.hpp"
 #include "es/accumulator/settings.hpp"
@@ -23,7 +22,7 @@
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/io/yaml.hpp"
-#include "es/vio/event_frames.hpp"
+#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 
 int main(int argc, char** argv) {
@@ -71,7 +70,6 @@ int main(int argc, char** argv) {
 
     es::vio::FrameSource source;
     std::unique_ptr<es::accumulator::FrameGenerator> generator;
-    std::size_t next_image = 0;
     if (frames_kind == "events") {
       es::accumulator::AccumulatorSettings settings = es::accumulator::settings_for_directory(catalog, sequence_dir);
       if (!settings_file.empty()) settings = es::accumulator::load_settings_file(settings_file, settings);
@@ -80,14 +78,7 @@ int main(int argc, char** argv) {
                                                                      sequence.height);
       source = es::vio::event_frame_source(*generator);
     } else {
-      source = [&](es::vio::FrameInput& frame) {
-        if (next_image >= sequence.images.size()) return false;
-        const es::io::ImageEntry& image = sequence.images[next_image++];
-        frame.t = image.t;
-        frame.gray = cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE);
-        if (frame.gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
-        return true;
-      };
+      source = es::vio::image_frame_source(sequence.images);
     }
 
     const bool terminal = isatty(STDERR_FILENO);

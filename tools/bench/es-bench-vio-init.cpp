@@ -14,7 +14,6 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/SVD>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "es/accumulator/frame_generator.hpp"
 #include "es/accumulator/settings.hpp"
@@ -26,6 +25,7 @@
 #include "es/io/sequence_sensor.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
+#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 
 namespace {
@@ -160,30 +160,16 @@ int main(int argc, char** argv) {
     if (sequence.calib) config.camera = *sequence.calib;
 
     std::unique_ptr<es::accumulator::FrameGenerator> generator;
-    if (frames_kind == "events")
+    es::vio::FrameSource next_frame;
+    if (frames_kind == "events") {
       generator = std::make_unique<es::accumulator::FrameGenerator>(
           es::accumulator::settings_for_directory(catalog, dir), sequence.events, sequence.width, sequence.height);
-    std::size_t next_image = 0;
-    auto next_frame = [&](es::vio::FrameInput& frame) {
-      if (generator) {
-        es::accumulator::Frame f;
-        if (!generator->next(f)) return false;
-        frame = {f.t, f.image};
-        return true;
-      }
-      if (next_image >= sequence.images.size()) return false;
-      const es::io::ImageEntry& image = sequence.images[next_image++];
-      frame = {image.t, cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE)};
-      if (frame.gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
-      return true;
-    };
+      next_frame = es::vio::event_frame_source(*generator);
+    } else {
+      next_frame = es::vio::image_frame_source(sequence.images);
+    }
 
-    es::vio::TrackerOptions tracker_options;
-    tracker_options.max_cnt = config.max_cnt;
-    tracker_options.min_dist = config.min_dist;
-    tracker_options.F_threshold = config.F_threshold;
-    tracker_options.flow_back = config.flow_back;
-    es::vio::FeatureTracker tracker(config.camera, tracker_options);
+    es::vio::FeatureTracker tracker(config.camera, es::vio::tracker_options_for(config));
     es::vio::Estimator estimator(config);
     std::size_t next_imu = 0;
     es::vio::FrameInput frame;

@@ -11,7 +11,6 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "es/accumulator/frame_generator.hpp"
 #include "es/accumulator/settings.hpp"
@@ -21,6 +20,7 @@
 #include "es/io/catalog.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/yaml.hpp"
+#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 
 int main(int argc, char** argv) {
@@ -63,18 +63,13 @@ int main(int argc, char** argv) {
       generator = std::make_unique<es::accumulator::FrameGenerator>(
           es::accumulator::settings_for_directory(catalog, sequence_dir), sequence.events, sequence.width,
           sequence.height);
-      source = [&](es::vio::FrameInput& frame) {
-        es::accumulator::Frame f;
-        if (!generator->next(f) || !within(f.t)) return false;
-        frame = {f.t, f.image};
-        return true;
+      source = [&, events_source = es::vio::event_frame_source(*generator)](es::vio::FrameInput& frame) {
+        return events_source(frame) && within(frame.t);
       };
     } else {
-      for (const es::io::ImageEntry& image : sequence.images) {
-        if (!within(image.t)) break;
-        images.push_back({image.t, cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE)});
-        if (images.back().gray.empty()) throw es::InputError(image.path.string(), "not a readable image");
-      }
+      const es::vio::FrameSource decode = es::vio::image_frame_source(sequence.images);
+      es::vio::FrameInput image;
+      while (decode(image) && within(image.t)) images.push_back(image);
       source = [&](es::vio::FrameInput& f) { return next < images.size() ? (f = images[next++], true) : false; };
     }
     const es::vio::VioRunResult result = es::vio::run_vio(config, source, sequence.imu);

@@ -14,7 +14,7 @@
 #include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/io/sequence.hpp"
-#include "es/vio/event_frames.hpp"
+#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 #endif
 #if ES_SWEEP_HAS_SIM

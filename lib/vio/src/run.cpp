@@ -82,6 +82,15 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
   return c;
 }
 
+TrackerOptions tracker_options_for(const VioConfig& config) {
+  TrackerOptions options;
+  options.max_cnt = config.max_cnt;
+  options.min_dist = config.min_dist;
+  options.F_threshold = config.F_threshold;
+  options.flow_back = config.flow_back;
+  return options;
+}
+
 YAML::Node read_vio_overrides(const std::string& file) {
   if (file.empty()) return YAML::Node();
   const YAML::Node doc = io::load_yaml_file(file);
@@ -105,12 +114,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
                      const ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start_ms = thread_cpu_ms();
-  TrackerOptions tracker_options;
-  tracker_options.max_cnt = config.max_cnt;
-  tracker_options.min_dist = config.min_dist;
-  tracker_options.F_threshold = config.F_threshold;
-  tracker_options.flow_back = config.flow_back;
-  FeatureTracker tracker(config.camera, tracker_options);
+  FeatureTracker tracker(config.camera, tracker_options_for(config));
   Estimator estimator(config);
 
   VioRunResult result;

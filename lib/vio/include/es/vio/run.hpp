@@ -15,6 +15,7 @@
 #include "es/core/camera.hpp"
 #include "es/core/types.hpp"
 #include "es/io/catalog.hpp"
+#include "es/vio/feature_tracker.hpp"
 
 namespace es::vio {
 
@@ -34,6 +35,10 @@ struct VioConfig {
   double td = 0.0;  ///< seconds, t_imu = t_cam + td
   double frame_rate_hz = 30;
 };
+
+/// The front end's options from the VINS names of `config` (max_cnt, min_dist, F_threshold,
+/// flow_back); the rest keep TrackerOptions' defaults.
+TrackerOptions tracker_options_for(const VioConfig& config);
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
 const std::set<std::string>& vio_setting_keys();

@@ -1,10 +1,15 @@
 // Event frames reach the estimator at the mean time of the events they show; frames without new
-// events keep the previous lag; the times handed on increase.
+// events keep the previous lag; the times handed on increase. Images come at their stamps.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <vector>
 
-#include "es/vio/event_frames.hpp"
+#include <opencv2/imgcodecs.hpp>
+
+#include "es/core/error.hpp"
+#include "es/vio/frame_sources.hpp"
 
 namespace es::vio {
 namespace {
@@ -68,6 +73,46 @@ TEST(EventFrameSource, TimesAlwaysIncrease) {
   const std::vector<Nanoseconds> t = times(generator);
   ASSERT_EQ(t.size(), 6u);
   for (std::size_t k = 1; k < t.size(); ++k) EXPECT_GE(t[k], t[k - 1] + kMs) << k;
+}
+
+}  // namespace
+}  // namespace es::vio
+
+namespace es::vio {
+namespace {
+
+TEST(ImageFrameSource, DecodesImagesInOrderAtTheirStamps) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "es_image_frames";
+  std::filesystem::create_directories(dir);
+  std::vector<io::ImageEntry> images;
+  for (int k = 0; k < 2; ++k) {
+    const std::filesystem::path file = dir / ("frame_" + std::to_string(k) + ".png");
+    cv::imwrite(file.string(), cv::Mat(3, 4, CV_8UC1, cv::Scalar(10 * (k + 1))));
+    images.push_back({(k + 1) * kMs, file});
+  }
+  const FrameSource source = image_frame_source(images);
+  FrameInput in;
+  for (int k = 0; k < 2; ++k) {
+    ASSERT_TRUE(source(in));
+    EXPECT_EQ(in.t, (k + 1) * kMs);
+    EXPECT_EQ(in.gray.type(), CV_8UC1);
+    EXPECT_EQ(in.gray.at<std::uint8_t>(1, 1), 10 * (k + 1));
+  }
+  EXPECT_FALSE(source(in));
+}
+
+TEST(ImageFrameSource, AnUnreadableImageNamesItsFile) {
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "es_not_an_image.png";
+  std::ofstream(file) << "not a png";
+  const std::vector<io::ImageEntry> images = {{kMs, file}};
+  const FrameSource source = image_frame_source(images);
+  FrameInput in;
+  try {
+    source(in);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file.string());
+  }
 }
 
 }  // namespace

@@ -1,7 +1,11 @@
-#include "es/vio/event_frames.hpp"
+#include "es/vio/frame_sources.hpp"
 
 #include <algorithm>
 #include <memory>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "es/core/error.hpp"
 
 namespace es::vio {
 
@@ -23,6 +27,18 @@ FrameSource event_frame_source(accumulator::FrameGenerator& generator) {
     timing->last_t = t;
     in.t = t;
     in.gray = frame.image;
+    return true;
+  };
+}
+
+FrameSource image_frame_source(const std::vector<io::ImageEntry>& images) {
+  auto next = std::make_shared<std::size_t>(0);
+  return [&images, next](FrameInput& in) {
+    if (*next >= images.size()) return false;
+    const io::ImageEntry& image = images[(*next)++];
+    in.t = image.t;
+    in.gray = cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE);
+    if (in.gray.empty()) throw InputError(image.path.string(), "not a readable image");
     return true;
   };
 }
