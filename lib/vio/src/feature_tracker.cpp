@@ -65,6 +65,7 @@ struct FeatureTracker::State {
 FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions& options)
     : camera_(camera), options_(options), state_(std::make_shared<State>()) {
   if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
+      options_.flow_back_pyramid_levels < 0 ||
       options_.window_px < 3 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
       options_.block_size < 1 || options_.blur_sigma_px < 0)
     throw std::invalid_argument("FeatureTracker: invalid TrackerOptions");
@@ -109,7 +110,8 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
       std::vector<cv::Point2f> back = s.pixels;
       std::vector<unsigned char> back_status;
       cv::calcOpticalFlowPyrLK(pyramid, s.previous_pyramid, tracked, back, back_status, error, window,
-                               options_.pyramid_levels, criteria, cv::OPTFLOW_USE_INITIAL_FLOW);
+                               std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), criteria,
+                               cv::OPTFLOW_USE_INITIAL_FLOW);
       for (std::size_t i = 0; i < status.size(); ++i)
         status[i] = status[i] && back_status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
     }

@@ -21,6 +21,10 @@ struct TrackerOptions {
   int pyramid_levels = 3;
   int window_px = 21;
   double flow_back_max_px = 0.5;
+  /// Pyramid levels above the base for the backward check. It starts from the original corners, so
+  /// a good track needs no coarse levels to come home; one, as VINS-Fusion uses, makes the check
+  /// about a third of the tracking time instead of half.
+  int flow_back_pyramid_levels = 1;
   double quality_level = 0.01;  ///< Shi-Tomasi: minimum corner response relative to the strongest
   int block_size = 3;           ///< Shi-Tomasi: neighbourhood of the structure tensor, px
   /// Gaussian blur before corners and KLT (0 = off): widens the thin edges of event frames so that
