@@ -263,5 +263,45 @@ TEST(Marginalization, PriorFactorJacobianMatchesNumericDifferentiation) {
   }
 }
 
+TEST(Marginalization, PriorFromItsNormalEquationsEqualsPriorFromItsJacobian) {
+  // Re-marginalizing a prior away from its linearization point: through H0 = J0^T J0 and
+  // g0 = J0^T r0 (the fast path) and through J0 itself (the factor's Jacobian) must agree.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  std::array<double, 7> pose{0.1, 0.2, 0.3, 0, 0, 0, 1};
+  std::array<double, 3> e{1.0, 2.0, -1.0};
+  std::array<double, 2> f{0.5, -0.5};
+  auto with_jacobian = std::make_shared<MarginalizationPrior>();
+  with_jacobian->blocks = {pose.data(), e.data(), f.data()};
+  with_jacobian->sizes = {7, 3, 2};
+  with_jacobian->x0 = {{0.1, 0.2, 0.3, 0, 0, 0, 1}, {1.0, 2.0, -1.0}, {0.5, -0.5}};
+  with_jacobian->J0.resize(11, 11);
+  with_jacobian->r0.resize(11);
+  for (int i = 0; i < with_jacobian->J0.size(); ++i) with_jacobian->J0.data()[i] = n(rng);
+  for (int i = 0; i < 11; ++i) with_jacobian->r0(i) = n(rng);
+  auto with_normal = std::make_shared<MarginalizationPrior>(*with_jacobian);
+  with_normal->H0 = with_jacobian->J0.transpose() * with_jacobian->J0;
+  with_normal->g0 = with_jacobian->J0.transpose() * with_jacobian->r0;
+  const Eigen::Quaterniond q = quat_exp(Eigen::Vector3d(0.2, -0.3, 0.1));
+  pose = {0.3, 0.1, 0.2, q.x(), q.y(), q.z(), q.w()};
+  e = {1.2, 1.9, -0.8};
+
+  std::vector<std::shared_ptr<MarginalizationPrior>> out;
+  for (const auto& prior : {with_jacobian, with_normal}) {
+    Marginalizer marginalizer;
+    marginalizer.add_factor(std::make_unique<PriorFactor>(prior), nullptr, prior->blocks, {1});
+    out.push_back(marginalizer.marginalize());
+    ASSERT_TRUE(out.back());
+    ASSERT_EQ(out.back()->blocks.size(), 2u);
+  }
+  const Eigen::MatrixXd A0 = out[0]->J0.transpose() * out[0]->J0, A1 = out[1]->J0.transpose() * out[1]->J0;
+  const Eigen::VectorXd b0 = out[0]->J0.transpose() * out[0]->r0, b1 = out[1]->J0.transpose() * out[1]->r0;
+  EXPECT_LT((A0 - A1).norm(), 1e-10 * A0.norm());
+  EXPECT_LT((b0 - b1).norm(), 1e-10 * b0.norm());
+  // The result keeps its own normal equations for the next marginalization.
+  EXPECT_LT((out[1]->H0 - A1).norm(), 1e-10 * A1.norm());
+  EXPECT_LT((out[1]->g0 - b1).norm(), 1e-10 * b1.norm());
+}
+
 }  // namespace
 }  // namespace es::vio

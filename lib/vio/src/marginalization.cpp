@@ -29,13 +29,14 @@ Eigen::MatrixXd symmetric_pseudo_inverse(const Eigen::MatrixXd& A, double eps) {
 
 void factor_prior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double eps, Eigen::MatrixXd& J0,
                   Eigen::VectorXd& r0) {
-  // Pivoted Cholesky (LAPACK's dpstrf, unblocked): at each step the largest diagonal of the
-  // updated remainder is the pivot, so when it falls below eps the whole remainder does (a PSD
-  // matrix has |a_ij| <= sqrt(a_ii a_jj)) and the factor stops at the numerical rank. About a
-  // tenth of the work of an eigen-decomposition at the ~150 tangent dimensions of a window.
+  // Pivoted Cholesky (LAPACK's dpstf2): at each step the largest diagonal of the updated remainder
+  // is the pivot, so when it falls below eps the whole remainder does (a PSD matrix has
+  // |a_ij| <= sqrt(a_ii a_jj)) and the factor stops at the numerical rank. About a tenth of the
+  // work of an eigen-decomposition at the ~150 tangent dimensions of a window.
   const int n = static_cast<int>(A.rows());
-  Eigen::MatrixXd S = A;  // permuted; its trailing block holds the remainder
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
+  // S: the permuted remainder, only its lower triangle kept up to date. L = R^T, column by column.
+  Eigen::MatrixXd S = A;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(n, n);
   std::vector<int> column(n);  // column[c]: the original index of permuted column c
   for (int c = 0; c < n; ++c) column[c] = c;
   int rank = 0;
@@ -46,25 +47,26 @@ void factor_prior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double eps
       if (S(j, j) > S(pivot, pivot)) pivot = j;
     if (!(S(pivot, pivot) > eps)) break;
     if (pivot != k) {
-      S.row(k).swap(S.row(pivot));
-      S.col(k).swap(S.col(pivot));
-      R.col(k).swap(R.col(pivot));
+      // Symmetric swap of k and pivot, on the lower triangle only.
+      std::swap(S(k, k), S(pivot, pivot));
+      for (int j = k + 1; j < pivot; ++j) std::swap(S(j, k), S(pivot, j));
+      for (int i = pivot + 1; i < n; ++i) std::swap(S(i, k), S(i, pivot));
+      L.row(k).head(k).swap(L.row(pivot).head(k));
       std::swap(column[k], column[pivot]);
     }
     const double rkk = std::sqrt(S(k, k));
-    const int rest = n - k - 1;
-    R(k, k) = rkk;
-    R.row(k).tail(rest) = S.row(k).tail(rest) / rkk;
-    S.bottomRightCorner(rest, rest).noalias() -= R.row(k).tail(rest).transpose() * R.row(k).tail(rest);
+    L(k, k) = rkk;
+    L.col(k).tail(n - k - 1) = S.col(k).tail(n - k - 1) / rkk;
+    for (int j = k + 1; j < n; ++j) S.col(j).tail(n - j) -= L(j, k) * L.col(k).tail(n - j);
   }
   // J0 = R P: the permuted columns back in place. r0 solves R11^T r0 = (P b).head(rank).
   J0.setZero(rank, n);
   Eigen::VectorXd Pb(n);
   for (int c = 0; c < n; ++c) {
-    J0.col(column[c]) = R.col(c).head(rank);
+    J0.col(column[c]) = L.row(c).head(rank).transpose();
     Pb(c) = b(column[c]);
   }
-  r0 = R.topLeftCorner(rank, rank).transpose().triangularView<Eigen::Lower>().solve(Pb.head(rank));
+  r0 = L.topLeftCorner(rank, rank).triangularView<Eigen::Lower>().solve(Pb.head(rank));
 }
 
 Eigen::VectorXd block_minus(const double* x, const double* x0, int size) {
@@ -177,24 +179,98 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
   // Normal equations at the current values, in the tangent spaces: H and g over the dense blocks;
   // for each leaf its own diagonal block, gradient and couplings to the dense blocks.
   struct Leaf {
-    Eigen::MatrixXd H;                        // leaf x leaf
+    Eigen::MatrixXd H;  // leaf x leaf
     Eigen::VectorXd g;
-    std::map<int, Eigen::MatrixXd> coupling;  // dense offset -> leaf x that block
+    std::vector<int> offsets;               // the dense blocks it couples to, as first met
+    std::vector<Eigen::MatrixXd> coupling;  // leaf x each of those blocks
+    Eigen::MatrixXd& coupling_to(int offset, int rows, int cols) {
+      for (std::size_t i = 0; i < offsets.size(); ++i)
+        if (offsets[i] == offset) return coupling[i];
+      offsets.push_back(offset);
+      coupling.push_back(Eigen::MatrixXd::Zero(rows, cols));
+      return coupling.back();
+    }
   };
   std::vector<Leaf> leaves(blocks.size());  // used at the leaves' ids
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(total, total);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(total);
+  // Adds one entry's normal-equation blocks, H_ab(a, b) = J_a^T J_b and g_a(a) = J_a^T r over its
+  // blocks' tangents, into the leaves' blocks or the dense H and g.
+  auto accumulate = [&](std::size_t ei, const auto& H_ab, const auto& g_a) {
+    const std::vector<int>& id = ids[ei];
+    for (std::size_t a = 0; a < id.size(); ++a) {
+      const Block& block_a = blocks[id[a]];
+      const int ta = tangent_size_of(block_a.size);
+      if (block_a.leaf) {
+        Leaf& leaf = leaves[id[a]];
+        if (leaf.H.size() == 0) {
+          leaf.H = Eigen::MatrixXd::Zero(ta, ta);
+          leaf.g = Eigen::VectorXd::Zero(ta);
+        }
+        leaf.H.noalias() += H_ab(a, a);
+        leaf.g.noalias() += g_a(a);
+        for (std::size_t b = 0; b < id.size(); ++b) {
+          if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
+          const Block& block_b = blocks[id[b]];
+          leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+        }
+        continue;
+      }
+      const int oa = block_a.offset;
+      g.segment(oa, ta).noalias() += g_a(a);
+      for (std::size_t b = 0; b < id.size(); ++b) {
+        const Block& block_b = blocks[id[b]];
+        if (block_b.leaf) continue;
+        H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+      }
+    }
+  };
+  // A factor's Jacobians and residual, reused from one factor to the next.
+  std::vector<RowMajorMatrix> J;
+  std::vector<double*> J_ptr;
+  std::vector<Eigen::MatrixXd> Jt;
+  Eigen::VectorXd r;
   for (std::size_t ei = 0; ei < entries_.size(); ++ei) {
     const Entry& e = entries_[ei];
+    const auto* prior_factor = dynamic_cast<const PriorFactor*>(e.factor.get());
+    if (prior_factor && !e.loss && prior_factor->prior().H0.size() > 0) {
+      // An earlier prior, from its normal equations: J = J0 D and r = r0 + J0 dx give
+      // J^T J = D^T H0 D and J^T r = D^T (g0 + H0 dx), D the identity but for each pose's
+      // rotation, where it is Jr^-1 (as in PriorFactor::Evaluate).
+      const MarginalizationPrior& p = prior_factor->prior();
+      std::vector<int> offset(p.blocks.size()), tangent(p.blocks.size());
+      Eigen::VectorXd dx(p.tangent_size());
+      for (std::size_t b = 0, o = 0; b < p.blocks.size(); ++b) {
+        offset[b] = static_cast<int>(o);
+        tangent[b] = tangent_size_of(p.sizes[b]);
+        dx.segment(o, tangent[b]) = block_minus(e.blocks[b], p.x0[b].data(), p.sizes[b]);
+        o += tangent[b];
+      }
+      Eigen::MatrixXd Hp = p.H0;
+      Eigen::VectorXd gp = p.g0 + p.H0 * dx;
+      for (std::size_t b = 0; b < p.blocks.size(); ++b) {
+        if (p.sizes[b] != kPoseSize) continue;
+        const int o = offset[b] + 3;
+        const Eigen::Matrix3d Jinv = so3_right_jacobian(dx.segment<3>(o)).inverse();
+        Hp.middleCols(o, 3) = Hp.middleCols(o, 3) * Jinv;
+        Hp.middleRows(o, 3) = Jinv.transpose() * Hp.middleRows(o, 3);
+        gp.segment<3>(o) = Jinv.transpose() * gp.segment<3>(o);
+      }
+      accumulate(
+          ei, [&](std::size_t a, std::size_t b) { return Hp.block(offset[a], offset[b], tangent[a], tangent[b]); },
+          [&](std::size_t a) { return gp.segment(offset[a], tangent[a]); });
+      continue;
+    }
     const int rows = e.factor->num_residuals();
     const std::vector<int32_t>& sizes = e.factor->parameter_block_sizes();
-    std::vector<RowMajorMatrix> J(sizes.size());
-    std::vector<double*> J_ptr(sizes.size());
+    J.resize(sizes.size());
+    J_ptr.resize(sizes.size());
+    Jt.resize(sizes.size());
     for (std::size_t k = 0; k < sizes.size(); ++k) {
       J[k].resize(rows, sizes[k]);
       J_ptr[k] = J[k].data();
     }
-    Eigen::VectorXd r(rows);
+    r.resize(rows);
     e.factor->Evaluate(e.blocks.data(), r.data(), J_ptr.data());
     double weight = 1.0;
     if (e.loss) {
@@ -204,45 +280,41 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
       weight = std::sqrt(std::max(rho[1], 0.0));
     }
     r *= weight;
-    std::vector<Eigen::MatrixXd> Jt(sizes.size());
     for (std::size_t k = 0; k < sizes.size(); ++k) Jt[k] = weight * J[k].leftCols(tangent_size_of(sizes[k]));
-    for (std::size_t a = 0; a < sizes.size(); ++a) {
-      const Block& block_a = blocks[ids[ei][a]];
-      const int ta = static_cast<int>(Jt[a].cols());
-      if (block_a.leaf) {
-        Leaf& leaf = leaves[ids[ei][a]];
-        if (leaf.H.size() == 0) {
-          leaf.H = Eigen::MatrixXd::Zero(ta, ta);
-          leaf.g = Eigen::VectorXd::Zero(ta);
-        }
-        leaf.H += Jt[a].transpose() * Jt[a];
-        leaf.g += Jt[a].transpose() * r;
-        for (std::size_t b = 0; b < sizes.size(); ++b) {
-          if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
-          Eigen::MatrixXd& C = leaf.coupling[blocks[ids[ei][b]].offset];
-          if (C.size() == 0) C = Eigen::MatrixXd::Zero(ta, Jt[b].cols());
-          C += Jt[a].transpose() * Jt[b];
-        }
-        continue;
-      }
-      const int oa = block_a.offset;
-      g.segment(oa, ta) += Jt[a].transpose() * r;
-      for (std::size_t b = 0; b < sizes.size(); ++b) {
-        const Block& block_b = blocks[ids[ei][b]];
-        if (block_b.leaf) continue;
-        H.block(oa, block_b.offset, ta, Jt[b].cols()) += Jt[a].transpose() * Jt[b];
-      }
-    }
+    accumulate(
+        ei, [&](std::size_t a, std::size_t b) { return Jt[a].transpose() * Jt[b]; },
+        [&](std::size_t a) { return Jt[a].transpose() * r; });
   }
 
-  // Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl.
+  // Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl,
+  // with C the leaf's couplings side by side: one product, then scattered into H.
   for (const Leaf& leaf : leaves) {
     if (leaf.H.size() == 0) continue;
-    const Eigen::MatrixXd H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
-    for (const auto& [oa, Ca] : leaf.coupling) {
-      const Eigen::MatrixXd CaT_Hinv = Ca.transpose() * H_inv;
-      g.segment(oa, Ca.cols()) -= CaT_Hinv * leaf.g;
-      for (const auto& [ob, Cb] : leaf.coupling) H.block(oa, ob, Ca.cols(), Cb.cols()) -= CaT_Hinv * Cb;
+    const int t = static_cast<int>(leaf.H.rows());
+    Eigen::MatrixXd H_inv;
+    if (t == 1) {
+      H_inv.setConstant(1, 1, leaf.H(0, 0) > 1e-8 ? 1.0 / leaf.H(0, 0) : 0.0);  // an inverse depth
+    } else {
+      H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
+    }
+    std::vector<int> column(leaf.offsets.size());
+    int width = 0;
+    for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
+      column[i] = width;
+      width += static_cast<int>(leaf.coupling[i].cols());
+    }
+    Eigen::MatrixXd C(t, width);
+    for (std::size_t i = 0; i < leaf.offsets.size(); ++i) C.middleCols(column[i], leaf.coupling[i].cols()) = leaf.coupling[i];
+    const Eigen::MatrixXd CT_Hinv = C.transpose() * H_inv;
+    const Eigen::MatrixXd update = CT_Hinv * C;
+    const Eigen::VectorXd g_update = CT_Hinv * leaf.g;
+    for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
+      const int wi = static_cast<int>(leaf.coupling[i].cols());
+      g.segment(leaf.offsets[i], wi) -= g_update.segment(column[i], wi);
+      for (std::size_t j = 0; j < leaf.offsets.size(); ++j) {
+        const int wj = static_cast<int>(leaf.coupling[j].cols());
+        H.block(leaf.offsets[i], leaf.offsets[j], wi, wj) -= update.block(column[i], column[j], wi, wj);
+      }
     }
   }
 
@@ -257,7 +329,9 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
   }
 
   auto prior = std::make_shared<MarginalizationPrior>();
-  factor_prior(0.5 * (A + A.transpose()), b, 1e-8, prior->J0, prior->r0);
+  prior->H0 = 0.5 * (A + A.transpose());
+  prior->g0 = b;
+  factor_prior(prior->H0, prior->g0, 1e-8, prior->J0, prior->r0);
   for (const Block& block : blocks) {
     if (block.dropped) continue;
     const auto renamed = rename.find(block.data);

@@ -21,6 +21,11 @@ struct MarginalizationPrior {
   std::vector<std::vector<double>> x0;         ///< linearization point of each
   Eigen::MatrixXd J0;                          ///< rows x sum of tangent sizes
   Eigen::VectorXd r0;
+  /// The same prior's normal equations at x0, J0^T J0 and J0^T r0, when known (the marginalizer
+  /// keeps them from the elimination). Marginalizing the prior again then costs O(n^2) instead of
+  /// forming J^T J from J0 at O(n^3). Empty: taken from J0 and r0.
+  Eigen::MatrixXd H0;
+  Eigen::VectorXd g0;
   int tangent_size() const { return static_cast<int>(J0.cols()); }
 };
 
