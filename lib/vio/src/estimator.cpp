@@ -357,21 +357,39 @@ void Estimator::optimize() {
   const double sqrt_info = kVirtualFocal / kPixelSigma;
   ceres::LossFunction* loss = new ceres::HuberLoss(1.0);
   // The problem owns the one loss shared by all reprojection factors.
-  int visual = 0;
-  for (auto& [id, track] : tracks_) {
-    if (track.inv_depth <= 0 || track.observations.size() < kMinObservations) continue;
+  // The depths are solved in one contiguous buffer, in track order: Ceres orders the blocks of an
+  // elimination group by address, so only a buffer makes that order the same on every run.
+  std::vector<Track*> solved_tracks;
+  for (auto& [id, track] : tracks_)
+    if (track.inv_depth > 0 && track.observations.size() >= kMinObservations) solved_tracks.push_back(&track);
+  std::vector<double> inv_depths(solved_tracks.size());
+  for (std::size_t i = 0; i < solved_tracks.size(); ++i) inv_depths[i] = solved_tracks[i]->inv_depth;
+  for (std::size_t t = 0; t < solved_tracks.size(); ++t) {
+    const Track& track = *solved_tracks[t];
     const Observation& a = track.observations.front();
     const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
     for (std::size_t i = 1; i < track.observations.size(); ++i) {
       const Observation& b = track.observations[i];
       const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
       problem.AddResidualBlock(new ReprojectionFactor(oa, ob, R_bc_, p_bc_, sqrt_info), loss, pose_[a.frame].data(),
-                               pose_[b.frame].data(), &track.inv_depth, td_.data());
-      ++visual;
+                               pose_[b.frame].data(), &inv_depths[t], td_.data());
     }
   }
+  // The Schur complement eliminates the depths (group 0) and keeps every state block, each in a
+  // group of its own so that the reduced system's column order is the window's order. Left to
+  // itself, Ceres would pick an independent set that mixes speed-bias blocks with the depths,
+  // which forces its slowest, fully dynamic eliminator.
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (double& d : inv_depths) ordering->AddElementToGroup(&d, 0);
+  int group = 1;
+  for (int k = 0; k <= newest(); ++k) {
+    ordering->AddElementToGroup(pose_[k].data(), group++);
+    ordering->AddElementToGroup(speed_bias_[k].data(), group++);
+  }
+  ordering->AddElementToGroup(td_.data(), group++);
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_SCHUR;
+  if (!inv_depths.empty()) options.linear_solver_ordering = ordering;
   options.trust_region_strategy_type = ceres::DOGLEG;
   options.max_num_iterations = config_.max_num_iterations;
   options.num_threads = 1;
@@ -381,6 +399,7 @@ void Estimator::optimize() {
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   if (prior_) hold_gauge(R0_before, P0_before);
+  for (std::size_t i = 0; i < solved_tracks.size(); ++i) solved_tracks[i]->inv_depth = inv_depths[i];
 
   // Tracks that ended up behind the camera lose their depth (re-triangulated later).
   for (auto& [id, track] : tracks_) {
