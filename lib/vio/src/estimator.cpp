@@ -392,6 +392,7 @@ void Estimator::optimize() {
   if (!inv_depths.empty()) options.linear_solver_ordering = ordering;
   options.trust_region_strategy_type = ceres::DOGLEG;
   options.max_num_iterations = config_.max_num_iterations;
+  options.function_tolerance = config_.function_tolerance;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   const Eigen::Matrix3d R0_before = R(0);

@@ -18,7 +18,7 @@ const std::set<std::string>& vio_setting_keys() {
   static const std::set<std::string> keys = {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
-      "body_T_cam", "frame_rate_hz"};
+      "body_T_cam", "frame_rate_hz", "function_tolerance"};
   return keys;
 }
 
@@ -48,7 +48,7 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   }
   for (auto [key, field] : {std::pair<const char*, double*>{"acc_n", &c.acc_n}, {"gyr_n", &c.gyr_n},
                             {"acc_w", &c.acc_w}, {"gyr_w", &c.gyr_w}, {"g_norm", &c.g_norm},
-                            {"frame_rate_hz", &c.frame_rate_hz}}) {
+                            {"frame_rate_hz", &c.frame_rate_hz}, {"function_tolerance", &c.function_tolerance}}) {
     if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);

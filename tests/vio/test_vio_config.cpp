@@ -1,0 +1,62 @@
+// make_vio_config: defaults from sequences.yaml, overrides by VINS names, errors that name the file
+// and the key.
+#include <gtest/gtest.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include "es/core/error.hpp"
+#include "es/io/catalog.hpp"
+#include "es/vio/run.hpp"
+
+namespace es::vio {
+namespace {
+
+const io::Catalog& catalog() {
+  static const io::Catalog c = io::Catalog::load_default();
+  return c;
+}
+
+TEST(VioConfig, DefaultsComeFromTheCatalog) {
+  const VioConfig c = make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "");
+  const YAML::Node& estimator = catalog().estimator();
+  EXPECT_EQ(c.max_cnt, estimator["max_cnt"].as<int>());
+  EXPECT_EQ(c.max_num_iterations, estimator["max_num_iterations"].as<int>());
+  EXPECT_DOUBLE_EQ(c.function_tolerance, estimator["function_tolerance"].as<double>());
+  EXPECT_DOUBLE_EQ(c.keyframe_parallax, estimator["keyframe_parallax"].as<double>());
+  EXPECT_EQ(c.camera.width, 240);
+  EXPECT_EQ(c.camera.height, 180);
+}
+
+TEST(VioConfig, OverridesReplaceTheDefaults) {
+  const YAML::Node overrides = YAML::Load("{max_cnt: 150, function_tolerance: 1.0e-6, flow_back: false, td: 0.01}");
+  const VioConfig c = make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
+  EXPECT_EQ(c.max_cnt, 150);
+  EXPECT_DOUBLE_EQ(c.function_tolerance, 1e-6);
+  EXPECT_FALSE(c.flow_back);
+  EXPECT_DOUBLE_EQ(c.td, 0.01);
+}
+
+TEST(VioConfig, UnknownKeyIsAnErrorNamingFileAndKey) {
+  const YAML::Node overrides = YAML::Load("{max_count: 150}");
+  try {
+    make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "vio.yaml");
+    EXPECT_NE(std::string(e.what()).find("max_count"), std::string::npos) << e.what();
+  }
+}
+
+TEST(VioConfig, NonPositiveToleranceIsAnError) {
+  const YAML::Node overrides = YAML::Load("{function_tolerance: 0}");
+  try {
+    make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("function_tolerance"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace es::vio
