@@ -99,6 +99,23 @@ TEST(ImuPreintegration, TrueBiasesGiveZeroResidualWhenPassedAsLinearizationPoint
   EXPECT_LT(r.head<9>().norm(), 1e-5);
 }
 
+TEST(ImuPreintegration, PredictionIsTheTrueMotionAndZeroesTheResidual) {
+  // Biased readings, integrated about other biases: the prediction with the true biases (first-
+  // order corrected) lands on the analytic trajectory and gives evaluate() a zero p, q, v residual.
+  const AnalyticImuTrajectory traj;
+  const Eigen::Vector3d ba(0.05, -0.03, 0.04), bg(0.004, -0.006, 0.005);
+  const double t0 = 1.5, t1 = 1.534;
+  const ImuPreintegration pre = integrate(traj, t0, t1, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), ba, bg);
+  const ImuPreintegration::Prediction next =
+      pre.predict(traj.orientation(t0), traj.position(t0), traj.velocity(t0), ba, bg, traj.g_world);
+  EXPECT_LT((next.p - traj.position(t1)).norm(), 1e-5);
+  EXPECT_LT((next.v - traj.velocity(t1)).norm(), 1e-4);
+  EXPECT_LT(rotation_angle((next.q.inverse() * traj.orientation(t1)).toRotationMatrix()), 1e-5);
+  const Vector15d r = pre.evaluate(traj.position(t0), traj.orientation(t0), traj.velocity(t0), ba, bg, next.p, next.q,
+                                   next.v, ba, bg, traj.g_world);
+  EXPECT_LT(r.head<9>().norm(), 1e-12);
+}
+
 TEST(ImuPreintegration, CovarianceIsSymmetricPositiveAndGrowsWithTime) {
   const AnalyticImuTrajectory traj;
   const ImuPreintegration short_pre = integrate(traj, 0, 0.02, 1e-3, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());

@@ -84,6 +84,12 @@ StampedPose Estimator::body_pose() const {
   return {newest_t_ + from_seconds(td_[0]), P(k), Eigen::Quaterniond(R(k))};
 }
 
+ImuPreintegration::Prediction Estimator::predict_from(int k, const ImuPreintegration& interval) const {
+  const Eigen::Quaterniond q = Eigen::Quaterniond(pose_[k][6], pose_[k][3], pose_[k][4], pose_[k][5]).normalized();
+  const Eigen::Vector3d v(speed_bias_[k].data()), ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
+  return interval.predict(q, P(k), v, ba, bg, g_world_);
+}
+
 StampedPose Estimator::camera_pose() const {
   const int k = newest();
   return {newest_t_ + from_seconds(td_[0]), P(k) + R(k) * p_bc_, Eigen::Quaterniond(R(k) * R_bc_)};
@@ -169,14 +175,9 @@ void Estimator::add_features(const FeatureFrame& frame) {
     speed_bias_[k] = speed_bias_[prev];
     const ImuPreintegration* p = frames_[k].preintegration.get();
     if (p && initialized_) {
-      const Eigen::Matrix3d Ri = R(prev);
-      const Eigen::Vector3d Vi(speed_bias_[prev].data());
-      const double T = p->sum_dt;
-      const Eigen::Vector3d Pj = P(prev) + Vi * T + 0.5 * g_world_ * T * T + Ri * p->delta_p;
-      const Eigen::Vector3d Vj = Vi + g_world_ * T + Ri * p->delta_v;
-      const Eigen::Quaterniond Qj(Ri * p->delta_q.toRotationMatrix());
-      pose_[k] = {Pj.x(), Pj.y(), Pj.z(), Qj.x(), Qj.y(), Qj.z(), Qj.w()};
-      for (int i = 0; i < 3; ++i) speed_bias_[k][i] = Vj(i);
+      const ImuPreintegration::Prediction next = predict_from(prev, *p);
+      pose_[k] = {next.p.x(), next.p.y(), next.p.z(), next.q.x(), next.q.y(), next.q.z(), next.q.w()};
+      for (int i = 0; i < 3; ++i) speed_bias_[k][i] = next.v(i);
     }
   }
   for (const FeatureObservation& f : frame.features) {
@@ -439,11 +440,9 @@ bool Estimator::detect_failure(std::string& reason) const {
   Eigen::Matrix3d R_imu = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p_imu = Eigen::Vector3d::Zero();
   if (newest_imu) {
-    const Eigen::Vector3d V(speed_bias_[k - 1].data()), ba(speed_bias_[k - 1].data() + 3),
-        bg(speed_bias_[k - 1].data() + 6);
-    const double T = newest_imu->sum_dt;
-    R_imu = R(k - 1) * newest_imu->corrected_delta_q(bg).toRotationMatrix();
-    p_imu = P(k - 1) + V * T + 0.5 * g_world_ * T * T + R(k - 1) * newest_imu->corrected_delta_p(ba, bg);
+    const ImuPreintegration::Prediction imu = predict_from(k - 1, *newest_imu);
+    R_imu = imu.q.toRotationMatrix();
+    p_imu = imu.p;
   }
   int tracked = 0;
   // Between the two newest frames, px of the virtual camera: the largest image motion of a feature,

@@ -113,6 +113,19 @@ Eigen::Quaterniond ImuPreintegration::corrected_delta_q(const Eigen::Vector3d& b
   return (delta_q * quat_exp(jacobian.block<3, 3>(kR, kBg) * (bg - linearized_bg))).normalized();
 }
 
+ImuPreintegration::Prediction ImuPreintegration::predict(const Eigen::Quaterniond& Qi, const Eigen::Vector3d& Pi,
+                                                         const Eigen::Vector3d& Vi, const Eigen::Vector3d& Bai,
+                                                         const Eigen::Vector3d& Bgi,
+                                                         const Eigen::Vector3d& g_world) const {
+  // The inverse of evaluate()'s position, rotation and velocity rows at a zero residual.
+  const double T = sum_dt;
+  Prediction out;
+  out.p = Pi + Vi * T + 0.5 * g_world * T * T + Qi * corrected_delta_p(Bai, Bgi);
+  out.v = Vi + g_world * T + Qi * corrected_delta_v(Bai, Bgi);
+  out.q = (Qi * corrected_delta_q(Bgi)).normalized();
+  return out;
+}
+
 Vector15d ImuPreintegration::evaluate(const Eigen::Vector3d& Pi, const Eigen::Quaterniond& Qi,
                                       const Eigen::Vector3d& Vi, const Eigen::Vector3d& Bai,
                                       const Eigen::Vector3d& Bgi, const Eigen::Vector3d& Pj,

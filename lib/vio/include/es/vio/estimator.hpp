@@ -111,6 +111,8 @@ class Estimator {
   void reset(const std::string& reason, Nanoseconds t);
   Eigen::Matrix3d R(int k) const;
   Eigen::Vector3d P(int k) const;
+  /// Window frame k's state carried over `interval` (the one after it) by the IMU alone.
+  ImuPreintegration::Prediction predict_from(int k, const ImuPreintegration& interval) const;
 
   VioConfig config_;
   Eigen::Matrix3d R_bc_;

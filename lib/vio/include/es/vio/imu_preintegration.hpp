@@ -48,6 +48,15 @@ class ImuPreintegration {
   Eigen::Vector3d corrected_delta_v(const Eigen::Vector3d& ba, const Eigen::Vector3d& bg) const;
   Eigen::Quaterniond corrected_delta_q(const Eigen::Vector3d& bg) const;
 
+  /// The body state at the end of the interval (world frame, gravity g_world) from the state at its
+  /// start, with the deltas corrected for the start's biases: where the IMU alone puts it.
+  struct Prediction {
+    Eigen::Quaterniond q;
+    Eigen::Vector3d p, v;
+  };
+  Prediction predict(const Eigen::Quaterniond& Qi, const Eigen::Vector3d& Pi, const Eigen::Vector3d& Vi,
+                     const Eigen::Vector3d& Bai, const Eigen::Vector3d& Bgi, const Eigen::Vector3d& g_world) const;
+
   double sum_dt = 0;
   Eigen::Vector3d delta_p = Eigen::Vector3d::Zero();
   Eigen::Quaterniond delta_q = Eigen::Quaterniond::Identity();
