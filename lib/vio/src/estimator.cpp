@@ -335,6 +335,9 @@ void Estimator::optimize() {
 
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
+  // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
+  problem_options.disable_all_safety_checks = true;
   ceres::Problem problem(problem_options);
   PoseManifold manifold;
   for (int k = 0; k <= newest(); ++k) {
