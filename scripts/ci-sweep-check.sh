@@ -4,8 +4,7 @@
 # then the three results.csv must hold the same rows and metrics (wall_s, the last column, aside).
 # Unattended (no stdin), as root (the daemons need it), cleans up after itself.
 #   scripts/ci-sweep-check.sh
-# ES_BUILD_DIR (default build) holds es-sweep. Without the pipeline in the build, the machinery is
-# checked with the fake runner (said so in the output).
+# ES_BUILD_DIR (default build) holds es-sweep.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$(pwd)
@@ -29,17 +28,8 @@ cleanup() {
 trap cleanup EXIT
 
 grid="${repo}/configs/sweeps/ci_tiny.yaml"
-runner=pipeline
-if ! "${es_sweep}" info | grep -q '^pipeline yes' || ! "${es_sweep}" info | grep -q '^sim yes'; then
-  # The machinery still has to agree across the three ways; the fake runner needs no data.
-  runner=fake
-  grid="${work}/ci_tiny_fake.yaml"
-  printf '%s\n' "sequences: [poster_6dof, shapes_6dof]" "source: data" "data_root: ${work}/no-data" \
-    "axes: {accumulator.event_contribution: [0.2, 0.33], accumulator.event_window_size: [5000, 10000]}" > "${grid}"
-  echo "ci-sweep-check: the pipeline or sim is not in this build; checking the machinery with --runner fake"
-fi
 for way in local parallel slurm; do
-  "${es_sweep}" plan "${grid}" --out "${work}/${way}" --runner "${runner}"
+  "${es_sweep}" plan "${grid}" --out "${work}/${way}" --runner pipeline
 done
 
 echo "== local -j2"

@@ -6,7 +6,7 @@
 //   es-sweep paper DATA_ROOT [--out DIR] [-j N] the paper's Table 1 and Table 2 on DATA_ROOT
 //   es-sweep render-twins DATA_ROOT [--duration S]  fill DATA_ROOT with the es-sim twins
 //   es-sweep regress SUITE_DIR [--override K=V] [--update-baseline]   the CI regression gate
-//   es-sweep info                               version, and whether the pipeline and sim are built
+//   es-sweep info                               this build's version (part of every run key)
 #include <unistd.h>
 
 #include <cstdlib>
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
     regress_cmd->add_flag("--update-baseline", update_baseline, "rewrite baseline.json from this run (explicit only)");
     add_run_flags(regress_cmd);
 
-    CLI::App* info_cmd = app.add_subcommand("info", "what this build can run: version, pipeline, sim twins");
+    CLI::App* info_cmd = app.add_subcommand("info", "this build's version (part of every run key)");
 
     try {
       app.parse(argc, argv);
@@ -130,8 +130,7 @@ int main(int argc, char** argv) {
       return app.exit(e) == 0 ? 0 : kExitInputError;
     }
     if (*info_cmd) {
-      std::cout << "version " << es_version() << "\npipeline " << (pipeline_available() ? "yes" : "no") << "\nsim "
-                << (sim_available() ? "yes" : "no") << "\n";
+      std::cout << "version " << es_version() << "\n";
       return 0;
     }
     const io::Catalog catalog = io::Catalog::load(catalog_file);

@@ -13,7 +13,6 @@ namespace {
 using namespace testing_support;
 
 TEST(SweepEndToEnd, RealPipelineOnShortTwinsFinishesAndResumes) {
-  if (!pipeline_available() || !sim_available()) GTEST_SKIP() << pipeline_unavailable_reason() << " (or es_sim missing)";
   const io::Catalog catalog = io::Catalog::load_default();
   const std::filesystem::path dir = fresh_dir("e2e");
   const Grid grid = parse_grid(YAML::Load("sequences: [poster_6dof]\nsource: sim\nsim: {duration_s: 8}\n"
@@ -43,7 +42,6 @@ TEST(SweepEndToEnd, RealPipelineOnShortTwinsFinishesAndResumes) {
 }
 
 TEST(SweepEndToEnd, RegressionGateFailsOnTooSmallAnEventWindow) {
-  if (!pipeline_available() || !sim_available()) GTEST_SKIP() << pipeline_unavailable_reason() << " (or es_sim missing)";
   const io::Catalog catalog = io::Catalog::load_default();
   const std::filesystem::path dir = fresh_dir("e2e_gate");
   write_text(dir / "suite" / "suite.yaml", "sequences: [poster_6dof]\nsource: sim\nsim: {duration_s: 8}\n");

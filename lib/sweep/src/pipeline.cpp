@@ -9,28 +9,16 @@
 #include "es/sweep/results.hpp"
 #include "es/sweep/sha256.hpp"
 
-#if ES_SWEEP_HAS_PIPELINE
 #include "es/accumulator/frame_generator.hpp"
 #include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/io/sequence.hpp"
 #include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
-#endif
-#if ES_SWEEP_HAS_SIM
 #include "es/sim/config.hpp"
 #include "es/sim/simulate.hpp"
-#endif
 
 namespace es::sweep {
-
-bool pipeline_available() { return ES_SWEEP_HAS_PIPELINE != 0; }
-bool sim_available() { return ES_SWEEP_HAS_SIM != 0; }
-
-std::string pipeline_unavailable_reason() {
-  return "this es-sweep was built without the pipeline (es_accumulator, es_vio with run_vio, es_eval); "
-         "rebuild once they are in the tree";
-}
 
 std::filesystem::path default_sim_cache_dir() { return user_cache_dir() / "sim"; }
 
@@ -40,7 +28,6 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
       sim_cache_dir / (sequence.name + "-" + sha256_hex(sequence_identity(sequence).dump() + es_version()).substr(0, 16));
   const std::filesystem::path done = dir / "rendered";
   if (std::filesystem::exists(done)) return dir;
-#if ES_SWEEP_HAS_SIM
   std::filesystem::create_directories(dir);
   // Parallel workers wanting the same twin: one renders, the others wait for it.
   const int fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -54,13 +41,8 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
   }
   ::close(fd);
   return dir;
-#else
-  throw std::runtime_error("cannot render the es-sim twin " + sequence.path.string() +
-                           ": this es-sweep was built without es_sim");
-#endif
 }
 
-#if ES_SWEEP_HAS_PIPELINE
 namespace {
 
 RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path& sim_cache_dir, const RunSpec& run,
@@ -116,20 +98,11 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
 }
 
 }  // namespace
-#endif
 
 RunFunction make_pipeline_run(const io::Catalog& catalog, const std::filesystem::path& sim_cache_dir) {
-#if ES_SWEEP_HAS_PIPELINE
   return [catalog, sim_cache_dir](const RunSpec& run, RunContext& context) {
     return run_pipeline(catalog, sim_cache_dir, run, context);
   };
-#else
-  return [](const RunSpec&, RunContext&) -> RunOutcome {
-    RunOutcome outcome;
-    outcome.reason = pipeline_unavailable_reason();
-    return outcome;
-  };
-#endif
 }
 
 }  // namespace es::sweep

@@ -1,7 +1,7 @@
 #pragma once
 // The real per-run work: read the sequence (or render its es-sim twin once into a cache), slice
 // its events into frames with the accumulator in memory, run the estimator, evaluate against
-// ground truth. Compiled in when the accumulator, estimator and evaluation libraries are built.
+// ground truth.
 #include <filesystem>
 #include <string>
 
@@ -10,22 +10,15 @@
 
 namespace es::sweep {
 
-/// Whether this build has the pipeline; if not, why (for messages and test skips).
-bool pipeline_available();
-std::string pipeline_unavailable_reason();
-/// Whether sim twins can be rendered in this build.
-bool sim_available();
-
 /// The pipeline as a RunFunction over `catalog` (copied). Sim twins are rendered into
 /// `sim_cache_dir`/<identity hash>/ once, under a lock, and reused by later runs and sweeps.
-/// Without the pipeline every run fails with pipeline_unavailable_reason().
 RunFunction make_pipeline_run(const io::Catalog& catalog, const std::filesystem::path& sim_cache_dir);
 
 /// The default sim cache: user_cache_dir()/sim.
 std::filesystem::path default_sim_cache_dir();
 
 /// Renders the twin of `sequence` (source sim) into the cache if it is not there yet, and returns
-/// its ECD-layout directory. Throws std::runtime_error when sim is not in this build.
+/// its ECD-layout directory.
 std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const std::filesystem::path& sim_cache_dir);
 
 }  // namespace es::sweep
