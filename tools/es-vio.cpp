@@ -19,6 +19,7 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/sequence_sensor.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/io/yaml.hpp"
@@ -50,17 +51,14 @@ int main(int argc, char** argv) {
     }
 
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
-    std::filesystem::path dir(sequence_dir);
-    if (!dir.has_filename()) dir = dir.parent_path();
-    const es::io::SequenceEntry* entry = catalog.find(dir.filename().string());
-    const std::string sensor = entry ? entry->sensor : "DAVIS240C";
-
-    const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
-    es::vio::VioConfig config = es::vio::make_vio_config(catalog, sensor, overrides, vio_file);
+    const std::filesystem::path dir(sequence_dir);
+    es::vio::VioConfig config =
+        es::vio::vio_config_for_directory(catalog, dir, es::vio::read_vio_overrides(vio_file), vio_file);
+    const es::io::SensorSize size = es::io::sensor_size_for(dir, catalog);
 
     es::io::ReadOptions options;
-    options.width = catalog.sensor(sensor).width;
-    options.height = catalog.sensor(sensor).height;
+    options.width = size.width;
+    options.height = size.height;
     options.load_events = frames_kind == "events";
     options.require_events = frames_kind == "events";
     options.require_images = frames_kind == "images";

@@ -146,9 +146,8 @@ int main(int argc, char** argv) {
     }
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const std::filesystem::path dir(sequence_dir);
-    const es::io::SequenceEntry* entry = es::io::catalog_entry_for(dir, catalog);
-    es::vio::VioConfig config = es::vio::make_vio_config(catalog, entry ? entry->sensor : "DAVIS240C",
-                                                         es::vio::read_vio_overrides(vio_file), vio_file);
+    es::vio::VioConfig config =
+        es::vio::vio_config_for_directory(catalog, dir, es::vio::read_vio_overrides(vio_file), vio_file);
     const es::io::SensorSize size = es::io::sensor_size_for(dir, catalog);
     es::io::ReadOptions options;
     options.width = size.width;
@@ -179,10 +178,7 @@ int main(int argc, char** argv) {
     while (!estimator.initialized() && next_frame(frame)) {
       if (first_t < 0) first_t = frame.t;
       const es::vio::FeatureFrame features = tracker.track(frame.t, frame.gray);
-      const es::Nanoseconds t_imu = frame.t + es::from_seconds(estimator.td()) + 5'000'000;
-      while (next_imu < sequence.imu.size() && sequence.imu[next_imu].t <= t_imu)
-        estimator.add_imu(sequence.imu[next_imu++]);
-      estimator.add_features(features);
+      es::vio::feed_frame(estimator, features, sequence.imu, next_imu);
       if (estimator.timing().initialization_attempts > last_attempts && !estimator.initialized()) {
         // The reason's text up to its first digit, so that attempts failing alike count together.
         const std::string& why = estimator.init_failure();

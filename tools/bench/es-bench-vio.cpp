@@ -18,6 +18,7 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/sequence_sensor.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/yaml.hpp"
 #include "es/vio/frame_sources.hpp"
@@ -39,9 +40,12 @@ int main(int argc, char** argv) {
     }
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
-    es::vio::VioConfig config = es::vio::make_vio_config(catalog, "DAVIS240C", overrides, vio_file);
+    es::vio::VioConfig config = es::vio::vio_config_for_directory(catalog, sequence_dir, overrides, vio_file);
     const bool events = frames_kind == "events";
+    const es::io::SensorSize size = es::io::sensor_size_for(sequence_dir, catalog);
     es::io::ReadOptions options;
+    options.width = size.width;
+    options.height = size.height;
     options.load_events = events;
     options.require_events = events;
     options.require_images = !events;

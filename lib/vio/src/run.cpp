@@ -7,6 +7,7 @@
 #include "es/core/atomic_file.hpp"
 #include "es/core/error.hpp"
 #include "es/core/time.hpp"
+#include "es/io/sequence_sensor.hpp"
 #include "es/io/yaml.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
@@ -82,6 +83,12 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
   return c;
 }
 
+VioConfig vio_config_for_directory(const io::Catalog& catalog, const std::filesystem::path& seq_dir,
+                                   const YAML::Node& overrides, const std::string& overrides_file) {
+  const io::SequenceEntry* entry = io::catalog_entry_for(seq_dir, catalog);
+  return make_vio_config(catalog, entry ? entry->sensor : "DAVIS240C", overrides, overrides_file);
+}
+
 TrackerOptions tracker_options_for(const VioConfig& config) {
   TrackerOptions options;
   options.max_cnt = config.max_cnt;
@@ -136,10 +143,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       StageClock clock(tracking_ms);
       features = tracker.track(frame.t, frame.gray);
     }
-    // IMU a little past the frame (plus td), so the interval can be interpolated at its end.
-    const Nanoseconds t_imu = frame.t + from_seconds(estimator.td()) + 5'000'000;
-    while (next_imu < imu.size() && imu[next_imu].t <= t_imu) estimator.add_imu(imu[next_imu++]);
-    estimator.add_features(features);
+    feed_frame(estimator, features, imu, next_imu);
     if (estimator.initialized()) {
       if (result.stats.initialized_at_s < 0) result.stats.initialized_at_s = to_seconds(frame.t - first_t);
       result.camera_trajectory.push_back(estimator.camera_pose());

@@ -2,6 +2,7 @@
 // The estimator's entry point for tools and sweeps: frames in memory (from the accumulator or the
 // sequence's images) plus the IMU stream in, a trajectory and run statistics out. Offline and
 // deterministic: a fixed number of solver iterations, single-threaded, no wall-clock limits.
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
@@ -51,6 +52,11 @@ const std::set<std::string>& vio_setting_keys();
 /// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
 VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
                           const std::string& overrides_file);
+
+/// The settings for the sequence directory `seq_dir`: make_vio_config for the catalog sensor of the
+/// sequence it is named after (io::catalog_entry_for; else DAVIS240C, the sensor of the ECD).
+VioConfig vio_config_for_directory(const io::Catalog& catalog, const std::filesystem::path& seq_dir,
+                                   const YAML::Node& overrides, const std::string& overrides_file);
 
 /// The estimator settings of a --vio file: VINS names at the top level or under `estimator:`.
 /// An empty path gives an empty node.
