@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string>
 
+#include "es/core/paths.hpp"
+
 namespace es::vio::testing {
 
 /// Runs `command` through the shell; its stdout, and its exit status in `status`.
@@ -31,6 +33,22 @@ inline std::string tools_dir(std::filesystem::path& bin) {
     if (!std::filesystem::exists(bin / tool)) return std::string(tool) + " is not built in " + bin.string();
   }
   return "";
+}
+
+/// es-sim renders configs/sim/CONFIG for `seconds` into `seq`; its output (for failure messages).
+inline std::string render_twin(const std::filesystem::path& bin, const std::string& config,
+                               const std::filesystem::path& seq, int seconds, int& status) {
+  return run_capture((bin / "es-sim").string() + " --config " + (es::configs_dir() / "sim" / config).string() +
+                         " --out " + seq.string() + " --duration " + std::to_string(seconds) + " 2>&1",
+                     status);
+}
+
+/// es-vio on `seq` (event frames, catalog settings) into `traj` and `states`; its --json summary.
+inline std::string run_es_vio(const std::filesystem::path& bin, const std::filesystem::path& seq,
+                              const std::filesystem::path& traj, const std::filesystem::path& states, int& status) {
+  return run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() + " --states " +
+                         states.string() + " --json 2>/dev/null",
+                     status);
 }
 
 }  // namespace es::vio::testing

@@ -20,7 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using es::vio::testing::run_capture;
 
 constexpr double kBlackoutStart = 4.0, kBlackoutEnd = 6.0;  // as in the config
 constexpr double kFrameS = 1.0 / 30;
@@ -34,18 +33,11 @@ TEST(EndToEnd, EventBlackoutIsReportedAndSurvivedByReinitializing) {
   const fs::path seq = work / "poster_6dof";
   fs::create_directories(work);
   int status = 0;
-  const std::string sim_out =
-      run_capture((bin / "es-sim").string() + " --config " +
-                      (es::configs_dir() / "sim" / "poster_6dof_blackout.yaml").string() + " --out " + seq.string() +
-                      " --duration 8 2>&1",
-                  status);
+  const std::string sim_out = es::vio::testing::render_twin(bin, "poster_6dof_blackout.yaml", seq, 8, status);
   ASSERT_EQ(status, 0) << sim_out;
 
   const fs::path traj = work / "traj.txt", states_file = work / "states.csv";
-  const std::string vio_out =
-      run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() + " --states " +
-                      states_file.string() + " --json 2>/dev/null",
-                  status);
+  const std::string vio_out = es::vio::testing::run_es_vio(bin, seq, traj, states_file, status);
   ASSERT_EQ(status, 0) << vio_out;
   const nlohmann::json vio = nlohmann::json::parse(vio_out);
   ASSERT_GE(vio["initialized_at_s"].get<double>(), 0.0) << vio_out;

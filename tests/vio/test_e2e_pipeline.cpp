@@ -31,17 +31,11 @@ TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
   const fs::path seq = work / "poster_6dof";
   fs::create_directories(work);
   int status = 0;
-  const std::string sim = (bin / "es-sim").string() + " --config " +
-                          (es::configs_dir() / "sim" / "poster_6dof.yaml").string() + " --out " + seq.string() +
-                          " --duration 9 2>&1";
-  const std::string sim_out = run_capture(sim, status);
+  const std::string sim_out = es::vio::testing::render_twin(bin, "poster_6dof.yaml", seq, 9, status);
   ASSERT_EQ(status, 0) << sim_out;
 
   const fs::path traj = work / "traj.txt";
-  const std::string vio_out =
-      run_capture((bin / "es-vio").string() + " " + seq.string() + " --out " + traj.string() +
-                      " --states " + (work / "states.csv").string() + " --json 2>/dev/null",
-                  status);
+  const std::string vio_out = es::vio::testing::run_es_vio(bin, seq, traj, work / "states.csv", status);
   ASSERT_EQ(status, 0) << vio_out;
   const nlohmann::json vio = nlohmann::json::parse(vio_out);
   EXPECT_GE(vio["initialized_at_s"].get<double>(), 0.0);

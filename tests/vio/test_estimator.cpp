@@ -46,14 +46,12 @@ RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds 
   const ImuSamples& imu = scene.imu();
   std::vector<FeatureObservation> last_seen;
   for (FeatureFrame frame : scene.frames()) {
-    const Nanoseconds t_imu = frame.t + from_seconds(config.td);
-    while (next_imu < imu.size() && imu[next_imu].t <= t_imu + 5'000'000) estimator.add_imu(imu[next_imu++]);
     if (frame.t >= gap_begin && frame.t < gap_end) {
       frame.features = gap == Gap::empty ? std::vector<FeatureObservation>{} : last_seen;
       for (FeatureObservation& f : frame.features) f.velocity.setZero();
     }
     last_seen = frame.features;
-    estimator.add_features(frame);
+    feed_frame(estimator, frame, imu, next_imu);
     if (estimator.initialized()) {
       if (out.initialized_at < 0) out.initialized_at = frame.t;
       out.estimated.push_back(estimator.camera_pose());

@@ -35,9 +35,7 @@ Score run_and_score(const SceneOptions& options, const VioConfig& base) {
   const ImuSamples& imu = scene.imu();
   Score score;
   for (const FeatureFrame& frame : scene.frames()) {
-    const Nanoseconds t_imu = frame.t + from_seconds(estimator.td());
-    while (next_imu < imu.size() && imu[next_imu].t <= t_imu + 5'000'000) estimator.add_imu(imu[next_imu++]);
-    estimator.add_features(frame);
+    feed_frame(estimator, frame, imu, next_imu);
     if (!estimator.initialized()) continue;
     if (score.initialized_after_s < 0) score.initialized_after_s = to_seconds(frame.t - scene.frames().front().t);
     estimated.push_back(estimator.camera_pose());

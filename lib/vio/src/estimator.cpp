@@ -634,4 +634,10 @@ void Estimator::reset(const std::string& reason, Nanoseconds t) {
   for (auto& sb : speed_bias_) sb.fill(0);
 }
 
+void feed_frame(Estimator& estimator, const FeatureFrame& frame, const ImuSamples& imu, std::size_t& next_imu) {
+  const Nanoseconds t_imu = frame.t + from_seconds(estimator.td()) + 5'000'000;
+  while (next_imu < imu.size() && imu[next_imu].t <= t_imu) estimator.add_imu(imu[next_imu++]);
+  estimator.add_features(frame);
+}
+
 }  // namespace es::vio

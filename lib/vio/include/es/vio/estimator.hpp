@@ -145,4 +145,9 @@ class Estimator {
   Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
 };
 
+/// One frame in, as every caller feeds the estimator: the IMU readings from imu[next_imu] up to 5 ms
+/// past the frame's IMU time (frame + td), so that its interval can be interpolated at its end,
+/// then the frame. Advances next_imu.
+void feed_frame(Estimator& estimator, const FeatureFrame& frame, const ImuSamples& imu, std::size_t& next_imu);
+
 }  // namespace es::vio
