@@ -95,12 +95,15 @@ StampedPose Estimator::camera_pose() const {
   return {newest_t_ + from_seconds(td_[0]), P(k) + R(k) * p_bc_, Eigen::Quaterniond(R(k) * R_bc_)};
 }
 
-Eigen::Vector3d Estimator::velocity() const { return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data()); }
+// With no frame yet (or just after a reset) the states are the zeros the first slot holds.
+Eigen::Vector3d Estimator::velocity() const {
+  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data());
+}
 Eigen::Vector3d Estimator::acc_bias() const {
-  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data() + 3);
+  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data() + 3);
 }
 Eigen::Vector3d Estimator::gyr_bias() const {
-  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[newest()].data() + 6);
+  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data() + 6);
 }
 
 void Estimator::add_imu(const ImuSample& sample) { imu_.push_back(sample); }
