@@ -306,7 +306,13 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
     Eigen::MatrixXd C(t, width);
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) C.middleCols(column[i], leaf.coupling[i].cols()) = leaf.coupling[i];
     const Eigen::MatrixXd CT_Hinv = C.transpose() * H_inv;
-    const Eigen::MatrixXd update = CT_Hinv * C;
+    Eigen::MatrixXd update(width, width);
+    if (t == 1) {
+      // An inverse depth: an outer product, column by column (a general product is slower at k = 1).
+      for (int c = 0; c < width; ++c) update.col(c) = CT_Hinv.col(0) * C(0, c);
+    } else {
+      update.noalias() = CT_Hinv * C;
+    }
     const Eigen::VectorXd g_update = CT_Hinv * leaf.g;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       const int wi = static_cast<int>(leaf.coupling[i].cols());
