@@ -289,7 +289,11 @@ TEST(Marginalization, PriorFromItsNormalEquationsEqualsPriorFromItsJacobian) {
   std::vector<std::shared_ptr<MarginalizationPrior>> out;
   for (const auto& prior : {with_jacobian, with_normal}) {
     Marginalizer marginalizer;
-    marginalizer.add_factor(std::make_unique<PriorFactor>(prior), nullptr, prior->blocks, {1});
+    if (prior == with_normal) {
+      ASSERT_TRUE(marginalizer.add_prior(prior, {e.data()}));
+    } else {
+      marginalizer.add_factor(std::make_unique<PriorFactor>(prior), nullptr, prior->blocks, {1});
+    }
     out.push_back(marginalizer.marginalize());
     ASSERT_TRUE(out.back());
     ASSERT_EQ(out.back()->blocks.size(), 2u);

@@ -507,12 +507,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
     if (keyframe) {
       // The oldest frame leaves: its IMU factor, the tracks anchored on it and the prior.
       if (prior_) {
-        std::vector<int> drop;
-        for (std::size_t b = 0; b < prior_->blocks.size(); ++b) {
-          if (prior_->blocks[b] == pose_[0].data() || prior_->blocks[b] == speed_bias_[0].data())
-            drop.push_back(static_cast<int>(b));
-        }
-        marginalizer.add_factor(std::make_unique<PriorFactor>(prior_), nullptr, prior_->blocks, drop);
+        marginalizer.add_prior(prior_, {pose_[0].data(), speed_bias_[0].data()});
       } else {
         marginalizer.add_factor(std::unique_ptr<ceres::CostFunction>(make_acc_bias_prior()), nullptr,
                                 {speed_bias_[0].data()}, {0});
@@ -544,13 +539,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
       prior_ = marginalizer.marginalize(rename);
     } else if (prior_) {
       // The second-newest frame leaves: only the prior may hold its pose.
-      std::vector<int> drop;
-      for (std::size_t b = 0; b < prior_->blocks.size(); ++b) {
-        if (prior_->blocks[b] == pose_[W - 1].data() || prior_->blocks[b] == speed_bias_[W - 1].data())
-          drop.push_back(static_cast<int>(b));
-      }
-      if (!drop.empty()) {
-        marginalizer.add_factor(std::make_unique<PriorFactor>(prior_), nullptr, prior_->blocks, drop);
+      if (marginalizer.add_prior(prior_, {pose_[W - 1].data(), speed_bias_[W - 1].data()})) {
         rename[pose_[W].data()] = pose_[W - 1].data();
         rename[speed_bias_[W].data()] = speed_bias_[W - 1].data();
         prior_ = marginalizer.marginalize(rename);

@@ -115,7 +115,17 @@ void Marginalizer::add_factor(std::unique_ptr<ceres::CostFunction> factor, std::
   for (int index : drop) {
     if (std::find(dropped_.begin(), dropped_.end(), blocks[index]) == dropped_.end()) dropped_.push_back(blocks[index]);
   }
-  entries_.push_back({std::move(factor), std::move(loss), std::move(blocks)});
+  entries_.push_back({std::move(factor), std::move(loss), std::move(blocks), nullptr});
+}
+
+bool Marginalizer::add_prior(std::shared_ptr<const MarginalizationPrior> prior,
+                             const std::vector<const double*>& leaving) {
+  std::vector<int> drop;
+  for (std::size_t b = 0; b < prior->blocks.size(); ++b)
+    if (std::find(leaving.begin(), leaving.end(), prior->blocks[b]) != leaving.end()) drop.push_back(static_cast<int>(b));
+  add_factor(std::make_unique<PriorFactor>(prior), nullptr, prior->blocks, drop);
+  entries_.back().prior = std::move(prior);
+  return !drop.empty();
 }
 
 std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<const double*, double*>& rename) const {
@@ -232,12 +242,11 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
   Eigen::VectorXd r;
   for (std::size_t ei = 0; ei < entries_.size(); ++ei) {
     const Entry& e = entries_[ei];
-    const auto* prior_factor = dynamic_cast<const PriorFactor*>(e.factor.get());
-    if (prior_factor && !e.loss && prior_factor->prior().H0.size() > 0) {
+    if (e.prior && e.prior->H0.size() > 0) {
       // An earlier prior, from its normal equations: J = J0 D and r = r0 + J0 dx give
       // J^T J = D^T H0 D and J^T r = D^T (g0 + H0 dx), D the identity but for each pose's
       // rotation, where it is Jr^-1 (as in PriorFactor::Evaluate).
-      const MarginalizationPrior& p = prior_factor->prior();
+      const MarginalizationPrior& p = *e.prior;
       std::vector<int> offset(p.blocks.size()), tangent(p.blocks.size());
       Eigen::VectorXd dx(p.tangent_size());
       for (std::size_t b = 0, o = 0; b < p.blocks.size(); ++b) {

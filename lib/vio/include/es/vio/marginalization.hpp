@@ -55,6 +55,10 @@ class Marginalizer {
   void add_factor(std::unique_ptr<ceres::CostFunction> factor, std::unique_ptr<ceres::LossFunction> loss,
                   std::vector<double*> blocks, const std::vector<int>& drop);
 
+  /// An earlier prior, of which the blocks in `leaving` are dropped (the others are carried over).
+  /// Returns whether any of its blocks leaves. With the prior's H0 and g0 it is linearized from them.
+  bool add_prior(std::shared_ptr<const MarginalizationPrior> prior, const std::vector<const double*>& leaving);
+
   /// Linearizes at the current block values and eliminates the dropped blocks. Kept blocks are
   /// renamed through `rename` (old address -> address after the window shifts; absent: same).
   /// Returns null when nothing is kept.
@@ -65,6 +69,7 @@ class Marginalizer {
     std::unique_ptr<ceres::CostFunction> factor;
     std::unique_ptr<ceres::LossFunction> loss;
     std::vector<double*> blocks;
+    std::shared_ptr<const MarginalizationPrior> prior;  ///< set by add_prior
   };
   std::vector<Entry> entries_;
   std::vector<double*> dropped_;
