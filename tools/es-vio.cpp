@@ -19,7 +19,6 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
-#include "es/io/sequence_sensor.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/io/yaml.hpp"
@@ -52,19 +51,10 @@ int main(int argc, char** argv) {
 
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
     const std::filesystem::path dir(sequence_dir);
-    es::vio::VioConfig config =
-        es::vio::vio_config_for_directory(catalog, dir, es::vio::read_vio_overrides(vio_file), vio_file);
-    const es::io::SensorSize size = es::io::sensor_size_for(dir, catalog);
-
-    es::io::ReadOptions options;
-    options.width = size.width;
-    options.height = size.height;
-    options.load_events = frames_kind == "events";
-    options.require_events = frames_kind == "events";
-    options.require_images = frames_kind == "images";
-    options.require_imu = true;
-    const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
-    if (sequence.calib) config.camera = *sequence.calib;
+    const es::vio::VioSequence input =
+        es::vio::read_vio_sequence(catalog, dir, frames_kind, es::vio::read_vio_overrides(vio_file), vio_file);
+    const es::io::Sequence& sequence = input.sequence;
+    const es::vio::VioConfig& config = input.config;
 
     es::vio::FrameSource source;
     std::unique_ptr<es::accumulator::FrameGenerator> generator;

@@ -22,7 +22,6 @@
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/sequence.hpp"
-#include "es/io/sequence_sensor.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
 #include "es/vio/frame_sources.hpp"
@@ -146,17 +145,10 @@ int main(int argc, char** argv) {
     }
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const std::filesystem::path dir(sequence_dir);
-    es::vio::VioConfig config =
-        es::vio::vio_config_for_directory(catalog, dir, es::vio::read_vio_overrides(vio_file), vio_file);
-    const es::io::SensorSize size = es::io::sensor_size_for(dir, catalog);
-    es::io::ReadOptions options;
-    options.width = size.width;
-    options.height = size.height;
-    options.load_events = options.require_events = frames_kind == "events";
-    options.require_images = frames_kind == "images";
-    options.require_imu = options.require_groundtruth = true;
-    const es::io::Sequence sequence = es::io::read_sequence(dir, options);
-    if (sequence.calib) config.camera = *sequence.calib;
+    const es::vio::VioSequence input = es::vio::read_vio_sequence(catalog, dir, frames_kind,
+                                                            es::vio::read_vio_overrides(vio_file), vio_file, true);
+    const es::io::Sequence& sequence = input.sequence;
+    const es::vio::VioConfig& config = input.config;
 
     std::unique_ptr<es::accumulator::FrameGenerator> generator;
     es::vio::FrameSource next_frame;

@@ -18,7 +18,6 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
-#include "es/io/sequence_sensor.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/yaml.hpp"
 #include "es/vio/frame_sources.hpp"
@@ -39,19 +38,11 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     const es::io::Catalog catalog = es::io::Catalog::load_default();
-    const YAML::Node overrides = es::vio::read_vio_overrides(vio_file);
-    es::vio::VioConfig config = es::vio::vio_config_for_directory(catalog, sequence_dir, overrides, vio_file);
+    const es::vio::VioSequence input = es::vio::read_vio_sequence(catalog, sequence_dir, frames_kind,
+                                                            es::vio::read_vio_overrides(vio_file), vio_file);
+    const es::io::Sequence& sequence = input.sequence;
+    const es::vio::VioConfig& config = input.config;
     const bool events = frames_kind == "events";
-    const es::io::SensorSize size = es::io::sensor_size_for(sequence_dir, catalog);
-    es::io::ReadOptions options;
-    options.width = size.width;
-    options.height = size.height;
-    options.load_events = events;
-    options.require_events = events;
-    options.require_images = !events;
-    options.require_imu = true;
-    const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
-    if (sequence.calib) config.camera = *sequence.calib;
 
     es::vio::FrameSource source;
     std::unique_ptr<es::accumulator::FrameGenerator> generator;

@@ -89,6 +89,23 @@ VioConfig vio_config_for_directory(const io::Catalog& catalog, const std::filesy
   return make_vio_config(catalog, entry ? entry->sensor : "DAVIS240C", overrides, overrides_file);
 }
 
+VioSequence read_vio_sequence(const io::Catalog& catalog, const std::filesystem::path& dir, const std::string& frames,
+                              const YAML::Node& overrides, const std::string& overrides_file,
+                              bool require_groundtruth) {
+  VioSequence out{vio_config_for_directory(catalog, dir, overrides, overrides_file), {}};
+  const io::SensorSize size = io::sensor_size_for(dir, catalog);
+  io::ReadOptions options;
+  options.width = size.width;
+  options.height = size.height;
+  options.load_events = options.require_events = frames == "events";
+  options.require_images = frames == "images";
+  options.require_imu = true;
+  options.require_groundtruth = require_groundtruth;
+  out.sequence = io::read_sequence(dir, options);
+  if (out.sequence.calib) out.config.camera = *out.sequence.calib;
+  return out;
+}
+
 TrackerOptions tracker_options_for(const VioConfig& config) {
   TrackerOptions options;
   options.max_cnt = config.max_cnt;

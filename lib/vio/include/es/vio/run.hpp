@@ -16,6 +16,7 @@
 #include "es/core/camera.hpp"
 #include "es/core/types.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/sequence.hpp"
 #include "es/vio/feature_tracker.hpp"
 
 namespace es::vio {
@@ -44,6 +45,17 @@ struct VioConfig {
 /// The front end's options from the VINS names of `config` (max_cnt, min_dist, F_threshold,
 /// flow_back); the rest keep TrackerOptions' defaults.
 TrackerOptions tracker_options_for(const VioConfig& config);
+
+/// A sequence directory read for the estimator: vio_config_for_directory(dir, overrides) with the
+/// directory's calib.txt over the catalog camera, and the sequence at its catalog sensor's size with
+/// the IMU and what `frames` ("events" or "images") needs (and the ground truth if asked).
+struct VioSequence {
+  VioConfig config;
+  io::Sequence sequence;
+};
+VioSequence read_vio_sequence(const io::Catalog& catalog, const std::filesystem::path& dir, const std::string& frames,
+                              const YAML::Node& overrides, const std::string& overrides_file,
+                              bool require_groundtruth = false);
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
 const std::set<std::string>& vio_setting_keys();
