@@ -96,15 +96,10 @@ StampedPose Estimator::camera_pose() const {
 }
 
 // With no frame yet (or just after a reset) the states are the zeros the first slot holds.
-Eigen::Vector3d Estimator::velocity() const {
-  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data());
-}
-Eigen::Vector3d Estimator::acc_bias() const {
-  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data() + 3);
-}
-Eigen::Vector3d Estimator::gyr_bias() const {
-  return Eigen::Map<const Eigen::Vector3d>(speed_bias_[std::max(newest(), 0)].data() + 6);
-}
+const double* Estimator::newest_speed_bias() const { return speed_bias_[std::max(newest(), 0)].data(); }
+Eigen::Vector3d Estimator::velocity() const { return Eigen::Map<const Eigen::Vector3d>(newest_speed_bias()); }
+Eigen::Vector3d Estimator::acc_bias() const { return Eigen::Map<const Eigen::Vector3d>(newest_speed_bias() + 3); }
+Eigen::Vector3d Estimator::gyr_bias() const { return Eigen::Map<const Eigen::Vector3d>(newest_speed_bias() + 6); }
 
 void Estimator::add_imu(const ImuSample& sample) { imu_.push_back(sample); }
 
@@ -409,12 +404,9 @@ void Estimator::optimize() {
   if (prior_) hold_gauge(R0_before, P0_before);
   for (std::size_t i = 0; i < solved_tracks.size(); ++i) solved_tracks[i]->inv_depth = inv_depths[i];
 
-  // Tracks that ended up behind the camera lose their depth (re-triangulated later).
+  // Tracks that ended up behind the camera or too near lose their depth (re-triangulated later).
   for (auto& [id, track] : tracks_) {
-    if (track.inv_depth > 0 && track.inv_depth > 1.0 / kMinDepth) track.inv_depth = -1;
-  }
-  for (auto& [id, track] : tracks_) {
-    if (track.inv_depth <= 0) track.inv_depth = -1;
+    if (track.inv_depth <= 0 || track.inv_depth > 1.0 / kMinDepth) track.inv_depth = -1;
   }
 }
 

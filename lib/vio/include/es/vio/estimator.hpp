@@ -96,6 +96,8 @@ class Estimator {
   };
 
   int newest() const { return static_cast<int>(frames_.size()) - 1; }
+  /// The newest frame's [v, ba, bg] (the first slot's zeros while the window is empty).
+  const double* newest_speed_bias() const;
   std::unique_ptr<ImuPreintegration> integrate_to(Nanoseconds t_imu);
   bool is_keyframe(const FeatureFrame& frame) const;
   bool initialize();
