@@ -2,6 +2,8 @@
 // and the key.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <yaml-cpp/yaml.h>
 
 #include "es/core/error.hpp"
@@ -36,26 +38,32 @@ TEST(VioConfig, OverridesReplaceTheDefaults) {
   EXPECT_DOUBLE_EQ(c.td, 0.01);
 }
 
-TEST(VioConfig, UnknownKeyIsAnErrorNamingFileAndKey) {
-  const YAML::Node overrides = YAML::Load("{max_count: 150}");
+/// The InputError that make_vio_config throws for `overrides_yaml` from vio.yaml, as text and file.
+struct CaughtError {
+  bool thrown = false;
+  std::string file, message;
+};
+CaughtError error_for(const char* overrides_yaml) {
   try {
-    make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
-    FAIL() << "no error";
+    make_vio_config(catalog(), "DAVIS240C", YAML::Load(overrides_yaml), "vio.yaml");
   } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "vio.yaml");
-    EXPECT_NE(std::string(e.what()).find("max_count"), std::string::npos) << e.what();
+    return {true, e.file(), e.what()};
   }
+  return {};
+}
+
+TEST(VioConfig, UnknownKeyIsAnErrorNamingFileAndKey) {
+  const CaughtError e = error_for("{max_count: 150}");
+  ASSERT_TRUE(e.thrown) << "no error";
+  EXPECT_EQ(e.file, "vio.yaml");
+  EXPECT_NE(e.message.find("max_count"), std::string::npos) << e.message;
 }
 
 TEST(VioConfig, NonPositiveToleranceIsAnError) {
-  const YAML::Node overrides = YAML::Load("{function_tolerance: 0}");
-  try {
-    make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("function_tolerance"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
-  }
+  const CaughtError e = error_for("{function_tolerance: 0}");
+  ASSERT_TRUE(e.thrown) << "no error";
+  EXPECT_NE(e.message.find("function_tolerance"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("positive"), std::string::npos) << e.message;
 }
 
 }  // namespace
