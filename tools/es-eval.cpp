@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/eval/evaluate.hpp"
+#include "es/eval/plot.hpp"
 #include "es/eval/tables.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/tum.hpp"
@@ -29,6 +31,7 @@ struct PairFlags {
   double max_dt_s = 0;
   std::vector<double> relative_lengths;
   bool json = false, csv = false, pairs = false;
+  std::string plot, vio_json, states, name;
 };
 
 void print_human(const es::eval::EvalResult& r) {
@@ -80,6 +83,11 @@ int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
 
   const es::Trajectory groundtruth = read_trajectory(f.groundtruth);
   const es::Trajectory estimate = read_trajectory(f.estimate);
+  es::eval::require_overlap(groundtruth, estimate, f.estimate);
+  es::eval::PlotInfo info = es::eval::plot_info_for(std::filesystem::path(f.groundtruth).parent_path(), catalog);
+  if (!f.name.empty()) info.name = f.name;
+  if (!f.vio_json.empty()) info.restarts = es::eval::read_vio_json_restarts(f.vio_json);
+  if (!f.states.empty() && f.vio_json.empty()) info.restarts = es::eval::read_states_restarts(f.states);
   const es::eval::EvalResult result = es::eval::evaluate(groundtruth, estimate, options);
   if (f.json) {
     std::cout << es::eval::to_json(result).dump(2) << "\n";
@@ -87,6 +95,10 @@ int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
     std::cout << es::eval::csv_header() << "\n" << es::eval::csv_row(result) << "\n";
   } else {
     print_human(result);
+  }
+  if (!f.plot.empty()) {
+    const auto series = es::eval::plot_series(groundtruth, estimate, options, info);
+    for (const auto& file : es::eval::draw_plots(series, f.plot)) std::cerr << "es-eval: wrote " << file.string() << "\n";
   }
   return 0;
 }
@@ -119,6 +131,12 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_flag("--json", pair.json, "print JSON");
   app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");
+  app.add_option("--plot", pair.plot,
+                 "draw the aligned trajectory, the errors over time and the relative errors: OUT.png (one "
+                 "figure) or a directory (trajectory.png, errors.png, relative.png)");
+  app.add_option("--vio-json", pair.vio_json, "with --plot: es-vio's --json output, to mark its restarts");
+  app.add_option("--states", pair.states, "with --plot: es-vio's --states CSV, to mark its restarts (gaps)");
+  app.add_option("--name", pair.name, "with --plot: the sequence name in titles (default: the ground truth's directory)");
   app.add_option("--sequences", sequences_yaml, "the catalog (sequences.yaml)");
   app.add_option("--table1", table1_csv,
                  "print Table 1 from a results CSV (sequence,mean_position_error_pct,mean_yaw_error_deg_per_m)");

@@ -1,6 +1,7 @@
 // es-eval as a program: exit codes and output formats.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -94,4 +95,75 @@ TEST(EsEvalCli, FixtureJsonHasTheHeadlineKeys) {
   const std::string csv = read(csv_out);
   EXPECT_EQ(csv.rfind("mean_position_error_pct,mean_yaw_error_deg_per_m,", 0), 0u) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2);
+}
+
+namespace {
+
+/// Whether es can draw here: Debian's python3 with matplotlib (scripts/install-deps.sh).
+std::string cannot_draw() {
+  if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
+    return "no /usr/bin/python3 with matplotlib (scripts/install-deps.sh installs python3-matplotlib)";
+  }
+  return "";
+}
+
+void write_helix(const std::filesystem::path& path, double t0, double t1, double period) {
+  std::ofstream out(path);
+  for (double t = t0; t <= t1 + 1e-9; t += period) {
+    out << std::fixed << t << ' ' << std::cos(0.7 * t) << ' ' << std::sin(0.7 * t) << ' ' << 0.1 * t << " 0 0 "
+        << std::sin(0.35 * t) << ' ' << std::cos(0.35 * t) << '\n';
+  }
+}
+
+bool is_png(const std::filesystem::path& path) {
+  return read(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0 && std::filesystem::file_size(path) > 1000;
+}
+
+}  // namespace
+
+TEST(EsEvalCli, PlotWithoutOverlapExitsTwoWithTheReason) {
+  const auto gt = temp("plot_gt.txt");
+  const auto est = temp("plot_far.txt");
+  write_helix(gt, 0, 10, 0.01);
+  write_helix(est, 50, 60, 0.05);
+  const auto out = temp("plot_far.out");
+  EXPECT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --plot " + temp("far.png").string(), out), 2);
+  const std::string err = read(out.string() + ".err");
+  EXPECT_NE(err.find(est.string()), std::string::npos) << err;
+  EXPECT_NE(err.find("does not overlap the ground truth's 0.000000000 s to 10.000000000 s"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(temp("far.png")));
+}
+
+TEST(EsEvalCli, PlotDrawsOneFigureOrThree) {
+  const std::string reason = cannot_draw();
+  if (!reason.empty()) GTEST_SKIP() << reason;
+  const auto gt = temp("plot_gt2.txt");
+  const auto est = temp("plot_est2.txt");
+  write_helix(gt, 0, 10, 0.01);
+  write_helix(est, 0.5, 9.5, 0.05);
+  const auto json = temp("plot_vio.json");
+  std::ofstream(json) << R"({"failures": ["5.000 s: bias jump; reinitializing"]})";
+  const auto one = temp("plot_one.png");
+  const auto dir = temp("plot_dir");
+  std::filesystem::remove(one);
+  std::filesystem::remove_all(dir);
+  const auto out = temp("plot.out");
+  ASSERT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --plot " + one.string() + " --vio-json " + json.string() +
+                    " --json",
+                out),
+            0)
+      << read(out.string() + ".err");
+  EXPECT_TRUE(is_png(one));
+  EXPECT_NO_THROW(nlohmann::json::parse(read(out)));  // stdout stays JSON
+  ASSERT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --plot " + dir.string(), out), 0)
+      << read(out.string() + ".err");
+  for (const char* name : {"trajectory.png", "errors.png", "relative.png"}) EXPECT_TRUE(is_png(dir / name)) << name;
+  const auto series = nlohmann::json::parse(read(dir / "series.json"));
+  EXPECT_EQ(series["relative"].size(), 5u);
+  const auto bad_json = temp("plot_bad.json");
+  std::ofstream(bad_json) << "not json";
+  EXPECT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --plot " + one.string() + " --vio-json " +
+                    bad_json.string(),
+                out),
+            2);
 }

@@ -90,6 +90,14 @@ TEST(RelativeError, YawDriftAndRigidInvariance) {
   double expected = 0;
   for (int i = 0; i < 18; ++i) expected += 2 * 3.0 * std::sin(i * d / 2);
   EXPECT_NEAR(s.mean_translation_m, expected / 18, 1e-12);
+  // The box plots' samples: 3d at every start, and the i-th translation error in start order.
+  const auto samples = es::eval::relative_error_samples(gt, est, 1.0, 3.0);
+  ASSERT_EQ(samples.yaw_deg.size(), 18u);
+  for (int i = 0; i < 18; ++i) {
+    EXPECT_NEAR(samples.yaw_deg[i], 3 * d / kDeg, 1e-9);
+    EXPECT_NEAR(samples.translation_m[i], 2 * 3.0 * std::sin(i * d / 2), 1e-12);
+    EXPECT_NEAR(samples.translation_pct[i], 100.0 * samples.translation_m[i] / 3.0, 1e-10);
+  }
 
   // A rigid motion of the whole estimate changes nothing.
   const Eigen::Quaterniond q = es::quat_exp(Eigen::Vector3d(0.4, -0.2, 1.0));
@@ -125,4 +133,24 @@ TEST(RelativeError, MeanAndMedianOfUnequalErrors) {
   est.pop_back();
   gt.pop_back();
   EXPECT_NEAR(es::eval::relative_error(gt, est, 1.0, 1.0).median_translation_m, 0.1, 1e-12);
+}
+
+TEST(RelativeErrorSamples, EverySegmentOfAScaledEstimate) {
+  // A straight line of 0.5 m steps and an estimate 4 % too long: every segment of L metres is
+  // 0.04 L too long, 4 % of its length, whatever L and wherever it starts.
+  es::Trajectory gt, est;
+  for (int k = 0; k <= 40; ++k) {
+    gt.push_back(pose(k, {0.5 * k, 0, 0}));
+    est.push_back(pose(k, {0.52 * k, 0, 0}));
+  }
+  for (double length : {1.0, 2.5, 10.0}) {
+    const auto s = es::eval::relative_error_samples(gt, est, 1.0, length);
+    const int steps = static_cast<int>(std::ceil(length / 0.5 - 1e-9));
+    ASSERT_EQ(s.translation_pct.size(), static_cast<std::size_t>(41 - steps)) << length;
+    for (std::size_t i = 0; i < s.translation_pct.size(); ++i) {
+      EXPECT_NEAR(s.translation_m[i], 0.02 * steps, 1e-12);
+      EXPECT_NEAR(s.translation_pct[i], 100.0 * 0.02 * steps / length, 1e-10);
+      EXPECT_NEAR(s.yaw_deg[i], 0.0, 1e-12);
+    }
+  }
 }

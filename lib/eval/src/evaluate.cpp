@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "es/core/error.hpp"
 #include "es/core/time.hpp"
 #include "es/eval/association.hpp"
 #include "es/io/yaml.hpp"
@@ -116,17 +117,29 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
     throw EvalError("evaluation: the ground truth does not move (path length 0), so % and deg/m are undefined");
   }
 
+  r.matched_length_m = path_length(matched_groundtruth);
   std::vector<double> lengths = options.relative_lengths_m;
   if (lengths.empty()) {
-    const double matched_length = path_length(matched_groundtruth);
     for (int k = 1; k <= 5; ++k) {
-      if (matched_length > 0) lengths.push_back(0.1 * k * matched_length);
+      if (r.matched_length_m > 0) lengths.push_back(0.1 * k * r.matched_length_m);
     }
   }
   for (double length : lengths) {
-    r.relative.push_back(relative_error(matched_groundtruth, matched_estimate, r.alignment.s, length));
+    RelativeErrorSamples samples = relative_error_samples(matched_groundtruth, matched_estimate, r.alignment.s, length);
+    r.relative.push_back(relative_stats(samples));
+    if (options.keep_relative_samples) r.relative_samples.push_back(std::move(samples));
   }
   return r;
+}
+
+void require_overlap(const Trajectory& groundtruth, const Trajectory& estimate, const std::string& estimate_file) {
+  if (groundtruth.empty() || estimate.empty()) return;  // evaluate() names the empty one
+  if (estimate.front().t <= groundtruth.back().t && estimate.back().t >= groundtruth.front().t) return;
+  const auto span = [](const Trajectory& t) {
+    return format_seconds(t.front().t) + " s to " + format_seconds(t.back().t) + " s";
+  };
+  throw InputError(estimate_file, "its poses span " + span(estimate) + ", which does not overlap the ground truth's " +
+                                      span(groundtruth) + "; expected an estimate of this sequence in its clock");
 }
 
 nlohmann::json to_json(const EvalResult& r) {

@@ -47,15 +47,14 @@ PairError pair_error(const StampedPose& groundtruth, const StampedPose& estimate
   return e;
 }
 
-RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
-                                  double length_m) {
-  RelativeErrorStats stats;
-  stats.length_m = length_m;
+RelativeErrorSamples relative_error_samples(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
+                                            double length_m) {
+  RelativeErrorSamples samples;
+  samples.length_m = length_m;
   const std::size_t n = std::min(groundtruth.size(), estimate.size());
   std::vector<double> travelled(n, 0.0);
   for (std::size_t i = 1; i < n; ++i) travelled[i] = travelled[i - 1] + (groundtruth[i].p - groundtruth[i - 1].p).norm();
 
-  std::vector<double> translation, yaw, rotation;
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i) {
     // travelled is non-decreasing, so the end index only moves forward.
@@ -70,19 +69,33 @@ RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajector
     const Eigen::Vector3d dp_est = scale * (Rei.transpose() * (estimate[j].p - estimate[i].p));
     // E = dT_gt^-1 dT_est: R_E = dR_gt^T dR_est, t_E = dR_gt^T (dp_est - dp_gt).
     const Eigen::Matrix3d R_error = dR_gt.transpose() * dR_est;
-    translation.push_back((dp_est - dp_gt).norm());
-    yaw.push_back(std::abs(yaw_zyx(R_error)) * kDegPerRad);
-    rotation.push_back(rotation_angle(R_error) * kDegPerRad);
+    const double translation = (dp_est - dp_gt).norm();
+    samples.translation_m.push_back(translation);
+    samples.translation_pct.push_back(length_m > 0 ? 100.0 * translation / length_m : 0.0);
+    samples.yaw_deg.push_back(std::abs(yaw_zyx(R_error)) * kDegPerRad);
+    samples.rotation_deg.push_back(rotation_angle(R_error) * kDegPerRad);
   }
-  stats.count = static_cast<int>(translation.size());
+  return samples;
+}
+
+RelativeErrorStats relative_stats(const RelativeErrorSamples& samples) {
+  const double length_m = samples.length_m;
+  RelativeErrorStats stats;
+  stats.length_m = length_m;
+  stats.count = static_cast<int>(samples.translation_m.size());
   if (stats.count == 0) return stats;
-  stats.mean_translation_m = mean_of(translation);
-  stats.median_translation_m = median_of(translation);
+  stats.mean_translation_m = mean_of(samples.translation_m);
+  stats.median_translation_m = median_of(samples.translation_m);
   stats.mean_translation_pct = length_m > 0 ? 100.0 * stats.mean_translation_m / length_m : 0.0;
-  stats.mean_yaw_deg = mean_of(yaw);
-  stats.median_yaw_deg = median_of(yaw);
-  stats.mean_rotation_deg = mean_of(rotation);
+  stats.mean_yaw_deg = mean_of(samples.yaw_deg);
+  stats.median_yaw_deg = median_of(samples.yaw_deg);
+  stats.mean_rotation_deg = mean_of(samples.rotation_deg);
   return stats;
+}
+
+RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
+                                  double length_m) {
+  return relative_stats(relative_error_samples(groundtruth, estimate, scale, length_m));
 }
 
 }  // namespace es::eval

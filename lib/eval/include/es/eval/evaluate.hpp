@@ -3,6 +3,7 @@
 // by time, align on a subset of pairs (seconds 3-8 after the first ground-truth stamp, or the first
 // N pairs), apply the alignment to the whole estimate, and score the mean position error as a
 // percentage of the ground-truth path length and the mean yaw error in degrees per metre.
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,6 +32,7 @@ struct EvalOptions {
   /// ground-truth path length.
   std::vector<double> relative_lengths_m;
   bool keep_pair_errors = false;
+  bool keep_relative_samples = false;  ///< every sub-trajectory's error, for box plots
 };
 
 /// Defaults from sequences.yaml's `evaluation` block (align, align_window_s, max_time_difference_s).
@@ -41,6 +43,7 @@ struct EvalResult {
   double mean_position_error_pct = 0;   ///< 100 * mean position error / trajectory length
   double mean_yaw_error_deg_per_m = 0;  ///< mean |yaw error| in degrees / trajectory length
   double trajectory_length_m = 0;       ///< path length of the whole ground-truth trajectory
+  double matched_length_m = 0;          ///< path length of the matched ground-truth poses (relative lengths' base)
   int matched_poses = 0;
   int aligned_poses = 0;                ///< pairs the alignment was computed on
   double ate_rmse_m = 0;
@@ -51,11 +54,17 @@ struct EvalResult {
   Alignment alignment;
   std::vector<RelativeErrorStats> relative;
   std::vector<PairError> pairs;         ///< only with keep_pair_errors
+  std::vector<RelativeErrorSamples> relative_samples;  ///< only with keep_relative_samples, as `relative`
 };
 
 /// Runs the protocol. Throws EvalError when there are no matched pairs or when the alignment
 /// subset has fewer than 3 pairs (for a method other than None).
 EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, const EvalOptions& options);
+
+/// The estimate's time span must overlap the ground truth's, or nothing can be scored or drawn:
+/// an InputError naming `estimate_file` and both spans otherwise (a file in another clock, or the
+/// estimate of another sequence).
+void require_overlap(const Trajectory& groundtruth, const Trajectory& estimate, const std::string& estimate_file);
 
 nlohmann::json to_json(const EvalResult& result);
 

@@ -47,4 +47,18 @@ struct RelativeErrorStats {
 RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
                                   double length_m);
 
+/// Every sub-trajectory's error of relative_error(), one entry per start pair, in start order:
+/// what rpg_trajectory_evaluation's box plots draw (translation as % of the length, yaw in deg).
+struct RelativeErrorSamples {
+  double length_m = 0;
+  std::vector<double> translation_m;
+  std::vector<double> translation_pct;  ///< 100 * translation_m / length_m
+  std::vector<double> yaw_deg;
+  std::vector<double> rotation_deg;
+};
+RelativeErrorSamples relative_error_samples(const Trajectory& groundtruth, const Trajectory& estimate, double scale,
+                                            double length_m);
+/// The statistics relative_error() reports, over `samples`.
+RelativeErrorStats relative_stats(const RelativeErrorSamples& samples);
+
 }  // namespace es::eval
