@@ -18,6 +18,7 @@
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
+#include "es/eval/plot.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Runs the visual-inertial estimator on a sequence and writes its trajectory (TUM)"};
     std::string sequence_dir, out_file, settings_file, vio_file, frames_kind = "events", output_frame = "camera";
     std::string catalog_file = es::default_sequences_yaml().string();
-    std::string states_file;
+    std::string states_file, plot_out;
     bool json = false;
     app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence directory")->required();
     app.add_option("--out", out_file, "trajectory file (TUM)")->required();
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     app.add_option("--sequences", catalog_file, "catalog (sequences.yaml)");
     app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
     app.add_flag("--json", json, "print a JSON summary on stdout");
+    app.add_option("--plot", plot_out, "also draw the run against the sequence's ground truth (es-eval --plot): OUT.png or DIR");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -52,7 +54,8 @@ int main(int argc, char** argv) {
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
     const std::filesystem::path dir(sequence_dir);
     const es::vio::VioSequence input =
-        es::vio::read_vio_sequence(catalog, dir, frames_kind, es::vio::read_vio_overrides(vio_file), vio_file);
+        es::vio::read_vio_sequence(catalog, dir, frames_kind, es::vio::read_vio_overrides(vio_file), vio_file,
+                                   !plot_out.empty());
     const es::io::Sequence& sequence = input.sequence;
     const es::vio::VioConfig& config = input.config;
 
@@ -84,6 +87,12 @@ int main(int argc, char** argv) {
     es::io::write_tum(out_file, output_frame == "camera" ? result.camera_trajectory : result.body_trajectory);
 
     if (!states_file.empty()) es::vio::write_states_csv(states_file, result.states);
+    if (!plot_out.empty()) {
+      for (const auto& file : es::eval::plot_run(sequence.groundtruth, result.camera_trajectory, result.stats.failures,
+                                                 dir, catalog, plot_out)) {
+        std::cerr << "es-vio: wrote " << file.string() << "\n";
+      }
+    }
     const es::vio::VioRunStats& s = result.stats;
     if (json) {
       nlohmann::ordered_json j;
