@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: installs the dependencies, builds es, renders the synthetic
 # twins of the paper's 10 sequences (es-sim, 8 s each) and prints Table 1 for them beside the
-# paper's two columns, and Table 2. Runs are cached: a second call only prints.
+# paper's two columns, and Table 2, then the path of the page that shows it all (report.html: the
+# tables, each run's trajectory and error figures, failures, provenance). Runs are cached: a second
+# call only prints.
 #   scripts/demo.sh [DURATION_S]     (default 8)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,3 +14,4 @@ cmake --build build -j2 --target es-sim es-sweep es-eval es-vio es-info
 twins=build/twins-${duration}s
 build/bin/es-sweep render-twins "${twins}" --duration "${duration}"
 build/bin/es-eval --paper "${twins}" -j 2
+echo "report page: $(realpath "${twins}/.es-paper/report.html")"

@@ -2,6 +2,8 @@
 # Installs every Debian 12 package es needs. Idempotent; stops at the first failure.
 #   scripts/install-deps.sh            build, test and plot dependencies
 #   scripts/install-deps.sh --cluster  also GNU parallel, Slurm and munge (for cluster sweeps)
+#   scripts/install-deps.sh --browser  also chromium, for the test that opens a sweep's report.html
+#                                      headless (ctest -L browser; it skips without a browser)
 set -euo pipefail
 
 packages=(
@@ -11,9 +13,13 @@ packages=(
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy
 )
-if [[ "${1:-}" == "--cluster" ]]; then
-  packages+=(parallel slurm-wlm munge)
-fi
+for flag in "$@"; do
+  case "${flag}" in
+    --cluster) packages+=(parallel slurm-wlm munge) ;;
+    --browser) packages+=(chromium) ;;
+    *) echo "install-deps: unknown flag ${flag} (--cluster, --browser)" >&2; exit 2 ;;
+  esac
+done
 
 sudo=""
 if [[ $(id -u) -ne 0 ]]; then

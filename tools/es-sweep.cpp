@@ -16,6 +16,7 @@
 
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
+#include "es/core/python.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
 #include "es/sweep/executor.hpp"
@@ -23,6 +24,7 @@
 #include "es/sweep/paper.hpp"
 #include "es/sweep/pipeline.hpp"
 #include "es/sweep/regression.hpp"
+#include "es/sweep/report.hpp"
 #include "es/sweep/results.hpp"
 
 namespace {
@@ -47,21 +49,26 @@ ExecuteOptions execute_options(int jobs, const std::string& shard) {
 
 /// Heatmaps are drawn by Debian's python3-matplotlib; without it the sweep is still complete.
 void plot_heatmaps(const std::filesystem::path& dir, const Plan& plan) {
-  const std::filesystem::path script = source_dir() / "scripts" / "plot_heatmaps.py";
-  if (plan.heatmap.size() != 2 || !std::filesystem::exists("/usr/bin/python3") || !std::filesystem::exists(script)) return;
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
-  if (std::system(command.c_str()) != 0) std::cerr << "es-sweep: heatmaps not drawn (" << command << " failed)\n";
+  if (plan.heatmap.size() != 2 || !python_script_unavailable("plot_heatmaps.py").empty()) return;
+  if (const int status = run_python_script("plot_heatmaps.py", {dir.string()}); status != 0) {
+    std::cerr << "es-sweep: heatmaps not drawn (scripts/plot_heatmaps.py exit " << status << ")\n";
+  }
 }
 
-int collect_and_report(const std::filesystem::path& dir, const io::Catalog& catalog, bool plots) {
+int collect_and_report(const std::filesystem::path& dir, const io::Catalog& catalog, bool plots,
+                       const std::filesystem::path& grid_file = {}) {
   const Results results = collect(dir);
   write_results(dir, results, catalog);
   if (plots) plot_heatmaps(dir, results.plan);
+  ReportOptions report;
+  report.grid_file = grid_file;
+  report.draw = plots;
+  const std::filesystem::path page = write_report(dir, results, catalog, report);
   const auto best = best_runs(results, results.plan.metric);
   std::cout << "Best settings by " << results.plan.metric << " (Table 2)\n\n" << settings_table(results, best).markdown()
             << "\nTable 1 for those settings\n\n" << es::eval::table1_markdown(best_scores(results, best), catalog) << "\n"
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
-            << " not finished; " << (dir / "results.csv").string() << "\n";
+            << " not finished; " << (dir / "results.csv").string() << "\nreport: " << page.string() << "\n";
   return results.missing() == 0 ? 0 : kExitFailure;
 }
 
@@ -85,7 +92,7 @@ int main(int argc, char** argv) {
     };
     app.add_option("grid", grid_file, "grid YAML (configs/sweeps/)");
     app.add_option("--out", out_dir, "sweep directory");
-    app.add_flag("--no-plots", no_plots, "do not draw heatmaps");
+    app.add_flag("--no-plots", no_plots, "do not draw heatmaps or run figures");
     add_run_flags(&app);
 
     CLI::App* plan_cmd = app.add_subcommand("plan", "write the manifest of a grid's runs");
@@ -100,7 +107,7 @@ int main(int argc, char** argv) {
 
     CLI::App* collect_cmd = app.add_subcommand("collect", "merge the finished runs into results.csv and the tables");
     collect_cmd->add_option("dir", out_dir, "sweep directory")->required();
-    collect_cmd->add_flag("--no-plots", no_plots, "do not draw heatmaps");
+    collect_cmd->add_flag("--no-plots", no_plots, "do not draw heatmaps or run figures");
 
     CLI::App* paper_cmd = app.add_subcommand("paper", "Table 1 and Table 2 of the paper on the sequences under DATA_ROOT");
     paper_cmd->add_option("data_root", data_root, "directory of ECD-layout sequences")->required();
@@ -196,6 +203,6 @@ int main(int argc, char** argv) {
     const ExecuteSummary summary = execute(out_dir, plan, make_runner(runner_name, catalog).function, execute_options(jobs, ""));
     std::cerr << "es-sweep: " << summary.total << " runs: " << summary.ran << " ran, " << summary.skipped
               << " already finished, " << summary.failed << " failed\n";
-    return collect_and_report(out_dir, catalog, !no_plots);
+    return collect_and_report(out_dir, catalog, !no_plots, grid_file);
   });
 }

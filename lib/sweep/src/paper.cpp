@@ -1,6 +1,7 @@
 #include "es/sweep/paper.hpp"
 
 #include "es/eval/tables.hpp"
+#include "es/sweep/report.hpp"
 
 #include "es/core/error.hpp"
 
@@ -35,6 +36,8 @@ PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Ca
   report.results = collect(report.out_dir, plan);
   write_results(report.out_dir, report.results, catalog);
   report.best = best_runs(report.results, kPositionMetric);
+  // The paper's grid is the catalog's Table 2 settings, named on the page as the catalog.
+  report.page = write_report(report.out_dir, report.results, catalog);
   return report;
 }
 
@@ -52,7 +55,7 @@ std::string render_paper_report(const PaperReport& report, const io::Catalog& ca
     text += "\n\nNot found under the data root (get them with scripts/download-ecd.sh):\n";
     for (const auto& m : report.missing) text += "  " + m.name + "  " + m.url + "\n";
   }
-  return text + "\n";
+  return text + "\nreport: " + report.page.string() + "\n";
 }
 
 }  // namespace es::sweep

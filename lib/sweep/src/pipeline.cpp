@@ -12,6 +12,7 @@
 #include "es/accumulator/frame_generator.hpp"
 #include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
+#include "es/eval/plot.hpp"
 #include "es/io/sequence.hpp"
 #include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
@@ -81,8 +82,13 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
     return outcome;
   }
   try {
-    const eval::EvalResult scores =
-        eval::evaluate(sequence.groundtruth, result.camera_trajectory, eval::options_from_catalog(catalog));
+    const eval::EvalOptions eval_options = eval::options_from_catalog(catalog);
+    const eval::EvalResult scores = eval::evaluate(sequence.groundtruth, result.camera_trajectory, eval_options);
+    // The series of the run's figures (report.html draws them from it).
+    eval::PlotInfo plot = eval::plot_info_named(run.sequence.name, catalog);
+    plot.restarts = eval::restarts_from_failures(result.stats.failures, "the estimator's failures");
+    write_file_atomic(context.run_dir / "plot.json",
+                      eval::plot_series(sequence.groundtruth, result.camera_trajectory, eval_options, plot).dump() + "\n");
     outcome.evaluation = eval::to_json(scores);
     outcome.metrics[kPositionMetric] = scores.mean_position_error_pct;
     outcome.metrics[kYawMetric] = scores.mean_yaw_error_deg_per_m;

@@ -27,6 +27,7 @@ struct PaperReport {
   Results results;
   std::vector<BestRun> best;  ///< one per sequence that finished
   std::vector<MissingSequence> missing;
+  std::filesystem::path page;  ///< out_dir/report.html
 };
 
 /// A directory holds a sequence in ECD layout when events.txt, imu.txt and groundtruth.txt exist.
