@@ -11,7 +11,7 @@ packages=(
   libeigen3-dev libceres-dev libopencv-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-pil
 )
 for flag in "$@"; do
   case "${flag}" in

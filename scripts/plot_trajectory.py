@@ -12,6 +12,7 @@ estimator's restarts marked; relative errors per segment length (fractions of th
 length) as box plots, translation in % of the segment length and yaw in degrees.
 """
 import argparse
+import io
 import json
 import os
 import sys
@@ -21,6 +22,7 @@ import matplotlib
 matplotlib.use("Agg")  # files only; no display in CI
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from PIL import Image  # noqa: E402
 
 GT_COLOR = "0.25"
 EST_COLOR = "tab:blue"
@@ -132,8 +134,13 @@ def draw_relative(axes, series):
 
 
 def save(fig, path, dpi):
-    fig.savefig(path, dpi=dpi)
+    """PNG with a 128-colour palette (Pillow, matplotlib's own image library): a quarter of the bytes
+    of matplotlib's RGBA output, with no visible change to line plots."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi)
     plt.close(fig)
+    buffer.seek(0)
+    Image.open(buffer).convert("RGB").quantize(colors=128).save(path, optimize=True)
 
 
 def one_figure(series, path, dpi=80):
