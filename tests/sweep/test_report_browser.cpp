@@ -17,7 +17,8 @@ namespace {
 using namespace testing_support;
 
 std::filesystem::path browser() {
-  if (const char* path = std::getenv("ES_BROWSER")) return path;
+  // $ES_BROWSER names another chromium-like browser (or, naming nothing, none: the skip).
+  if (const char* path = std::getenv("ES_BROWSER")) return std::filesystem::exists(path) ? path : "";
   for (const char* path : {"/usr/bin/chromium", "/usr/bin/chromium-browser", "/usr/bin/google-chrome"}) {
     if (std::filesystem::exists(path)) return path;
   }
@@ -50,7 +51,7 @@ std::string check_in_browser(const std::filesystem::path& page, const std::files
 }
 
 TEST(SweepReportBrowser, SmallSweepPageLoadsEveryImageAndLink) {
-  if (browser().empty()) GTEST_SKIP() << "no headless browser (/usr/bin/chromium): scripts/install-deps.sh --browser";
+  if (browser().empty()) GTEST_SKIP() << "no headless browser (/usr/bin/chromium or $ES_BROWSER): scripts/install-deps.sh --browser";
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "no /usr/bin/python3 with matplotlib: the page's figures cannot be drawn";
   }
