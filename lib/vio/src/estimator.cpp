@@ -21,9 +21,7 @@ namespace {
 constexpr double kVirtualFocal = 460.0;
 constexpr double kPixelSigma = 1.5;
 constexpr int kMinTrackedForParallax = 20;
-constexpr double kMinDepth = 0.1;
-// Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono uses the same rule).
-constexpr std::size_t kMinObservations = 4;
+constexpr double kMinDepth = FeatureManager::kMinDepth;
 // A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
 // IMU moved them by more than kFrozenViewMinImuMotionPx (virtual px: normalized plane x 460)
 // repeats the previous image: a moving camera cannot see that. Event frames sliced by number repeat
@@ -57,17 +55,17 @@ ImuSample interpolate(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
 
 Estimator::Estimator(const VioConfig& config)
     : config_(config),
-      R_bc_(config.body_T_cam.topLeftCorner<3, 3>()),
+      // An orthonormal extrinsic rotation: the catalog has 8 digits.
+      R_bc_(Eigen::Quaterniond(Eigen::Matrix3d(config.body_T_cam.topLeftCorner<3, 3>())).normalized().toRotationMatrix()),
       p_bc_(config.body_T_cam.topRightCorner<3, 1>()),
       g_world_(0, 0, -config.g_norm),
+      features_(R_bc_, p_bc_),
       pose_(config.window_size + 1),
       speed_bias_(config.window_size + 1) {
   noise_.acc_n = config.acc_n;
   noise_.gyr_n = config.gyr_n;
   noise_.acc_w = config.acc_w;
   noise_.gyr_w = config.gyr_w;
-  // An orthonormal extrinsic rotation: the catalog has 8 digits.
-  R_bc_ = Eigen::Quaterniond(R_bc_).normalized().toRotationMatrix();
   td_[0] = config.td;
   for (auto& p : pose_) p = {0, 0, 0, 0, 0, 0, 1};
   for (auto& sb : speed_bias_) sb.fill(0);
@@ -133,25 +131,11 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
 bool Estimator::is_keyframe(const FeatureFrame& frame) const {
   // Average parallax between the two previous frames over features that the new frame keeps.
   if (frames_.size() < 2) return true;
-  int tracked = 0;
-  for (const FeatureObservation& f : frame.features) tracked += tracks_.count(f.id) ? 1 : 0;
-  if (tracked < kMinTrackedForParallax) return true;
-  const int a = newest() - 1, b = newest();
-  double parallax_sum = 0;
+  if (features_.continued(frame) < kMinTrackedForParallax) return true;
   int count = 0;
-  for (const auto& [id, track] : tracks_) {
-    const Observation* oa = nullptr;
-    const Observation* ob = nullptr;
-    for (const Observation& o : track.observations) {
-      if (o.frame == a) oa = &o;
-      if (o.frame == b) ob = &o;
-    }
-    if (!oa || !ob) continue;
-    parallax_sum += (oa->point.head<2>() - ob->point.head<2>()).norm();
-    ++count;
-  }
+  const double parallax = features_.mean_parallax(newest() - 1, newest(), count);
   if (count == 0) return true;
-  return parallax_sum / count * kVirtualFocal >= config_.keyframe_parallax;
+  return parallax * kVirtualFocal >= config_.keyframe_parallax;
 }
 
 void Estimator::add_features(const FeatureFrame& frame) {
@@ -178,26 +162,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
       for (int i = 0; i < 3; ++i) speed_bias_[k][i] = next.v(i);
     }
   }
-  for (const FeatureObservation& f : frame.features) {
-    Track& track = tracks_[f.id];
-    track.observations.push_back({k, f.point, f.velocity});
-    // A corner has no velocity in the frame it was detected in. Its first observation anchors the
-    // track's depth and moves with td like every other, so it takes the velocity over its first
-    // interval instead of standing still while its neighbours move.
-    if (track.observations.size() == 2 && track.observations[0].velocity.isZero())
-      track.observations[0].velocity = f.velocity;
-  }
-  // A track whose id vanished and came back would not be consecutive: restart it.
-  for (auto& [id, track] : tracks_) {
-    auto& obs = track.observations;
-    for (std::size_t i = 1; i < obs.size(); ++i) {
-      if (obs[i].frame != obs[i - 1].frame + 1) {
-        obs.erase(obs.begin(), obs.begin() + static_cast<long>(i));
-        track.inv_depth = -1;
-        break;
-      }
-    }
-  }
+  features_.add_frame(k, frame);
   if (keyframe_of_previous) ++keyframes_;
 
   if (!initialized_) {
@@ -215,7 +180,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
 
   {
     StageClock clock(timing_.triangulation_ms);
-    triangulate();
+    features_.triangulate(window_poses());
   }
   optimize();
   std::string reason;
@@ -282,8 +247,8 @@ bool Estimator::initialize() {
     initial_window_.frames.push_back({frames_[k].features.t + from_seconds(frames_[k].td), R(static_cast<int>(k)),
                                P(static_cast<int>(k)), v, bg});
   }
-  for (auto& [id, track] : tracks_) track.inv_depth = -1;
-  triangulate();
+  features_.clear_depths();
+  features_.triangulate(window_poses());
   return true;
 }
 
@@ -293,31 +258,25 @@ std::vector<GyroInterval> Estimator::gyro_intervals() const {
   return intervals;
 }
 
-void Estimator::triangulate() {
-  // Linear (DLT) triangulation from every observation, for tracks without a depth yet.
-  for (auto& [id, track] : tracks_) {
-    if (track.inv_depth > 0 || track.observations.size() < kMinObservations) continue;
-    Eigen::MatrixXd A(2 * track.observations.size(), 4);
-    const int anchor = track.observations.front().frame;
-    const Eigen::Matrix3d R_w_c0 = R(anchor) * R_bc_;
-    const Eigen::Vector3d p_w_c0 = P(anchor) + R(anchor) * p_bc_;
-    for (std::size_t i = 0; i < track.observations.size(); ++i) {
-      const Observation& o = track.observations[i];
-      const Eigen::Matrix3d R_w_c = R(o.frame) * R_bc_;
-      const Eigen::Vector3d p_w_c = P(o.frame) + R(o.frame) * p_bc_;
-      // Camera i from anchor camera: x_i = R^T (R0 x0 + p0 - p).
-      const Eigen::Matrix3d Rc = R_w_c.transpose() * R_w_c0;
-      const Eigen::Vector3d tc = R_w_c.transpose() * (p_w_c0 - p_w_c);
-      Eigen::Matrix<double, 3, 4> Pm;
-      Pm << Rc, tc;
-      const Eigen::Vector2d x = o.point.head<2>() / o.point.z();
-      A.row(2 * i) = x.x() * Pm.row(2) - Pm.row(0);
-      A.row(2 * i + 1) = x.y() * Pm.row(2) - Pm.row(1);
-    }
-    const Eigen::Vector4d X = Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeFullV).matrixV().col(3);
-    if (std::abs(X(3)) < 1e-12) continue;
-    const double depth = X(2) / X(3);
-    track.inv_depth = depth > kMinDepth ? 1.0 / depth : -1;
+WindowPoses Estimator::window_poses() const {
+  WindowPoses poses;
+  for (int k = 0; k <= newest(); ++k) {
+    poses.R.push_back(R(k));
+    poses.P.push_back(P(k));
+  }
+  return poses;
+}
+
+template <typename Add>
+void Estimator::add_reprojection_factors(const Track& track, double* inv_depth, Add&& add) {
+  const double sqrt_info = kVirtualFocal / kPixelSigma;
+  const TrackObservation& a = track.observations.front();
+  const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
+  for (std::size_t i = 1; i < track.observations.size(); ++i) {
+    const TrackObservation& b = track.observations[i];
+    const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
+    add(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, sqrt_info),
+        std::vector<double*>{pose_[a.frame].data(), pose_[b.frame].data(), inv_depth, td_.data()});
   }
 }
 
@@ -356,26 +315,18 @@ void Estimator::optimize() {
     problem.AddResidualBlock(new ImuFactor(p, g_world_), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
                              pose_[k].data(), speed_bias_[k].data());
   }
-  const double sqrt_info = kVirtualFocal / kPixelSigma;
   ceres::LossFunction* loss = new ceres::HuberLoss(1.0);
   // The problem owns the one loss shared by all reprojection factors.
   // The depths are solved in one contiguous buffer, in track order: Ceres orders the blocks of an
   // elimination group by address, so only a buffer makes that order the same on every run.
-  std::vector<Track*> solved_tracks;
-  for (auto& [id, track] : tracks_)
-    if (track.inv_depth > 0 && track.observations.size() >= kMinObservations) solved_tracks.push_back(&track);
+  const std::vector<Track*> solved_tracks = features_.solvable();
   std::vector<double> inv_depths(solved_tracks.size());
   for (std::size_t i = 0; i < solved_tracks.size(); ++i) inv_depths[i] = solved_tracks[i]->inv_depth;
   for (std::size_t t = 0; t < solved_tracks.size(); ++t) {
-    const Track& track = *solved_tracks[t];
-    const Observation& a = track.observations.front();
-    const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
-    for (std::size_t i = 1; i < track.observations.size(); ++i) {
-      const Observation& b = track.observations[i];
-      const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
-      problem.AddResidualBlock(new ReprojectionFactor(oa, ob, R_bc_, p_bc_, sqrt_info), loss, pose_[a.frame].data(),
-                               pose_[b.frame].data(), &inv_depths[t], td_.data());
-    }
+    add_reprojection_factors(*solved_tracks[t], &inv_depths[t],
+                             [&](std::unique_ptr<ReprojectionFactor> factor, const std::vector<double*>& blocks) {
+                               problem.AddResidualBlock(factor.release(), loss, blocks);
+                             });
   }
   // The Schur complement eliminates the depths (group 0) and keeps every state block, each in a
   // group of its own so that the reduced system's column order is the window's order. Left to
@@ -405,9 +356,7 @@ void Estimator::optimize() {
   for (std::size_t i = 0; i < solved_tracks.size(); ++i) solved_tracks[i]->inv_depth = inv_depths[i];
 
   // Tracks that ended up behind the camera or too near lose their depth (re-triangulated later).
-  for (auto& [id, track] : tracks_) {
-    if (track.inv_depth <= 0 || track.inv_depth > 1.0 / kMinDepth) track.inv_depth = -1;
-  }
+  features_.discard_implausible_depths();
 }
 
 void Estimator::hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before) {
@@ -447,11 +396,11 @@ bool Estimator::detect_failure(std::string& reason) const {
   // and the mean motion the IMU predicts for the features with a depth.
   double max_motion_px = 0, predicted_sum_px = 0;
   int predicted = 0;
-  for (const auto& [id, track] : tracks_) {
+  for (const auto& [id, track] : features_.tracks()) {
     const auto& obs = track.observations;
     if (obs.size() < 2 || obs.back().frame != k) continue;
     ++tracked;
-    const Observation& previous = obs[obs.size() - 2];
+    const TrackObservation& previous = obs[obs.size() - 2];
     if (previous.frame != k - 1) continue;
     max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
     if (!newest_imu || track.inv_depth <= 0) continue;
@@ -510,19 +459,13 @@ void Estimator::marginalize_and_slide(bool keyframe) {
                                 {pose_[0].data(), speed_bias_[0].data(), pose_[1].data(), speed_bias_[1].data()},
                                 {0, 1});
       }
-      const double sqrt_info = kVirtualFocal / kPixelSigma;
-      for (auto& [id, track] : tracks_) {
-        if (track.inv_depth <= 0 || track.observations.size() < kMinObservations || track.observations.front().frame != 0)
-          continue;
-        const Observation& a = track.observations.front();
-        const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[0].td};
-        for (std::size_t i = 1; i < track.observations.size(); ++i) {
-          const Observation& b = track.observations[i];
-          const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
-          marginalizer.add_factor(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, sqrt_info),
-                                  std::make_unique<ceres::HuberLoss>(1.0),
-                                  {pose_[0].data(), pose_[b.frame].data(), &track.inv_depth, td_.data()}, {0, 2});
-        }
+      for (auto& [id, track] : features_.tracks()) {
+        if (!FeatureManager::solvable(track) || track.observations.front().frame != 0) continue;
+        add_reprojection_factors(track, &track.inv_depth,
+                                 [&](std::unique_ptr<ReprojectionFactor> factor, const std::vector<double*>& blocks) {
+                                   marginalizer.add_factor(std::move(factor), std::make_unique<ceres::HuberLoss>(1.0),
+                                                           blocks, {0, 2});
+                                 });
       }
       for (int k = 1; k <= W; ++k) {
         rename[pose_[k].data()] = pose_[k - 1].data();
@@ -543,23 +486,8 @@ void Estimator::marginalize_and_slide(bool keyframe) {
 
 void Estimator::drop_frame(int index) {
   const int W = newest();
-  if (index == 0) {
-    // Tracks anchored on the oldest frame move their depth to the next observation.
-    for (auto& [id, track] : tracks_) {
-      auto& obs = track.observations;
-      if (obs.empty() || obs.front().frame != 0) continue;
-      if (obs.size() >= 2 && track.inv_depth > 0) {
-        const Eigen::Vector3d x0 = obs.front().point / track.inv_depth;
-        const Eigen::Vector3d world = R(0) * (R_bc_ * x0 + p_bc_) + P(0);
-        const int f1 = obs[1].frame;
-        const Eigen::Vector3d cam1 = R_bc_.transpose() * (R(f1).transpose() * (world - P(f1)) - p_bc_);
-        track.inv_depth = cam1.z() > kMinDepth ? 1.0 / cam1.z() : -1;
-      } else {
-        track.inv_depth = -1;
-      }
-      obs.erase(obs.begin());
-    }
-  } else {
+  features_.remove_frame(index, window_poses());
+  if (index != 0) {
     // Merge the dropped frame's IMU interval into the next one.
     ImuPreintegration* kept = frames_[index].preintegration.get();
     const ImuPreintegration* next = frames_[index + 1].preintegration.get();
@@ -569,28 +497,6 @@ void Estimator::drop_frame(int index) {
       frames_[index + 1].preintegration = std::move(frames_[index].preintegration);
     } else if (!kept) {
       frames_[index + 1].preintegration.reset();
-    }
-    for (auto& [id, track] : tracks_) {
-      auto& obs = track.observations;
-      for (std::size_t i = 0; i < obs.size(); ++i) {
-        if (obs[i].frame != index) continue;
-        if (i == 0) track.inv_depth = -1;  // its anchor leaves; re-triangulate from the rest
-        obs.erase(obs.begin() + static_cast<long>(i));
-        break;
-      }
-    }
-  }
-  for (auto& [id, track] : tracks_) {
-    for (Observation& o : track.observations) {
-      if (o.frame > index) --o.frame;
-    }
-  }
-  // The dropped frame's neighbours are no longer consecutive in tracks that skip it.
-  for (auto it = tracks_.begin(); it != tracks_.end();) {
-    if (it->second.observations.empty()) {
-      it = tracks_.erase(it);
-    } else {
-      ++it;
     }
   }
   for (int k = index; k < W; ++k) {
@@ -610,7 +516,7 @@ void Estimator::reset(const std::string& reason, Nanoseconds t) {
   ++reinitializations_;
   initialized_ = false;
   prior_.reset();
-  tracks_.clear();
+  features_.clear();
   // Keep the newest frame's IMU continuity; start the window afresh.
   frames_.clear();
   td_[0] = config_.td;

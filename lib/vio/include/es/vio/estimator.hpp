@@ -16,6 +16,7 @@
 
 #include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
+#include "es/vio/feature_manager.hpp"
 #include "es/vio/imu_preintegration.hpp"
 #include "es/vio/initial_sfm.hpp"
 #include "es/vio/marginalization.hpp"
@@ -80,15 +81,6 @@ class Estimator {
   const InitialWindow& initial_window() const { return initial_window_; }
 
  private:
-  struct Observation {
-    int frame;  ///< window index
-    Eigen::Vector3d point;
-    Eigen::Vector2d velocity;
-  };
-  struct Track {
-    std::vector<Observation> observations;  ///< consecutive window frames, oldest first
-    double inv_depth = -1;                  ///< in the first observation's camera; <= 0: unknown
-  };
   struct Frame {
     FeatureFrame features;
     double td = 0;                                   ///< td when it was added
@@ -104,7 +96,12 @@ class Estimator {
   /// The gyroscope between consecutive window frames, in the camera frame, for the SfM; every
   /// frame after the first must have its pre-integration.
   std::vector<GyroInterval> gyro_intervals() const;
-  void triangulate();
+  /// The window's body poses as the feature manager reads them.
+  WindowPoses window_poses() const;
+  /// Calls add(factor, blocks) for each reprojection factor of `track` (anchor to every later
+  /// observation), with the depth at `inv_depth`: the window solve and the marginalization share it.
+  template <typename Add>
+  void add_reprojection_factors(const Track& track, double* inv_depth, Add&& add);
   void optimize();
   void hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before);
   bool detect_failure(std::string& reason) const;
@@ -127,7 +124,7 @@ class Estimator {
   ImuSample last_imu_{};        ///< the reading at the newest frame's time (interpolated)
 
   std::vector<Frame> frames_;  ///< the window, oldest first, at most window_size + 1
-  std::map<int, Track> tracks_;
+  FeatureManager features_;
   // Parameter blocks at fixed addresses (Ceres and the prior refer to them).
   std::vector<std::array<double, 7>> pose_;
   std::vector<std::array<double, 9>> speed_bias_;

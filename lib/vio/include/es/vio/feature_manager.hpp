@@ -1,0 +1,81 @@
+#pragma once
+// The sliding window's track bookkeeping (VINS-Mono's FeatureManager): per feature id the
+// observations in consecutive window frames and an inverse depth in the first observation's
+// camera. It appends a frame's features, measures the parallax that decides keyframes, removes a
+// window frame (moving depths off a leaving anchor), and triangulates tracks without a depth from
+// the window's body poses. The estimator owns the poses; this class only reads them.
+#include <cstddef>
+#include <map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "es/vio/feature_frame.hpp"
+
+namespace es::vio {
+
+struct TrackObservation {
+  int frame = 0;  ///< window index
+  Eigen::Vector3d point = Eigen::Vector3d::UnitZ();
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+};
+
+struct Track {
+  std::vector<TrackObservation> observations;  ///< consecutive window frames, oldest first
+  double inv_depth = -1;                       ///< in the first observation's camera; <= 0: unknown
+};
+
+/// The window's body poses, world_T_body, by window index.
+struct WindowPoses {
+  std::vector<Eigen::Matrix3d> R;
+  std::vector<Eigen::Vector3d> P;
+};
+
+class FeatureManager {
+ public:
+  /// Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono's rule).
+  static constexpr std::size_t kMinObservations = 4;
+  /// Depths nearer than this (m) are implausible and dropped.
+  static constexpr double kMinDepth = 0.1;
+
+  FeatureManager(const Eigen::Matrix3d& R_bc, const Eigen::Vector3d& p_bc) : R_bc_(R_bc), p_bc_(p_bc) {}
+
+  /// Appends the features of window frame k. A track whose id vanished and came back would not be
+  /// consecutive: it restarts (its older observations and depth are dropped).
+  void add_frame(int k, const FeatureFrame& frame);
+  /// How many of `frame`'s features continue a track.
+  int continued(const FeatureFrame& frame) const;
+  /// Mean distance on the normalized plane between frames a and b over the tracks seen in both;
+  /// `count` is how many there were (0: the mean is 0).
+  double mean_parallax(int a, int b, int& count) const;
+  /// Tracks with an observation in frame k and at least one before it.
+  int tracked_in(int k) const;
+
+  /// Removes window frame `index` and renumbers the later frames. The oldest frame's tracks move
+  /// their depth to their next observation through `poses` (the window before the removal);
+  /// a track whose anchor is another removed frame loses its depth. Empty tracks are erased.
+  void remove_frame(int index, const WindowPoses& poses);
+  void clear() { tracks_.clear(); }
+  void clear_depths();
+  /// Linear (DLT) triangulation from every observation for tracks without a depth and with at
+  /// least kMinObservations; depths nearer than kMinDepth stay unknown.
+  void triangulate(const WindowPoses& poses);
+  /// Tracks behind the camera or nearer than kMinDepth lose their depth.
+  void discard_implausible_depths();
+  /// Tracks with a depth and enough observations for the window solve, in id order.
+  std::vector<Track*> solvable();
+  static bool solvable(const Track& track) {
+    return track.inv_depth > 0 && track.observations.size() >= kMinObservations;
+  }
+
+  const std::map<int, Track>& tracks() const { return tracks_; }
+  std::map<int, Track>& tracks() { return tracks_; }
+  std::size_t size() const { return tracks_.size(); }
+
+ private:
+  Eigen::Matrix3d R_bc_;
+  Eigen::Vector3d p_bc_;
+  std::map<int, Track> tracks_;
+};
+
+}  // namespace es::vio

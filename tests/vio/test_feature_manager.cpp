@@ -1,0 +1,135 @@
+// The window's track bookkeeping against hand-built windows: consecutive observations, the
+// first observation's velocity, parallax, removal of frames (depth handed to the next camera),
+// and triangulation of a known point.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include "es/vio/feature_manager.hpp"
+
+namespace es::vio {
+namespace {
+
+FeatureObservation observation(int id, double x, double y, Eigen::Vector2d velocity = Eigen::Vector2d::Zero()) {
+  FeatureObservation f;
+  f.id = id;
+  f.point = Eigen::Vector3d(x, y, 1.0);
+  f.velocity = velocity;
+  return f;
+}
+
+FeatureFrame frame_of(std::vector<FeatureObservation> features) {
+  FeatureFrame f;
+  f.features = std::move(features);
+  return f;
+}
+
+// A camera turned and shifted against the body, so that the extrinsic matters in every formula.
+const Eigen::Matrix3d kRbc = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+const Eigen::Vector3d kPbc(0.05, -0.02, 0.01);
+
+/// Body poses looking at a point ~2 m ahead of the camera, moving sideways.
+WindowPoses moving_window(int n) {
+  WindowPoses poses;
+  for (int k = 0; k < n; ++k) {
+    poses.R.push_back(Eigen::AngleAxisd(0.02 * k, Eigen::Vector3d::UnitY()).toRotationMatrix());
+    poses.P.push_back(Eigen::Vector3d(0.1 * k, 0.03 * k, -0.02 * k));
+  }
+  return poses;
+}
+
+/// The point as camera k sees it (camera frame).
+Eigen::Vector3d in_camera(const WindowPoses& poses, int k, const Eigen::Vector3d& world) {
+  const Eigen::Matrix3d R_wc = poses.R[k] * kRbc;
+  const Eigen::Vector3d p_wc = poses.P[k] + poses.R[k] * kPbc;
+  return R_wc.transpose() * (world - p_wc);
+}
+
+TEST(FeatureManager, KeepsTracksConsecutiveAndRestartsAReturningId) {
+  FeatureManager m(kRbc, kPbc);
+  m.add_frame(0, frame_of({observation(1, 0, 0), observation(2, 0.1, 0)}));
+  m.add_frame(1, frame_of({observation(1, 0.01, 0, {0.3, 0})}));
+  m.add_frame(2, frame_of({observation(1, 0.02, 0), observation(2, 0.12, 0)}));
+  ASSERT_EQ(m.size(), 2u);
+  const Track& one = m.tracks().at(1);
+  ASSERT_EQ(one.observations.size(), 3u);
+  // The corner's first observation takes the velocity of its first interval.
+  EXPECT_EQ(one.observations[0].velocity, Eigen::Vector2d(0.3, 0));
+  // Id 2 skipped frame 1: only its newest observation is kept.
+  const Track& two = m.tracks().at(2);
+  ASSERT_EQ(two.observations.size(), 1u);
+  EXPECT_EQ(two.observations[0].frame, 2);
+  EXPECT_EQ(m.tracked_in(2), 1);
+  EXPECT_EQ(m.continued(frame_of({observation(1, 0, 0), observation(7, 0, 0)})), 1);
+}
+
+TEST(FeatureManager, MeanParallaxOverTracksSeenInBothFrames) {
+  FeatureManager m(kRbc, kPbc);
+  m.add_frame(0, frame_of({observation(1, 0, 0), observation(2, 0.1, 0.1)}));
+  m.add_frame(1, frame_of({observation(1, 0.03, 0.04), observation(2, 0.1, 0.2), observation(3, 0.5, 0.5)}));
+  int count = 0;
+  EXPECT_NEAR(m.mean_parallax(0, 1, count), (0.05 + 0.1) / 2, 1e-15);
+  EXPECT_EQ(count, 2);
+  EXPECT_EQ(m.mean_parallax(0, 5, count), 0.0);
+  EXPECT_EQ(count, 0);
+}
+
+TEST(FeatureManager, TriangulatesAKnownPointAndHandsItsDepthOnWhenTheAnchorLeaves) {
+  const WindowPoses poses = moving_window(5);
+  const Eigen::Vector3d world = poses.R[0] * (kRbc * Eigen::Vector3d(0.2, -0.1, 2.0) + kPbc) + poses.P[0];
+  FeatureManager m(kRbc, kPbc);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Vector3d c = in_camera(poses, k, world);
+    m.add_frame(k, frame_of({observation(4, c.x() / c.z(), c.y() / c.z())}));
+  }
+  EXPECT_TRUE(m.solvable().empty());
+  m.triangulate(poses);
+  const Track& track = m.tracks().at(4);
+  ASSERT_TRUE(FeatureManager::solvable(track));
+  EXPECT_NEAR(1.0 / track.inv_depth, 2.0, 1e-9);
+
+  m.remove_frame(0, poses);
+  const Track& moved = m.tracks().at(4);
+  ASSERT_EQ(moved.observations.size(), 4u);
+  EXPECT_EQ(moved.observations.front().frame, 0);
+  EXPECT_NEAR(1.0 / moved.inv_depth, in_camera(poses, 1, world).z(), 1e-9);
+}
+
+TEST(FeatureManager, RemovingAMiddleFrameRenumbersAndDropsADepthWhoseAnchorLeaves) {
+  FeatureManager m(kRbc, kPbc);
+  for (int k = 0; k < 4; ++k) {
+    std::vector<FeatureObservation> f{observation(1, 0.01 * k, 0)};
+    if (k >= 2) f.push_back(observation(2, 0.2, 0.01 * k));
+    m.add_frame(k, frame_of(f));
+  }
+  m.tracks().at(1).inv_depth = 0.5;
+  m.tracks().at(2).inv_depth = 0.5;
+  m.remove_frame(2, moving_window(4));
+  const Track& one = m.tracks().at(1);
+  ASSERT_EQ(one.observations.size(), 3u);
+  EXPECT_EQ(one.observations[2].frame, 2);
+  EXPECT_EQ(one.observations[2].point.x(), 0.03);
+  EXPECT_EQ(one.inv_depth, 0.5);
+  const Track& two = m.tracks().at(2);
+  ASSERT_EQ(two.observations.size(), 1u);
+  EXPECT_EQ(two.observations[0].frame, 2);
+  EXPECT_LT(two.inv_depth, 0);
+  // A track left without observations is erased.
+  m.remove_frame(2, moving_window(3));
+  EXPECT_EQ(m.tracks().count(2), 0u);
+}
+
+TEST(FeatureManager, DiscardsDepthsTooNearOrBehind) {
+  FeatureManager m(kRbc, kPbc);
+  m.add_frame(0, frame_of({observation(1, 0, 0), observation(2, 0, 0), observation(3, 0, 0)}));
+  m.tracks().at(1).inv_depth = 1.0 / 0.05;
+  m.tracks().at(2).inv_depth = 0.5;
+  m.tracks().at(3).inv_depth = -0.5;
+  m.discard_implausible_depths();
+  EXPECT_LT(m.tracks().at(1).inv_depth, 0);
+  EXPECT_EQ(m.tracks().at(2).inv_depth, 0.5);
+  EXPECT_LT(m.tracks().at(3).inv_depth, 0);
+}
+
+}  // namespace
+}  // namespace es::vio
