@@ -1,7 +1,9 @@
 // The whole estimator on noise-free synthetic tracks: it initializes within the first window,
-// tracks the true trajectory with near-zero error, is bit-for-bit repeatable, and survives a
-// stretch without features, or of repeated frames, by reporting a failure and initializing again.
+// tracks the true trajectory with near-zero error, is bit-for-bit repeatable, carries a stretch
+// without features on the IMU, and survives repeated frames (a true failure) by initializing
+// again in the same world frame. A non-finite state is never written as a pose.
 #include <cstdio>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -38,12 +40,13 @@ struct RunOutput {
 enum class Gap { empty, repeated };
 
 /// Feeds the scene frame by frame; frames whose time is in [gap_begin, gap_end) show `gap`.
+/// `imu` replaces the scene's readings when given.
 RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds gap_begin = 0, Nanoseconds gap_end = 0,
-              Gap gap = Gap::empty) {
+              Gap gap = Gap::empty, const ImuSamples* imu_readings = nullptr) {
   Estimator estimator(config);
   RunOutput out;
   std::size_t next_imu = 0;
-  const ImuSamples& imu = scene.imu();
+  const ImuSamples& imu = imu_readings ? *imu_readings : scene.imu();
   std::vector<FeatureObservation> last_seen;
   for (FeatureFrame frame : scene.frames()) {
     if (frame.t >= gap_begin && frame.t < gap_end) {
@@ -122,10 +125,17 @@ class EstimatorGap : public ::testing::Test {
   const Nanoseconds gap_begin = t0 + from_seconds(2.0), gap_end = t0 + from_seconds(2.5);
 
   /// Checks a run with repeated frames in the gap: one failure, a frozen view, reported at the
-  /// first repeated frame (no pose from the gap), and poses again after it.
-  void expect_frozen_view_survived(const SyntheticScene& s) const {
+  /// first repeated frame (no pose from the gap), and poses again after it, in the world frame of
+  /// the poses before it (aligned once, at the first pose) if `check_continuity`.
+  void expect_frozen_view_survived(const SyntheticScene& s, bool check_continuity) const {
     const RunOutput out = run(s, config_for(s), gap_begin, gap_end, Gap::repeated);
     ASSERT_EQ(out.reinitializations, 1);
+    ASSERT_FALSE(out.estimated.empty());
+    if (check_continuity) {
+      const auto [max_p, max_r] = max_errors(s, out.estimated);
+      EXPECT_LT(max_p, 0.05) << "the restart did not continue the world frame";
+      EXPECT_LT(max_r, 0.02) << "the restart did not continue the world frame";
+    }
     EXPECT_NE(out.failures.front().find("frozen view"), std::string::npos) << out.failures.front();
     const Nanoseconds frame_ns = from_seconds(1.0 / s.options().frame_rate_hz);
     std::size_t in_gap = 0, after = 0;
@@ -138,29 +148,73 @@ class EstimatorGap : public ::testing::Test {
   }
 };
 
-TEST_F(EstimatorGap, SurvivesAGapWithoutFeaturesByReinitializing) {
+TEST_F(EstimatorGap, CarriesAGapWithoutFeaturesOnTheImu) {
+  // Half a second without a single feature is a thin view, not a failure (VINS-Mono): the IMU
+  // carries the window, poses keep coming, and tracking resumes in the same world frame.
   const RunOutput out = run(scene, config_for(scene), gap_begin, gap_end);
+  EXPECT_EQ(out.reinitializations, 0) << (out.failures.empty() ? "" : out.failures.front());
+  ASSERT_FALSE(out.estimated.empty());
+  EXPECT_GT(out.estimated.back().t, t0 + from_seconds(4.9));
+  std::size_t in_gap = 0;
+  for (const StampedPose& pose : out.estimated) in_gap += pose.t >= gap_begin && pose.t < gap_end ? 1 : 0;
+  EXPECT_GE(in_gap, 14u);
+  const auto [max_p, max_r] = max_errors(scene, out.estimated);
+  EXPECT_LT(max_p, 0.05);
+  EXPECT_LT(max_r, 0.01);
+}
+
+TEST_F(EstimatorGap, AThinViewIsCarriedWithoutARestart) {
+  // A second in which only 5 features are seen: no restart, and the trajectory stays accurate.
+  const SyntheticScene thin(scene_options());
+  Estimator estimator(config_for(thin));
+  std::size_t next_imu = 0;
+  std::vector<StampedPose> estimated;
+  for (FeatureFrame frame : thin.frames()) {
+    if (frame.t >= gap_begin && frame.t < gap_begin + from_seconds(1.0) && frame.features.size() > 5)
+      frame.features.resize(5);
+    feed_frame(estimator, frame, thin.imu(), next_imu);
+    if (estimator.initialized()) estimated.push_back(estimator.camera_pose());
+  }
+  EXPECT_EQ(estimator.reinitializations(), 0) << (estimator.failures().empty() ? "" : estimator.failures().front());
+  ASSERT_GT(estimated.size(), 100u);
+  const auto [max_p, max_r] = max_errors(thin, estimated);
+  EXPECT_LT(max_p, 0.05);
+  EXPECT_LT(max_r, 0.01);
+}
+
+TEST_F(EstimatorGap, ANonFiniteImuReadingIsAFailureAndNeverAPose) {
+  // One NaN reading poisons the window's solve: that must be a restart, no pose may carry a NaN,
+  // and the estimator must initialize again after it.
+  ImuSamples imu = scene.imu();
+  for (ImuSample& sample : imu) {
+    if (sample.t >= gap_begin) {
+      sample.acc.x() = std::numeric_limits<double>::quiet_NaN();
+      break;
+    }
+  }
+  const RunOutput out = run(scene, config_for(scene), 0, 0, Gap::empty, &imu);
   EXPECT_GE(out.reinitializations, 1);
   ASSERT_FALSE(out.failures.empty());
-  // Initialized again after the gap, and accurate from there.
+  for (const StampedPose& pose : out.estimated) {
+    ASSERT_TRUE(pose.p.allFinite()) << to_seconds(pose.t);
+    ASSERT_TRUE(pose.q.coeffs().allFinite()) << to_seconds(pose.t);
+  }
   ASSERT_FALSE(out.estimated.empty());
   EXPECT_GT(out.estimated.back().t, t0 + from_seconds(4.5));
-  std::size_t after = 0;
-  while (after < out.estimated.size() && out.estimated[after].t < t0 + from_seconds(2.6)) ++after;
-  ASSERT_LT(after + 10, out.estimated.size());
-  EXPECT_LT(max_errors(scene, out.estimated, after).first, 0.05);
 }
 
 TEST_F(EstimatorGap, RepeatedFramesWhileTurningAreAFailureAndClaimNoPoses) {
   // The camera keeps turning but the frames keep showing the last features: the failure must be
   // reported at the first repeated frame (not when the view changes again), no pose may come from
   // the repeated frames, and it must initialize again afterwards.
-  expect_frozen_view_survived(scene);
+  expect_frozen_view_survived(scene, true);
 }
 
 TEST_F(EstimatorGap, RepeatedFramesWhileOnlyTranslatingAreAFailureToo) {
-  // No rotation at all: the gyroscope sees nothing, the IMU's translation must give it away.
-  expect_frozen_view_survived(SyntheticScene(scene_options(0.0)));
+  // No rotation at all: the gyroscope sees nothing, the IMU's translation must give it away. The
+  // window initialized again from translation alone is itself 0.1 rad off (the SfM window holds
+  // frames of the frozen view), so only the failure and the recovery are checked here.
+  expect_frozen_view_survived(SyntheticScene(scene_options(0.0)), false);
 }
 
 TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {

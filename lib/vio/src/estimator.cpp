@@ -31,6 +31,14 @@ constexpr double kMinDepth = FeatureManager::kMinDepth;
 // error of 0.1 rad/s predict.
 constexpr double kFrozenViewMaxMotionPx = 0.01;
 constexpr double kFrozenViewMinImuMotionPx = 2.0;
+constexpr int kFrozenViewMinTracks = 10;
+// VINS-Mono's failure thresholds: biases no real IMU has, and jumps between consecutive solves
+// that no hand-held motion makes in a frame period.
+constexpr double kMaxAccBias = 2.5;              // m/s^2
+constexpr double kMaxGyrBias = 1.0;              // rad/s
+constexpr double kMaxPositionJump = 5.0;         // m
+constexpr double kMaxVerticalJump = 1.0;         // m
+constexpr double kMaxRotationJump = 50.0 * M_PI / 180.0;
 // Until a marginalization prior exists nothing but the pre-integrations holds the accelerometer
 // bias, and over a short window it trades freely against the gravity direction: with noisy tracks
 // the first solves after initialization then push it to metres per second squared. A weak prior
@@ -107,14 +115,15 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
   while (used < imu_.size() && imu_[used].t <= t_imu) ++used;
   ImuSample end = used > 0 ? imu_[used - 1] : last_imu_;
   if (used < imu_.size() && end.t < t_imu) end = interpolate(used > 0 ? imu_[used - 1] : last_imu_, imu_[used], t_imu);
-  if (!have_last_imu_ || frames_.empty()) {
+  // A new window's first frame needs no interval, unless a restart carries the old world frame on.
+  if (!have_last_imu_ || (frames_.empty() && !continuation_)) {
     last_imu_ = end;
     have_last_imu_ = true;
     imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(used));
     return nullptr;
   }
-  const int k = newest();
-  const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
+  const Eigen::Vector3d ba = frames_.empty() ? continuation_->from.ba : acc_bias();
+  const Eigen::Vector3d bg = frames_.empty() ? continuation_->from.bg : gyr_bias();
   auto pre = std::make_unique<ImuPreintegration>(last_imu_.acc, last_imu_.gyr, ba, bg, noise_);
   Nanoseconds t_prev = last_imu_.t;
   for (std::size_t i = 0; i < used; ++i) {
@@ -144,6 +153,12 @@ void Estimator::add_features(const FeatureFrame& frame) {
   {
     StageClock clock(timing_.preintegration_ms);
     pre = integrate_to(t_imu);
+    if (continuation_ && pre) {
+      // Until the new window stands, the IMU carries the last good state on.
+      for (std::size_t r = 1; r < pre->readings().size(); ++r)
+        continuation_->since->push_back(pre->readings()[r].dt, pre->readings()[r].acc, pre->readings()[r].gyr);
+      if (frames_.empty()) pre.reset();
+    }
   }
   const bool keyframe_of_previous = is_keyframe(frame);
   newest_t_ = frame.t;
@@ -170,8 +185,20 @@ void Estimator::add_features(const FeatureFrame& frame) {
       if (initialize()) {
         initialized_ = true;
         optimize();
-        last_p_ = P(newest());
-        last_R_ = R(newest());
+        if (!window_finite()) {
+          reset("non-finite state after initialization", frame.t);
+          return;
+        }
+        if (continuation_) {
+          // The old world frame goes on: the newest frame takes the yaw and position the IMU
+          // carried the last good state to (roll and pitch are gravity's, in both windows).
+          const BodyState& from = continuation_->from;
+          const ImuPreintegration::Prediction at =
+              continuation_->since->predict(from.q, from.p, from.v, from.ba, from.bg, g_world_);
+          if (at.q.coeffs().allFinite() && at.p.allFinite()) move_window_onto(k, at.q.toRotationMatrix(), at.p);
+          continuation_.reset();
+        }
+        remember_good_state();
       }
       marginalize_and_slide(keyframe_of_previous);
     }
@@ -188,8 +215,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
     reset(reason, frame.t);
     return;
   }
-  last_p_ = P(newest());
-  last_R_ = R(newest());
+  remember_good_state();
   if (k == config_.window_size) marginalize_and_slide(keyframe_of_previous);
 }
 
@@ -364,20 +390,40 @@ void Estimator::hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector
   // the window along them a little on every solve, and over thousands of solves that walk is the
   // drift. As VINS-Mono does, turn and shift the whole window back so that the oldest frame keeps
   // the yaw and position it had before the solve; the relative motion and gravity are untouched.
-  const Eigen::Matrix3d R0_after = R(0);
-  const Eigen::Vector3d P0_after = P(0);
-  Eigen::Matrix3d turn = Eigen::AngleAxisd(yaw_zyx(R0_before) - yaw_zyx(R0_after), Eigen::Vector3d::UnitZ())
-                             .toRotationMatrix();
-  // Near a pitch of 90 degrees yaw is undefined: undo the whole rotation of the oldest frame instead.
-  if (std::abs(std::abs(R0_before(2, 0)) - 1.0) < 1e-3 || std::abs(std::abs(R0_after(2, 0)) - 1.0) < 1e-3)
-    turn = R0_before * R0_after.transpose();
-  for (int k = 0; k <= newest(); ++k) {
-    const Eigen::Quaterniond q(turn * R(k));
-    const Eigen::Vector3d p = turn * (P(k) - P0_after) + P0_before;
-    pose_[k] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
-    Eigen::Map<Eigen::Vector3d> v(speed_bias_[k].data());
+  move_window_onto(0, R0_before, P0_before);
+}
+
+void Estimator::move_window_onto(int k, const Eigen::Matrix3d& R_target, const Eigen::Vector3d& p_target) {
+  const Eigen::Matrix3d R_k = R(k);
+  const Eigen::Vector3d P_k = P(k);
+  Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(yaw_zyx(R_target) - yaw_zyx(R_k), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  // Near a pitch of 90 degrees yaw is undefined: undo the whole rotation of frame k instead.
+  if (std::abs(std::abs(R_target(2, 0)) - 1.0) < 1e-3 || std::abs(std::abs(R_k(2, 0)) - 1.0) < 1e-3)
+    turn = R_target * R_k.transpose();
+  for (int j = 0; j <= newest(); ++j) {
+    const Eigen::Quaterniond q(turn * R(j));
+    const Eigen::Vector3d p = turn * (P(j) - P_k) + p_target;
+    pose_[j] = {p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w()};
+    Eigen::Map<Eigen::Vector3d> v(speed_bias_[j].data());
     v = turn * v;
   }
+}
+
+bool Estimator::window_finite() const {
+  for (int k = 0; k <= newest(); ++k) {
+    for (double x : pose_[k])
+      if (!std::isfinite(x)) return false;
+    for (double x : speed_bias_[k])
+      if (!std::isfinite(x)) return false;
+  }
+  return std::isfinite(td_[0]);
+}
+
+void Estimator::remember_good_state() {
+  const int k = newest();
+  last_good_ = {Eigen::Quaterniond(R(k)), P(k), velocity(), acc_bias(), gyr_bias()};
+  have_good_state_ = true;
 }
 
 bool Estimator::detect_failure(std::string& reason) const {
@@ -414,24 +460,29 @@ bool Estimator::detect_failure(std::string& reason) const {
   // The gyroscope alone moves every feature by the turn, whatever the depths (and the velocity).
   const double turn_px = newest_imu ? rotation_angle(R(k - 1).transpose() * R_imu) * kVirtualFocal : 0.0;
   const double imu_motion_px = std::max(turn_px, predicted > 0 ? predicted_sum_px / predicted : 0.0);
+  // Few tracks are no failure (VINS-Mono): the IMU and the prior carry the window while the front
+  // end detects new corners. Only with enough tracks can a still view be told from a thin one.
   std::ostringstream why;
-  if (tracked < 10) {
-    why << "only " << tracked << " tracked features";
-  } else if (imu_motion_px > kFrozenViewMinImuMotionPx && max_motion_px < kFrozenViewMaxMotionPx) {
+  const Eigen::Vector3d p_last = last_good_.p;
+  const Eigen::Matrix3d R_last = last_good_.q.toRotationMatrix();
+  if (!window_finite()) {
+    why << "non-finite state";
+  } else if (tracked >= kFrozenViewMinTracks && imu_motion_px > kFrozenViewMinImuMotionPx &&
+             max_motion_px < kFrozenViewMaxMotionPx) {
     // A repeated frame, as an event camera without events gives (its frames keep showing the last
     // events): vision would hold the pose still while the IMU says the camera moved.
     why << "frozen view: no feature moved (max " << max_motion_px << " px) while the IMU moved them "
         << imu_motion_px << " px";
-  } else if (acc_bias().norm() > 2.5) {
+  } else if (acc_bias().norm() > kMaxAccBias) {
     why << "accelerometer bias " << acc_bias().norm() << " m/s^2";
-  } else if (gyr_bias().norm() > 1.0) {
+  } else if (gyr_bias().norm() > kMaxGyrBias) {
     why << "gyroscope bias " << gyr_bias().norm() << " rad/s";
-  } else if ((P(k) - last_p_).norm() > 5.0) {
-    why << "position jump " << (P(k) - last_p_).norm() << " m";
-  } else if (std::abs(P(k).z() - last_p_.z()) > 1.0) {
-    why << "vertical jump " << std::abs(P(k).z() - last_p_.z()) << " m";
-  } else if (rotation_angle(last_R_.transpose() * R(k)) > 50.0 * M_PI / 180.0) {
-    why << "rotation jump " << rotation_angle(last_R_.transpose() * R(k)) * 180.0 / M_PI << " deg";
+  } else if ((P(k) - p_last).norm() > kMaxPositionJump) {
+    why << "position jump " << (P(k) - p_last).norm() << " m";
+  } else if (std::abs(P(k).z() - p_last.z()) > kMaxVerticalJump) {
+    why << "vertical jump " << std::abs(P(k).z() - p_last.z()) << " m";
+  } else if (rotation_angle(R_last.transpose() * R(k)) > kMaxRotationJump) {
+    why << "rotation jump " << rotation_angle(R_last.transpose() * R(k)) * 180.0 / M_PI << " deg";
   } else {
     return false;
   }
@@ -513,7 +564,18 @@ void Estimator::reset(const std::string& reason, Nanoseconds t) {
   line.precision(3);
   line << to_seconds(t) << " s: " << reason << "; reinitializing";
   failures_.push_back(line.str());
+  restarts_.push_back({t, reason});
   ++reinitializations_;
+  // The new window continues this one's world frame: from the last good state (the newest frame's
+  // before the failed solve) the IMU carries the pose on until the new window stands. A restart
+  // before that keeps the running continuation.
+  const int k = newest();
+  if (!continuation_ && have_good_state_ && k > 0 && frames_[k].preintegration) {
+    continuation_ = std::make_unique<Continuation>();
+    continuation_->from = last_good_;
+    continuation_->since = std::move(frames_[k].preintegration);
+    continuation_->since->repropagate(last_good_.ba, last_good_.bg);
+  }
   initialized_ = false;
   prior_.reset();
   features_.clear();

@@ -4,7 +4,10 @@
 // the previous keyframe is large or tracking thins out; otherwise the second-newest frame is
 // dropped. Initialization runs vision-only SfM and visual-inertial alignment on a full window;
 // afterwards every frame is a fixed-iteration Ceres solve of IMU, reprojection and prior factors,
-// followed by marginalization. Failures (lost tracks, implausible biases or jumps) reset it.
+// followed by marginalization. A thin view is no failure: the IMU carries the window and the
+// front end detects new corners. Failures (as VINS-Mono counts them: implausible biases, a jump of
+// the pose between solves; plus a frozen view and a non-finite state) restart it, and the new
+// window continues the old world frame from the IMU-propagated last good state.
 #include <array>
 #include <map>
 #include <memory>
@@ -74,6 +77,12 @@ class Estimator {
   int reinitializations() const { return reinitializations_; }
   /// One line per detected failure: time (s) and reason.
   const std::vector<std::string>& failures() const { return failures_; }
+  struct Restart {
+    Nanoseconds t = 0;  ///< frame stamp of the failure
+    std::string reason;
+  };
+  /// The same failures, structured.
+  const std::vector<Restart>& restarts() const { return restarts_; }
   const EstimatorTiming& timing() const { return timing_; }
   /// Why the latest initialization attempt failed (empty if none failed).
   const std::string& init_failure() const { return init_failure_; }
@@ -104,6 +113,13 @@ class Estimator {
   void add_reprojection_factors(const Track& track, double* inv_depth, Add&& add);
   void optimize();
   void hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before);
+  /// Turns the window about gravity and shifts it so that frame k's yaw and position become those of
+  /// (R_target, p_target); velocities turn along.
+  void move_window_onto(int k, const Eigen::Matrix3d& R_target, const Eigen::Vector3d& p_target);
+  /// Whether every state of the window is finite.
+  bool window_finite() const;
+  /// After a successful solve: remembers the newest state as the last good one.
+  void remember_good_state();
   bool detect_failure(std::string& reason) const;
   void marginalize_and_slide(bool keyframe);
   void drop_frame(int index);
@@ -140,8 +156,22 @@ class Estimator {
   std::string init_failure_;
   InitialWindow initial_window_;
   Nanoseconds last_initialization_attempt_t_ = 0;
-  Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
+  std::vector<Restart> restarts_;
+  /// The newest frame's state after the latest accepted solve.
+  struct BodyState {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+    Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
+  };
+  bool have_good_state_ = false;
+  BodyState last_good_;
+  /// Set by a restart while a world frame exists: the last good state and the IMU since then, up
+  /// to the newest frame; the next initialization is placed where it predicts.
+  struct Continuation {
+    BodyState from;
+    std::unique_ptr<ImuPreintegration> since;
+  };
+  std::unique_ptr<Continuation> continuation_;
 };
 
 /// One frame in, as every caller feeds the estimator: the IMU readings from imu[next_imu] up to 5 ms
