@@ -97,6 +97,9 @@ int main(int argc, char** argv) {
       j["initialized_at_s"] = s.initialized_at_s;
       j["reinitializations"] = s.reinitializations;
       j["failures"] = s.failures;
+      j["restarts"] = nlohmann::ordered_json::array();
+      for (const auto& r : s.restarts) j["restarts"].push_back({{"t_s", r.t_s}, {"reason", r.reason}});
+      j["tracks_lost_per_frame"] = s.tracks_lost_per_frame;
       j["stage_ms"] = s.stage_ms;
       std::cout << j.dump(2) << "\n";
     } else {

@@ -343,3 +343,50 @@ TEST(FeatureTracker, ABlankImageGivesNoFeaturesAndNoCrash) {
 }
 
 }  // namespace
+
+TEST(FeatureTracker, AGyroscopePredictionCarriesKltThroughAShiftBeyondItsReach) {
+  // 60 px in one frame: KLT over 3 levels from the old position loses most tracks; started where
+  // the predicted turn moves them, it keeps them (the image shift is what a turn about the camera's
+  // y axis by atan(60 / fx) does near the centre; the prediction is a few px off at the rim).
+  const Texture texture(11);
+  const cv::Point2d step(60, 0);
+  TrackerOptions options;
+  options.max_cnt = 120;
+  const double theta = -std::atan(step.x / test_camera().fx);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  int kept[2] = {0, 0};
+  for (int predicted = 0; predicted < 2; ++predicted) {
+    FeatureTracker tracker(test_camera(), options);
+    const FeatureFrame first = tracker.track(frame_time(0), shifted(texture, {0, 0}));
+    const FeatureFrame second = tracker.track(frame_time(1), shifted(texture, step), predicted ? &turn : nullptr);
+    for (const FeatureObservation& f : second.features) {
+      const FeatureObservation* before = find_id(first, f.id);
+      if (!before) continue;
+      ++kept[predicted];
+      if (predicted) {
+        const double tolerance = klt_tolerance(*before, f);
+        EXPECT_NEAR(f.pixel.x() - before->pixel.x(), step.x, tolerance) << "id " << f.id;
+        EXPECT_NEAR(f.pixel.y() - before->pixel.y(), step.y, tolerance) << "id " << f.id;
+      }
+    }
+    EXPECT_NEAR(tracker.lost_per_frame(), (first.features.size() - kept[predicted]) / 2.0, 1e-12);
+  }
+  // Features whose new position is still inside the 240 px image: those at x < 180 - 21/2.
+  EXPECT_GT(kept[1], 30);
+  EXPECT_GT(kept[1], 2 * kept[0]) << "without prediction " << kept[0] << ", with " << kept[1];
+}
+
+TEST(GyroCameraRotation, IntegratesAConstantRateOverAnIntervalBetweenReadings) {
+  const Eigen::Vector3d rate(0.4, -1.1, 2.3), bias(0.05, 0.02, -0.1);
+  es::ImuSamples imu;
+  for (int i = 0; i <= 100; ++i)
+    imu.push_back({1'000'000'000 + i * 1'000'000LL, Eigen::Vector3d(0, 0, 9.81), rate + bias});
+  const Eigen::Matrix3d R_bc = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -1, 2).normalized()).toRotationMatrix();
+  const es::Nanoseconds t0 = 1'010'300'000, t1 = 1'043'633'333;
+  const Eigen::Matrix3d R = es::vio::gyro_camera_rotation(imu, t0, t1, bias, R_bc);
+  const double dt = es::to_seconds(t1 - t0);
+  const Eigen::Matrix3d R_body = Eigen::AngleAxisd(rate.norm() * dt, rate.normalized()).toRotationMatrix();
+  EXPECT_LT((R - R_bc.transpose() * R_body * R_bc).norm(), 1e-12);
+  // Not covered by the readings: no prediction.
+  EXPECT_EQ(es::vio::gyro_camera_rotation(imu, t0, 1'200'000'000, bias, R_bc), Eigen::Matrix3d::Identity());
+}

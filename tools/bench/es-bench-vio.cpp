@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
       sum += ms;
     }
     std::cout << "    " << std::left << std::setw(18) << "total" << std::right << std::setw(8) << sum << "\n";
+    std::cout << "  tracks lost per frame " << s.tracks_lost_per_frame << ", reinitializations " << s.reinitializations
+              << "\n";
+    for (const std::string& failure : s.failures) std::cout << "    " << failure << "\n";
     return 0;
   });
 }

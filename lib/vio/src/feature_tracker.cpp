@@ -1,5 +1,7 @@
 #include "es/vio/feature_tracker.hpp"
 
+#include "es/core/so3.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -50,6 +52,7 @@ struct FeatureTracker::State {
   std::vector<Eigen::Vector2d> normalized;
   std::vector<Eigen::Vector2d> velocities;
   int next_id = 0;
+  std::size_t lost = 0;
   double total_ms = 0;
   std::size_t calls = 0;
 
@@ -81,7 +84,7 @@ cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
   return blurred;
 }
 
-FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
+FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur) {
   const auto start = std::chrono::steady_clock::now();
   if (gray.empty() || gray.type() != CV_8UC1)
     throw std::invalid_argument("FeatureTracker::track: expected a non-empty CV_8UC1 image");
@@ -99,12 +102,32 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
 
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
+  const std::size_t previous_tracks = s.has_previous ? s.ids.size() : 0;
   if (s.has_previous && !s.pixels.empty()) {
-    std::vector<cv::Point2f> tracked;
+    std::vector<cv::Point2f> tracked = s.pixels;
     std::vector<unsigned char> status;
     std::vector<float> error;
+    int flags = 0;
+    // Features the turn takes out of the image are lost: searched for from their old place, KLT
+    // would only find some other corner.
+    std::vector<unsigned char> predicted_inside(s.pixels.size(), 1);
+    if (R_prev_cur) {
+      // Where the turn alone moves each bearing; the full pyramid still searches around it.
+      for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+        const Eigen::Vector3d b = R_prev_cur->transpose() * Eigen::Vector3d(s.normalized[i].x(), s.normalized[i].y(), 1.0);
+        const Eigen::Vector2d p = b.z() > 0.1 ? camera_.project(b) : Eigen::Vector2d(-1, -1);
+        const cv::Point2f guess(static_cast<float>(p.x()), static_cast<float>(p.y()));
+        if (p.allFinite() && in_border(guess, image.size(), 0.0f)) {
+          tracked[i] = guess;
+        } else {
+          predicted_inside[i] = 0;
+        }
+      }
+      flags = cv::OPTFLOW_USE_INITIAL_FLOW;
+    }
     cv::calcOpticalFlowPyrLK(s.previous_pyramid, pyramid, s.pixels, tracked, status, error, window,
-                             options_.pyramid_levels, criteria);
+                             options_.pyramid_levels, criteria, flags);
+    for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && predicted_inside[i];
     if (options_.flow_back) {
       // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
       std::vector<cv::Point2f> back = s.pixels;
@@ -131,6 +154,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray) {
   }
 
   keep_longest_tracks_apart(image.size());
+  s.lost += previous_tracks - s.ids.size();
   add_new_corners(image);
 
   FeatureFrame frame;
@@ -233,6 +257,27 @@ void FeatureTracker::add_new_corners(const cv::Mat& image) {
     s.normalized.push_back(camera_.pixel_to_normalized(Eigen::Vector2d(corner.x, corner.y)));
     s.velocities.push_back(Eigen::Vector2d::Zero());
   }
+}
+
+double FeatureTracker::lost_per_frame() const {
+  return state_->calls == 0 ? 0.0 : static_cast<double>(state_->lost) / static_cast<double>(state_->calls);
+}
+
+Eigen::Matrix3d gyro_camera_rotation(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1, const Eigen::Vector3d& bg,
+                                     const Eigen::Matrix3d& R_body_cam) {
+  if (imu.empty() || t1 <= t0 || imu.front().t > t0 || imu.back().t < t1) return Eigen::Matrix3d::Identity();
+  // The last reading at or before t0, then each reading's rate over its share of [t0, t1].
+  auto it = std::upper_bound(imu.begin(), imu.end(), t0, [](Nanoseconds t, const ImuSample& s) { return t < s.t; });
+  std::size_t i = static_cast<std::size_t>(std::distance(imu.begin(), it)) - 1;
+  Eigen::Matrix3d R_body = Eigen::Matrix3d::Identity();
+  Nanoseconds t = t0;
+  while (t < t1) {
+    const Nanoseconds next = i + 1 < imu.size() ? std::min(imu[i + 1].t, t1) : t1;
+    R_body = R_body * so3_exp((imu[i].gyr - bg) * to_seconds(next - t));
+    t = next;
+    ++i;
+  }
+  return R_body_cam.transpose() * R_body * R_body_cam;
 }
 
 double FeatureTracker::mean_ms() const {

@@ -139,6 +139,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start_ms = thread_cpu_ms();
   FeatureTracker tracker(config.camera, tracker_options_for(config));
+  const Eigen::Matrix3d R_bc = config.body_T_cam.topLeftCorner<3, 3>();
   Estimator estimator(config);
 
   VioRunResult result;
@@ -152,14 +153,17 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       StageClock clock(frame_generation_ms);
       if (!frames(frame)) break;
     }
-    if (result.stats.frames == 0) first_t = frame.t;
-    last_t = frame.t;
+    if (result.stats.frames == 0) first_t = last_t = frame.t;
     ++result.stats.frames;
     FeatureFrame features;
     {
       StageClock clock(tracking_ms);
-      features = tracker.track(frame.t, frame.gray);
+      // KLT's initial guess: the gyroscope's turn since the previous frame.
+      const Nanoseconds td = from_seconds(estimator.td());
+      const Eigen::Matrix3d turn = gyro_camera_rotation(imu, last_t + td, frame.t + td, estimator.gyr_bias(), R_bc);
+      features = tracker.track(frame.t, frame.gray, result.stats.frames > 1 ? &turn : nullptr);
     }
+    last_t = frame.t;
     feed_frame(estimator, features, imu, next_imu);
     if (estimator.initialized()) {
       if (result.stats.initialized_at_s < 0) result.stats.initialized_at_s = to_seconds(frame.t - first_t);
@@ -173,6 +177,8 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
   result.stats.keyframes = static_cast<std::size_t>(estimator.keyframes());
   result.stats.reinitializations = estimator.reinitializations();
   result.stats.failures = estimator.failures();
+  for (const Estimator::Restart& r : estimator.restarts()) result.stats.restarts.push_back({to_seconds(r.t), r.reason});
+  result.stats.tracks_lost_per_frame = tracker.lost_per_frame();
   result.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.stats.cpu_s = (thread_cpu_ms() - cpu_start_ms) * 1e-3;
   result.stats.sequence_s = result.stats.frames > 1 ? to_seconds(last_t - first_t) + 1.0 / config.frame_rate_hz : 0;

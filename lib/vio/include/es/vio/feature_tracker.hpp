@@ -2,13 +2,19 @@
 // The VINS-Mono front end: Shi-Tomasi corners up to max_cnt with a min_dist mask, pyramidal KLT
 // from frame to frame with a backward check (flow_back), outliers removed by fundamental-matrix
 // RANSAC at F_threshold px on undistorted points, feature ids, track lengths and velocities.
+// Given the gyroscope's rotation since the previous frame, KLT starts from where that rotation
+// moves each feature (VINS-Fusion's predicted initial flow) and still searches the full pyramid,
+// so that fast turns stay within its reach.
 #include <map>
 #include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include <Eigen/Core>
+
 #include "es/core/camera.hpp"
+#include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
 
 namespace es::vio {
@@ -38,10 +44,14 @@ class FeatureTracker {
 
   /// Tracks the previous frame's features into `gray` (CV_8UC1, raw pixels), removes outliers,
   /// tops up with new corners, and returns this frame's features sorted by id.
-  FeatureFrame track(Nanoseconds t, const cv::Mat& gray);
+  /// `R_prev_cur`, if given, is the camera's rotation from the previous frame to this one
+  /// (gyro_camera_rotation): KLT's initial guess for each feature.
+  FeatureFrame track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur = nullptr);
 
   /// Mean milliseconds per call of track(), for run statistics.
   double mean_ms() const;
+  /// Tracks of the previous frame lost per call (KLT, backward check, border, RANSAC, spacing).
+  double lost_per_frame() const;
 
  private:
   cv::Mat preprocess(const cv::Mat& gray) const;
@@ -61,5 +71,11 @@ class FeatureTracker {
   struct State;
   std::shared_ptr<State> state_;
 };
+
+/// The camera's rotation R_cam(t0)_cam(t1) from the gyroscope readings of `imu` (time order) over
+/// [t0, t1], less the bias `bg`, each reading held until the next; R_body_cam is the extrinsic.
+/// Identity if the readings do not cover the interval.
+Eigen::Matrix3d gyro_camera_rotation(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1, const Eigen::Vector3d& bg,
+                                     const Eigen::Matrix3d& R_body_cam);
 
 }  // namespace es::vio

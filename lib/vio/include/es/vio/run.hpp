@@ -92,6 +92,12 @@ struct VioRunStats {
   double initialized_at_s = -1;   ///< seconds after the first frame; -1 if never
   int reinitializations = 0;
   std::vector<std::string> failures;          ///< one line per detected failure (time and reason)
+  struct Restart {
+    double t_s = 0;  ///< frame stamp of the failure, s
+    std::string reason;
+  };
+  std::vector<Restart> restarts;  ///< the same failures, structured
+  double tracks_lost_per_frame = 0;  ///< the front end's tracks lost per frame
   /// Mean CPU ms per frame by stage: frame_generation, tracking, preintegration, initialization,
   /// triangulation, optimization, marginalization, and other (the rest of cpu_s); they sum to cpu_s.
   std::map<std::string, double> stage_ms;
