@@ -111,7 +111,10 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     // Features the turn takes out of the image are lost: searched for from their old place, KLT
     // would only find some other corner.
     std::vector<unsigned char> predicted_inside(s.pixels.size(), 1);
-    if (R_prev_cur) {
+    // A repeated image (an event camera's frames without new events) shows no motion whatever the
+    // IMU says: KLT must find that, so that the estimator sees a frozen view.
+    const bool repeated = cv::norm(image, s.previous_image, cv::NORM_INF) == 0;
+    if (R_prev_cur && !repeated) {
       // Where the turn alone moves each bearing; the full pyramid still searches around it.
       for (std::size_t i = 0; i < s.pixels.size(); ++i) {
         const Eigen::Vector3d b = R_prev_cur->transpose() * Eigen::Vector3d(s.normalized[i].x(), s.normalized[i].y(), 1.0);
