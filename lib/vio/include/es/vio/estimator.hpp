@@ -4,7 +4,10 @@
 // the previous keyframe is large or tracking thins out; otherwise the second-newest frame is
 // dropped. Initialization runs vision-only SfM and visual-inertial alignment on a full window;
 // afterwards every frame is a fixed-iteration Ceres solve of IMU, reprojection and prior factors,
-// followed by marginalization. Failures (lost tracks, implausible biases or jumps) reset it.
+// followed by marginalization. A thin view is no failure: the IMU carries the window and the
+// front end detects new corners. Failures (as VINS-Mono counts them: implausible biases, a jump of
+// the pose between solves; plus a frozen view and a non-finite state) restart it, and the new
+// window continues the old world frame from the IMU-propagated last good state.
 #include <array>
 #include <map>
 #include <memory>
@@ -16,6 +19,7 @@
 
 #include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
+#include "es/vio/feature_manager.hpp"
 #include "es/vio/imu_preintegration.hpp"
 #include "es/vio/initial_sfm.hpp"
 #include "es/vio/marginalization.hpp"
@@ -73,6 +77,12 @@ class Estimator {
   int reinitializations() const { return reinitializations_; }
   /// One line per detected failure: time (s) and reason.
   const std::vector<std::string>& failures() const { return failures_; }
+  struct Restart {
+    Nanoseconds t = 0;  ///< frame stamp of the failure
+    std::string reason;
+  };
+  /// The same failures, structured.
+  const std::vector<Restart>& restarts() const { return restarts_; }
   const EstimatorTiming& timing() const { return timing_; }
   /// Why the latest initialization attempt failed (empty if none failed).
   const std::string& init_failure() const { return init_failure_; }
@@ -80,15 +90,6 @@ class Estimator {
   const InitialWindow& initial_window() const { return initial_window_; }
 
  private:
-  struct Observation {
-    int frame;  ///< window index
-    Eigen::Vector3d point;
-    Eigen::Vector2d velocity;
-  };
-  struct Track {
-    std::vector<Observation> observations;  ///< consecutive window frames, oldest first
-    double inv_depth = -1;                  ///< in the first observation's camera; <= 0: unknown
-  };
   struct Frame {
     FeatureFrame features;
     double td = 0;                                   ///< td when it was added
@@ -104,9 +105,21 @@ class Estimator {
   /// The gyroscope between consecutive window frames, in the camera frame, for the SfM; every
   /// frame after the first must have its pre-integration.
   std::vector<GyroInterval> gyro_intervals() const;
-  void triangulate();
+  /// The window's body poses as the feature manager reads them.
+  WindowPoses window_poses() const;
+  /// Calls add(factor, blocks) for each reprojection factor of `track` (anchor to every later
+  /// observation), with the depth at `inv_depth`: the window solve and the marginalization share it.
+  template <typename Add>
+  void add_reprojection_factors(const Track& track, double* inv_depth, Add&& add);
   void optimize();
   void hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before);
+  /// Turns the window about gravity and shifts it so that frame k's yaw and position become those of
+  /// (R_target, p_target); velocities turn along.
+  void move_window_onto(int k, const Eigen::Matrix3d& R_target, const Eigen::Vector3d& p_target);
+  /// Whether every state of the window is finite.
+  bool window_finite() const;
+  /// After a successful solve: remembers the newest state as the last good one.
+  void remember_good_state();
   bool detect_failure(std::string& reason) const;
   void marginalize_and_slide(bool keyframe);
   void drop_frame(int index);
@@ -127,7 +140,7 @@ class Estimator {
   ImuSample last_imu_{};        ///< the reading at the newest frame's time (interpolated)
 
   std::vector<Frame> frames_;  ///< the window, oldest first, at most window_size + 1
-  std::map<int, Track> tracks_;
+  FeatureManager features_;
   // Parameter blocks at fixed addresses (Ceres and the prior refer to them).
   std::vector<std::array<double, 7>> pose_;
   std::vector<std::array<double, 9>> speed_bias_;
@@ -143,8 +156,22 @@ class Estimator {
   std::string init_failure_;
   InitialWindow initial_window_;
   Nanoseconds last_initialization_attempt_t_ = 0;
-  Eigen::Vector3d last_p_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d last_R_ = Eigen::Matrix3d::Identity();
+  std::vector<Restart> restarts_;
+  /// The newest frame's state after the latest accepted solve.
+  struct BodyState {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();
+    Eigen::Vector3d ba = Eigen::Vector3d::Zero(), bg = Eigen::Vector3d::Zero();
+  };
+  bool have_good_state_ = false;
+  BodyState last_good_;
+  /// Set by a restart while a world frame exists: the last good state and the IMU since then, up
+  /// to the newest frame; the next initialization is placed where it predicts.
+  struct Continuation {
+    BodyState from;
+    std::unique_ptr<ImuPreintegration> since;
+  };
+  std::unique_ptr<Continuation> continuation_;
 };
 
 /// One frame in, as every caller feeds the estimator: the IMU readings from imu[next_imu] up to 5 ms
