@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libceres-dev libopencv-dev
+  opencv-doc  # its sample photographs (Apache-2.0 AND BSD-3-Clause) texture the es-sim scenes
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy

@@ -13,17 +13,21 @@ int main(int argc, char** argv) {
     CLI::App app{"Render a synthetic event-camera sequence (events, IMU, ground truth, frames) in the ECD layout"};
     std::string config_path, out_dir;
     std::optional<double> duration;
+    double start = 0;
     std::optional<std::uint64_t> seed;
     app.add_option("--config", config_path, "scene configuration (configs/sim/*.yaml)")->required();
     app.add_option("--out", out_dir, "output sequence directory")->required();
     app.add_option("--duration", duration, "seconds to render (default: the configuration's duration_s)");
+    app.add_option("--start", start, "second of the motion at which the render starts (the output's time 0), default 0")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--seed", seed, "random seed (default: the configuration's seed)");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e) == 0 ? 0 : es::kExitInputError;
     }
-    const es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
+    es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
+    config.start_s = start;
     const es::sim::SimResult result = es::sim::simulate(config);
     es::sim::write_sequence(config, result, out_dir);
     std::printf("%s: %.3f s, %zu events (%.0f ev/s), %zu pixel samples (%zu retried), %zu imu, %zu poses, %zu images -> %s\n", config.name.c_str(),

@@ -165,14 +165,18 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
 
 Motion make_motion(const SimConfig& config, const BuiltScene& scene) {
   const Eigen::Matrix3d R_base = look_at_rotation(scene.base_position, scene.base_target);
+  auto shifted = [&](Motion motion) {
+    motion.set_time_offset(config.start_s);
+    return motion;
+  };
   if (config.motion_type == "replay") {
     if (!std::filesystem::exists(config.replay_file)) {
       throw InputError(config.file.string(), "the replayed trajectory " + config.replay_file.string() + " does not exist");
     }
-    return make_replay_motion(io::read_tum(config.replay_file), config.replay_file.string(), R_base, scene.base_position,
-                              config.replay_knot_spacing_s, config.replay_smoothing);
+    return shifted(make_replay_motion(io::read_tum(config.replay_file), config.replay_file.string(), R_base, scene.base_position,
+                                      config.replay_knot_spacing_s, config.replay_smoothing));
   }
-  return make_analytic_motion(R_base, scene.base_position, config.analytic);
+  return shifted(make_analytic_motion(R_base, scene.base_position, config.analytic));
 }
 
 }  // namespace es::sim

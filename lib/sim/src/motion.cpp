@@ -55,7 +55,7 @@ Motion::Motion(Eigen::Matrix3d R_base, Eigen::Vector3d p_base, std::array<std::u
 CameraState Motion::state(double t) const {
   CameraState s;
   CurveSample c[6];
-  for (int i = 0; i < 6; ++i) c[i] = curves_[i]->eval(t);
+  for (int i = 0; i < 6; ++i) c[i] = curves_[i]->eval(t + time_offset_);
   s.p = p_base_ + Eigen::Vector3d(c[0].value, c[1].value, c[2].value);
   s.v = Eigen::Vector3d(c[0].d1, c[1].d1, c[2].d1);
   s.a = Eigen::Vector3d(c[0].d2, c[1].d2, c[2].d2);

@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "es/core/so3.hpp"
@@ -13,6 +17,11 @@ namespace es::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+// The DAVIS240C's optics: focal length (pixels) and the blur of its lens (Gaussian sigma, pixels).
+constexpr double kFocalPx = 199.0;
+constexpr double kLensBlurPx = 1.5;
+// Shapes: the spacing of their grid on the wall (metres).
+constexpr double kShapeSpacingM = 0.5;
 using Rng = std::mt19937_64;
 
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -81,6 +90,63 @@ cv::Mat1b noise_to_bytes(const cv::Mat1f& noise, double lo, double hi) {
   return out;
 }
 
+// The photographs of Debian's opencv-doc (samples/data, Apache-2.0 AND BSD-3-Clause), read when a
+// scene is built; never part of the repository. $ES_PHOTO_DIR overrides the directory.
+const char* const kPhotos[] = {"baboon.jpg", "fruits.jpg",  "building.jpg", "home.jpg",      "stuff.jpg",  "starry_night.jpg",
+                               "messi5.jpg", "leuvenA.jpg", "aero1.jpg",    "board.jpg",     "graf1.png",  "smarties.png",
+                               "butterfly.jpg", "orange.jpg", "apple.jpg", "HappyFish.jpg", "squirrel_cls.jpg"};
+constexpr int kPhotoCount = static_cast<int>(sizeof kPhotos / sizeof kPhotos[0]);
+
+std::filesystem::path photo_dir() {
+  const char* env = std::getenv("ES_PHOTO_DIR");
+  return env != nullptr && *env != '\0' ? std::filesystem::path(env) : std::filesystem::path("/usr/share/doc/opencv-doc/examples/data");
+}
+
+const cv::Mat1b& photo(int index) {
+  static std::map<int, cv::Mat1b> cache;  // scenes are built single-threaded, before rendering
+  auto found = cache.find(index);
+  if (found != cache.end()) return found->second;
+  const std::filesystem::path file = photo_dir() / kPhotos[index];
+  cv::Mat1b image = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  if (image.empty()) {
+    throw std::runtime_error("cannot read the photograph " + file.string() +
+                             " (scenes use the sample images of Debian's opencv-doc: scripts/install-deps.sh installs it; "
+                             "$ES_PHOTO_DIR points elsewhere)");
+  }
+  return cache.emplace(index, image).first->second;
+}
+
+// A random crop of a random photograph scaled to w x h (covering it, aspect kept), its grey
+// levels stretched to [lo, hi].
+cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, double max_zoom = 1.6) {
+  const cv::Mat1b& source = photo(static_cast<int>(uniform(rng, 0, kPhotoCount)) % kPhotoCount);
+  const double cover = std::max(static_cast<double>(w) / source.cols, static_cast<double>(h) / source.rows);
+  const double scale = cover * uniform(rng, 1.0, max_zoom);
+  const double cw = w / scale, ch = h / scale;  // crop size in source pixels
+  const cv::Rect2d crop(uniform(rng, 0, source.cols - cw), uniform(rng, 0, source.rows - ch), cw, ch);
+  cv::Mat1b part = source(cv::Rect(static_cast<int>(crop.x), static_cast<int>(crop.y), std::max(1, static_cast<int>(cw)),
+                                   std::max(1, static_cast<int>(ch))));
+  cv::Mat1b out;
+  cv::resize(part, out, cv::Size(w, h), 0, 0, scale > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
+  if (uniform(rng, 0, 1) < 0.5) cv::flip(out, out, 1);
+  double a = 0, b = 0;
+  cv::minMaxLoc(out, &a, &b);
+  out.convertTo(out, CV_8U, (hi - lo) * 255.0 / std::max(1.0, b - a), lo * 255.0 - a * (hi - lo) * 255.0 / std::max(1.0, b - a));
+  return out;
+}
+
+// A collage of photographs in a jittered grid of cells of about `cell` px over `image`, with thin
+// margins of `margin_grey` between them (as prints pinned side by side).
+void photo_collage(cv::Mat1b& image, Rng& rng, int cell, double lo, double hi) {
+  for (int y = 0; y < image.rows; y += cell) {
+    for (int x = 0; x < image.cols; x += cell) {
+      const int w = std::min(cell, image.cols - x), h = std::min(cell, image.rows - y);
+      if (w < 4 || h < 4) continue;
+      photo_crop(rng, w, h, lo, hi).copyTo(image(cv::Rect(x, y, w, h)));
+    }
+  }
+}
+
 struct Builder {
   const SceneSettings& settings;
   Rng rng;
@@ -127,13 +193,19 @@ struct Builder {
         log_texture, texel, 0.0, true);
   }
 
-  cv::Mat1f poster_texture(int w, int h, double shapes_per_m2, double texel) {
-    cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 12, 5, 0.6), 0.15, 0.85);
-    const double area = w * texel * h * texel;
-    const double px_per_m = 1.0 / texel;
-    draw_shapes(image, rng, static_cast<int>(shapes_per_m2 * area), 0.01 * px_per_m, 0.06 * px_per_m, 0.02, 0.98,
-                cv::Rect(0, 0, w, h));
-    cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+  // The lens: a Gaussian blur of kLensBlurPx pixels at the distance a surface is seen from,
+  // applied in texture space (texels of `texel` metres).
+  void lens_blur(cv::Mat1b& image, double distance, double texel) const {
+    const double sigma = kLensBlurPx * distance / kFocalPx / texel;
+    cv::GaussianBlur(image, image, cv::Size(0, 0), std::max(0.8, sigma));
+  }
+
+  // Photographs side by side (a poster of prints), over a faint paper texture.
+  cv::Mat1f poster_texture(int w, int h, double cell_m, double texel) {
+    cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 12, 5, 0.6), 0.6, 0.8);
+    const int cell = std::max(8, static_cast<int>(cell_m / texel));
+    photo_collage(image, rng, cell, 0.08, 0.92);
+    lens_blur(image, settings.distance_m, texel);
     return to_log(image, settings.texture_contrast);
   }
 
@@ -167,10 +239,9 @@ struct Builder {
     for (const Face& f : faces) {
       int w = 0, h = 0;
       canvas_size(f.eu, f.ev, texel, w, h);
-      cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 6, 5, 0.7), base_grey - 0.25, base_grey + 0.25);
-      draw_shapes(image, rng, static_cast<int>(300 * f.eu * f.ev) + 3, 0.008 / texel, 0.04 / texel, 0.03, 0.97,
-                  cv::Rect(0, 0, w, h));
-      cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+      // Printed boxes: photographs wrapped around them.
+      cv::Mat1b image = photo_crop(rng, w, h, base_grey - 0.22, base_grey + 0.22);
+      lens_blur(image, settings.distance_m, texel);
       add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false);
     }
   }
@@ -206,14 +277,19 @@ struct Builder {
       canvas_size(width, height, texel, w, h);
       cv::Mat1f log_texture;
       if (type == "poster") {
-        log_texture = poster_texture(w, h, 900, texel);
+        log_texture = poster_texture(w, h, 0.3, texel);
       } else if (type == "shapes") {
-        // A few high-contrast shapes near the middle of a plain wall, as in the ECD's shapes.
+        // Dark shapes on white paper all over the wall, one in each cell of a jittered grid, as
+        // in the ECD's shapes.
         cv::Mat1b image(h, w, static_cast<unsigned char>(0.85 * 255));
-        const cv::Rect area(static_cast<int>(w * 0.33), static_cast<int>(h * 0.33), static_cast<int>(w * 0.34),
-                            static_cast<int>(h * 0.34));
-        draw_shapes(image, rng, 14, 0.05 / texel, 0.12 / texel, 0.03, 0.08, area);
-        cv::GaussianBlur(image, image, cv::Size(0, 0), 0.8);
+        const int cell = static_cast<int>(kShapeSpacingM / texel);
+        for (int cy = 0; cy + cell <= h; cy += cell) {
+          for (int cx = 0; cx + cell <= w; cx += cell) {
+            const cv::Rect area(cx + cell / 3, cy + cell / 3, cell / 3, cell / 3);
+            draw_shapes(image, rng, 1, 0.16 * cell, 0.26 * cell, 0.3, 0.4, area);
+          }
+        }
+        lens_blur(image, d, texel);
         log_texture = to_log(image, settings.texture_contrast);
       } else {
         cv::Mat1b image(h, w, static_cast<unsigned char>(230));
@@ -231,14 +307,14 @@ struct Builder {
     }
     if (type == "boxes" || type == "desk") {
       const bool desk = type == "desk";
-      const double eye = desk ? 1.3 : 1.1;
+      const double eye = desk ? 1.3 : 1.35;  // the recordings' camera heights
       const double top_z = desk ? 0.75 : 0.0;  // the surface the objects stand on
       built.base_position = Eigen::Vector3d(0, 0, eye);
       built.base_target = Eigen::Vector3d(0, d, top_z + 0.15);
       light_centre = Eigen::Vector3d(0.35 * d, d, top_z + 0.2);
       light_sigma = 0.3 * d;
       const double texel_floor = 2 * texel;
-      const double wall_y = d + (desk ? 0.7 : 1.3);
+      const double wall_y = d + (desk ? 0.7 : 0.9);
       int w = 0, h = 0;
       // The floor: from behind the camera to the wall.
       const double floor_w = 6.0 * d, floor_l = wall_y + 1.0;
@@ -249,9 +325,10 @@ struct Builder {
       // The wall behind, with posters on it.
       const double wall_w = 6.0 * d, wall_h = 2.6;
       canvas_size(wall_w, wall_h, texel_floor, w, h);
-      cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.5, 0.8);
-      draw_shapes(wall_image, rng, 150, 0.03 / texel_floor, 0.25 / texel_floor, 0.05, 0.95, cv::Rect(0, 0, w, h / 2));
-      cv::GaussianBlur(wall_image, wall_image, cv::Size(0, 0), 0.8);
+      // A cluttered room: the wall is covered with pictures, shelves and furniture fronts.
+      cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.4, 0.8);
+      photo_collage(wall_image, rng, static_cast<int>(0.4 / texel_floor), 0.1, 0.9);
+      lens_blur(wall_image, wall_y, texel_floor);
       wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, settings.texture_contrast), texel_floor);
       if (desk) {
         // A desk top with office objects: monitor, books, boxes.

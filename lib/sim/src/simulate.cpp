@@ -219,6 +219,7 @@ void write_sequence(const SimConfig& config, const SimResult& result, const std:
   j["name"] = config.name;
   j["seed"] = config.seed;
   j["duration_s"] = config.duration_s;
+  j["start_s"] = config.start_s;
   j["sensor"] = config.sensor;
   j["scene"] = {{"type", config.scene.type},         {"hdr", config.scene.hdr},          {"distance_m", config.scene.distance_m},
                 {"texel_m", config.scene.texel_m}, {"texture_contrast", config.scene.texture_contrast}};

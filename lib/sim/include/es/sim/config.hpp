@@ -38,6 +38,9 @@ struct SimConfig {
   std::string name;
   std::uint64_t seed = 1;
   double duration_s = 60;
+  /// Where in the motion the render starts (es-sim --start): the output's time 0 is the motion's
+  /// start_s, so a short span of a long replay renders alone. 0 in the configurations.
+  double start_s = 0;
   std::string sensor = "DAVIS240C";
   PinholeRadtan camera;
   Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();

@@ -79,8 +79,11 @@ class Motion {
   Motion(Eigen::Matrix3d R_base, Eigen::Vector3d p_base, std::array<std::unique_ptr<Curve>, 6> curves);
   CameraState state(double t) const;
   StampedPose pose(Nanoseconds t) const;
+  /// Plays the motion from `seconds` on: state(t) is the unshifted motion's state(t + seconds).
+  void set_time_offset(double seconds) { time_offset_ = seconds; }
 
  private:
+  double time_offset_ = 0;
   Eigen::Matrix3d R_base_;
   Eigen::Vector3d p_base_;
   std::array<std::unique_ptr<Curve>, 6> curves_;
