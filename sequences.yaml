@@ -70,6 +70,9 @@ accumulator_defaults:
   max_potential: 1.0
   neutral_potential: 0.0
 
+# sim_twin: the es-sim twin, replaying the sequence's recorded motion (its ground truth in the shared
+# data); sim_twin_fallback: the analytic-motion twin taken when the shared data is absent
+# (es::sweep::choose_twin; es-sweep render-twins and es-eval --paper say which one ran).
 sequences:
   dynamic_6dof:
     sensor: DAVIS240C
@@ -77,6 +80,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/dynamic_6dof.zip
     sim_twin: configs/sim/dynamic_6dof.yaml
+    sim_twin_fallback: configs/sim/dynamic_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.56, yaw_deg_per_m: 0.41}}
   dynamic_translation:
@@ -85,6 +89,7 @@ sequences:
     motion: translation
     url: https://rpg.ifi.uzh.ch/datasets/davis/dynamic_translation.zip
     sim_twin: configs/sim/dynamic_translation.yaml
+    sim_twin_fallback: configs/sim/dynamic_translation_analytic.yaml
     accumulator: {event_contribution: 0.33, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.24, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.39, yaw_deg_per_m: 0.06}}
   shapes_6dof:
@@ -93,6 +98,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/shapes_6dof.zip
     sim_twin: configs/sim/shapes_6dof.yaml
+    sim_twin_fallback: configs/sim/shapes_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 3000}
     table1: {proposed: {position_pct: 0.55, yaw_deg_per_m: 0.08}, state_of_the_art: {position_pct: 0.42, yaw_deg_per_m: 0.18}}
   shapes_translation:
@@ -101,6 +107,7 @@ sequences:
     motion: translation
     url: https://rpg.ifi.uzh.ch/datasets/davis/shapes_translation.zip
     sim_twin: configs/sim/shapes_translation.yaml
+    sim_twin_fallback: configs/sim/shapes_translation_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 3000}
     table1: {proposed: {position_pct: 0.45, yaw_deg_per_m: 0.11}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
   boxes_6dof:
@@ -109,6 +116,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/boxes_6dof.zip
     sim_twin: configs/sim/boxes_6dof.yaml
+    sim_twin_fallback: configs/sim/boxes_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 15000}
     table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.36, yaw_deg_per_m: 0.11}}
   boxes_translation:
@@ -117,6 +125,7 @@ sequences:
     motion: translation
     url: https://rpg.ifi.uzh.ch/datasets/davis/boxes_translation.zip
     sim_twin: configs/sim/boxes_translation.yaml
+    sim_twin_fallback: configs/sim/boxes_translation_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 15000}
     table1: {proposed: {position_pct: 0.28, yaw_deg_per_m: 0.03}, state_of_the_art: {position_pct: 0.31, yaw_deg_per_m: 0.08}}
   poster_6dof:
@@ -125,6 +134,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/poster_6dof.zip
     sim_twin: configs/sim/poster_6dof.yaml
+    sim_twin_fallback: configs/sim/poster_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.21, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.40, yaw_deg_per_m: 0.16}}
   poster_translation:
@@ -133,6 +143,7 @@ sequences:
     motion: translation
     url: https://rpg.ifi.uzh.ch/datasets/davis/poster_translation.zip
     sim_twin: configs/sim/poster_translation.yaml
+    sim_twin_fallback: configs/sim/poster_translation_analytic.yaml
     accumulator: {event_contribution: 0.33, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.13, yaw_deg_per_m: 0.04}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
   hdr_poster:
@@ -141,6 +152,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/hdr_poster.zip
     sim_twin: configs/sim/hdr_poster.yaml
+    sim_twin_fallback: configs/sim/hdr_poster_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.30, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.33, yaw_deg_per_m: 0.19}}
   hdr_boxes:
@@ -149,6 +161,7 @@ sequences:
     motion: 6dof
     url: https://rpg.ifi.uzh.ch/datasets/davis/hdr_boxes.zip
     sim_twin: configs/sim/hdr_boxes.yaml
+    sim_twin_fallback: configs/sim/hdr_boxes_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 20000}
     table1: {proposed: {position_pct: 0.27, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.59, yaw_deg_per_m: 0.20}}
 

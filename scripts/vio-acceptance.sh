@@ -63,6 +63,7 @@ declare -A config_of seq_dir
 for line in "${twin_lines[@]}"; do
   names+=("${line%% *}")
   config_of[${line%% *}]=${line#* }
+  echo "vio-acceptance: twin ${line%% *} from $(basename "${line#* }") ($(grep -q 'type: replay' "${line#* }" && echo replayed || echo analytic) motion)" >&2
 done
 
 # A cached render of CONFIG for SECONDS as directory NAME (so es-vio takes NAME's Table 2

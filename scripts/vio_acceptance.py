@@ -50,8 +50,17 @@ def twins(catalog_file, names):
         if name not in known:
             fail(f"{name}: not a twin of {catalog_file}; expected one of {', '.join(known)}")
     root = os.path.dirname(os.path.abspath(catalog_file))
+    # As es::sweep::choose_twin: the replay twin needs the shared data's ground truth; without it
+    # the analytic fallback stands in, and stderr says so.
+    shared = os.environ.get("ES_SHARED_DIR") or os.path.join(root, "..", "shared")
+    have_shared = os.path.isdir(shared)
     for name in names or known:
-        print(name, os.path.join(root, sequences[name]["sim_twin"]))
+        entry = sequences[name]
+        config = entry["sim_twin"]
+        if not have_shared and entry.get("sim_twin_fallback"):
+            config = entry["sim_twin_fallback"]
+            print(f"{name}: the shared data is absent; analytic twin {config}", file=sys.stderr)
+        print(name, os.path.join(root, config))
 
 
 def sha256_file(path):

@@ -24,6 +24,7 @@
 #include "es/sweep/pipeline.hpp"
 #include "es/sweep/regression.hpp"
 #include "es/sweep/results.hpp"
+#include "es/sweep/twins.hpp"
 
 namespace {
 
@@ -161,14 +162,16 @@ int main(int argc, char** argv) {
       int rendered = 0;
       for (const auto& entry : catalog.sequences()) {
         if (entry.sim_twin.empty()) continue;
-        const SequenceRef twin{entry.name, SequenceSource::sim, entry.sim_twin, duration_s, entry.sensor};
+        const TwinChoice choice = choose_twin(entry, catalog.file());
+        const SequenceRef twin{entry.name, SequenceSource::sim, choice.config, duration_s, entry.sensor};
         const std::filesystem::path cached = materialize_sim_twin(twin, default_sim_cache_dir());
         const std::filesystem::path link = std::filesystem::path(data_root) / entry.name;
         std::filesystem::create_directories(data_root);
         std::error_code ec;
         std::filesystem::remove(link, ec);
         std::filesystem::create_directory_symlink(cached, link);
-        std::cout << link.string() << " -> " << cached.string() << "\n";
+        std::cout << link.string() << " -> " << cached.string() << "  (" << choice.config.filename().string() << ", "
+                  << (choice.fallback ? "analytic motion: the shared data is absent" : choice.motion + " motion") << ")\n";
         ++rendered;
       }
       std::cout << rendered << " twins in " << data_root << "\n";

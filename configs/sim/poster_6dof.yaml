@@ -1,11 +1,13 @@
-# One dense natural-looking poster on a wall ~1.5 m away, hand-held 6-DoF motion, speed rising.
-# es-sim twin of the ECD sequence poster_6dof (see sequences.yaml). Render with:
-#   es-sim --config configs/sim/poster_6dof.yaml --out DIR [--duration 30] [--seed N]
+# The twin of the ECD sequence poster_6dof: a poster of photographs on a wall, seen along the
+# recording's own hand-held motion: its ground truth (shared:ecd_groundtruth/poster_6dof) re-timed to start at 0,
+# turned about gravity to face the scene and fitted with smoothing splines, over its whole 59.83 s.
+# Needs the shared data; without it the sweep and the scripts take poster_6dof_analytic.yaml instead.
+#   es-sim --config configs/sim/poster_6dof.yaml --out DIR [--duration S] [--start S] [--seed N]
 name: poster_6dof
 seed: 501
-duration_s: 60
-scene: {type: poster, distance_m: 1.5, texture_contrast: 0.7}
-motion: {type: analytic, profile: 6dof, translation_amplitude_m: 0.2, rotation_amplitude_deg: 10, f_start_hz: 0.25, f_end_hz: 0.9, ramp_s: 60}
+duration_s: 59.83
+scene: {type: poster, distance_m: 1.5, texture_contrast: 0.5}
+motion: {type: replay, file: "shared:ecd_groundtruth/poster_6dof/stamped_groundtruth.txt", knot_spacing_s: 0.05, smoothing: 0.001}
 events: {contrast_on: 0.2, contrast_off: 0.2, contrast_sigma: 0.02, refractory_s: 0.0001, noise_rate_hz: 0.05}
 sampling: {max_log_change: 0.5, min_dt_s: 2.0e-5, max_dt_s: 0.01}
 imu: {time_offset_s: 0.0}

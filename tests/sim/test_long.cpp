@@ -13,7 +13,8 @@ TEST(SimLong, TwinsHaveEcdLikeEventRates) {
     const char* name;
     double min_rate, max_rate;
   };
-  for (const Expect e : {Expect{"shapes_6dof", 5e4, 1.5e6}, Expect{"poster_6dof", 3e5, 8e6}, Expect{"boxes_6dof", 2e5, 8e6}}) {
+  for (const Expect e : {Expect{"shapes_6dof_analytic", 5e4, 1.5e6}, Expect{"poster_6dof_analytic", 3e5, 8e6},
+                        Expect{"boxes_6dof_analytic", 2e5, 8e6}}) {
     const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / (std::string(e.name) + ".yaml"),
                                                  std::nullopt, 3.0);
     const auto result = es::sim::simulate(config);
@@ -25,7 +26,7 @@ TEST(SimLong, TwinsHaveEcdLikeEventRates) {
 
 TEST(SimLong, ReplayOfTheEcdGroundTruth) {
   if (!es::shared_dir()) GTEST_SKIP() << "the shared ECD data is absent";
-  const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / "boxes_6dof_replay.yaml", std::nullopt, 2.0);
+  const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / "boxes_6dof.yaml", std::nullopt, 2.0);
   const auto result = es::sim::simulate(config);
   EXPECT_GT(result.events.size(), 1000u);
   EXPECT_EQ(result.imu.size(), 2001u);

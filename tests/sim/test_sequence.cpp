@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "es/core/error.hpp"
@@ -119,11 +120,21 @@ TEST(SimSequence, BadConfigurationsAreInputErrors) {
 }
 
 TEST(SimSequence, EveryCatalogTwinConfigurationLoads) {
+  // Each paper sequence: its replay twin (the recording's whole ground truth, needs ../shared)
+  // under its own name, and the analytic fallback under <name>_analytic.
   for (const char* name : {"dynamic_6dof", "dynamic_translation", "shapes_6dof", "shapes_translation", "boxes_6dof", "boxes_translation",
                            "poster_6dof", "poster_translation", "hdr_poster", "hdr_boxes"}) {
-    const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / (std::string(name) + ".yaml"));
-    EXPECT_EQ(config.name, name);
-    EXPECT_DOUBLE_EQ(config.duration_s, 60);
+    const fs::path dir = fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim";
+    const auto analytic = es::sim::load_sim_config(dir / (std::string(name) + "_analytic.yaml"));
+    EXPECT_EQ(analytic.name, std::string(name) + "_analytic");
+    EXPECT_EQ(analytic.motion_type, "analytic");
+    EXPECT_DOUBLE_EQ(analytic.duration_s, 60);
+    if (!es::shared_dir()) continue;
+    const auto replay = es::sim::load_sim_config(dir / (std::string(name) + ".yaml"));
+    EXPECT_EQ(replay.name, name);
+    EXPECT_EQ(replay.motion_type, "replay");
+    EXPECT_GT(replay.duration_s, 59.5) << name;
+    EXPECT_LT(replay.duration_s, 60.0) << name;  // not past the recorded motion's end
   }
 }
 
@@ -133,7 +144,9 @@ TEST(SimSequence, EveryConfigurationInConfigsSimLoads) {
   for (const auto& entry : fs::directory_iterator(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim")) {
     if (entry.path().extension() != ".yaml") continue;
     const std::string text = entry.path().string();
-    if (text.find("replay") != std::string::npos && !es::shared_dir()) continue;  // needs ../shared
+    std::ifstream in(entry.path());
+    const std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (content.find("type: replay") != std::string::npos && !es::shared_dir()) continue;  // needs ../shared
     EXPECT_NO_THROW(es::sim::load_sim_config(entry.path())) << text;
     ++loaded;
   }

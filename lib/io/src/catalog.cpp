@@ -86,6 +86,8 @@ Catalog Catalog::load(const std::filesystem::path& path) {
     s.url = yaml_get_or<std::string>(file, node, "url", "");
     const std::string twin = yaml_get_or<std::string>(file, node, "sim_twin", "");
     if (!twin.empty()) s.sim_twin = path.parent_path() / twin;
+    const std::string fallback = yaml_get_or<std::string>(file, node, "sim_twin_fallback", "");
+    if (!fallback.empty()) s.sim_twin_fallback = path.parent_path() / fallback;
     s.accumulator = yaml_merge(defaults, node["accumulator"]);
     const YAML::Node table1 = node["table1"];
     if (!table1) yaml_fail(file, node, "table1", "the sequence's Table 1 results");

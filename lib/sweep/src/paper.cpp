@@ -1,5 +1,9 @@
 #include "es/sweep/paper.hpp"
 
+#include <set>
+
+#include "es/sweep/twins.hpp"
+
 #include "es/eval/tables.hpp"
 
 #include "es/core/error.hpp"
@@ -47,6 +51,13 @@ std::string render_paper_report(const PaperReport& report, const io::Catalog& ca
     if (record.status != "ok") {
       text += "\nfailed: " + report.results.plan.runs[i].sequence.name + ": " + record.reason;
     }
+  }
+  // Which motion each sequence had: a replay twin, the analytic fallback, or a recording.
+  text += "\n\nSequences:\n";
+  std::set<std::string> listed;
+  for (const RunSpec& run : report.results.plan.runs) {
+    if (!listed.insert(run.sequence.name).second) continue;
+    text += "  " + run.sequence.name + ": " + describe_sequence_motion(run.sequence.path) + "\n";
   }
   if (!report.missing.empty()) {
     text += "\n\nNot found under the data root (get them with scripts/download-ecd.sh):\n";

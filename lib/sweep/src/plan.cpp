@@ -1,4 +1,5 @@
 #include "es/sweep/plan.hpp"
+#include "es/sweep/twins.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -119,8 +120,7 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
     const io::SequenceEntry& entry = *catalog.find(name);
     SequenceRef sequence{name, grid.source, {}, grid.sim_duration_s, entry.sensor};
     if (grid.source == SequenceSource::sim) {
-      if (entry.sim_twin.empty()) throw InputError(catalog.file().string(), "sequence " + name + " has no sim_twin");
-      sequence.path = entry.sim_twin;
+      sequence.path = choose_twin(entry, catalog.file()).config;
     } else {
       sequence.path = grid.data_root / name;
     }

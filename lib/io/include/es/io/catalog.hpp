@@ -45,7 +45,10 @@ struct SequenceEntry {
   std::string scene;
   std::string motion;
   std::string url;
-  std::filesystem::path sim_twin;  ///< absolute path of its es-sim configuration
+  std::filesystem::path sim_twin;  ///< absolute path of its es-sim configuration (the replay twin)
+  /// The twin to render when sim_twin cannot be (its replayed ground truth is in the absent shared
+  /// data): an analytic-motion configuration. Empty: none. es::sweep::choose_twin picks.
+  std::filesystem::path sim_twin_fallback;
   /// accumulator_defaults with the sequence's own accumulator keys merged over them.
   YAML::Node accumulator;
   PaperResult proposed;          ///< Table 1, "proposed" column

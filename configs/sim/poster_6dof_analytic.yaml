@@ -1,0 +1,11 @@
+# One dense natural-looking poster on a wall ~1.5 m away, hand-held 6-DoF motion, speed rising.
+# Analytic stand-in for the ECD sequence poster_6dof: the fallback twin when the shared data (its ground truth) is absent.
+#   es-sim --config configs/sim/poster_6dof_analytic.yaml --out DIR [--duration 30] [--seed N]
+name: poster_6dof_analytic
+seed: 501
+duration_s: 60
+scene: {type: poster, distance_m: 1.5, texture_contrast: 0.7}
+motion: {type: analytic, profile: 6dof, translation_amplitude_m: 0.2, rotation_amplitude_deg: 10, f_start_hz: 0.25, f_end_hz: 0.9, ramp_s: 60}
+events: {contrast_on: 0.2, contrast_off: 0.2, contrast_sigma: 0.02, refractory_s: 0.0001, noise_rate_hz: 0.05}
+sampling: {max_log_change: 0.5, min_dt_s: 2.0e-5, max_dt_s: 0.01}
+imu: {time_offset_s: 0.0}
