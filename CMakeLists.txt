@@ -36,7 +36,7 @@ endif()
 
 include(cmake/es_helpers.cmake)
 
-foreach(module core io accumulator eval sim vio sweep)
+foreach(module core io accumulator eval sim realism vio sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)
     add_subdirectory(lib/${module})
   endif()

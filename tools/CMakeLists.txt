@@ -11,6 +11,7 @@ es_tool_if(es-info es_io)
 es_tool_if(es-eval es_eval es_sweep)
 es_tool_if(es-accumulate es_accumulator)
 es_tool_if(es-sim es_sim)
+es_tool_if(es-realism es_realism)
 es_tool_if(es-vio es_vio es_accumulator)
 es_tool_if(es-sweep es_sweep)
 
