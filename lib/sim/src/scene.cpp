@@ -21,7 +21,11 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kFocalPx = 199.0;
 constexpr double kLensBlurPx = 1.5;
 // Shapes: the spacing of their grid on the wall (metres).
-constexpr double kShapeSpacingM = 0.5;
+constexpr double kShapeSpacingM = 0.55;  // at distance_m 1.5, scaling with it
+// Prints: the unsharp mask of the photographs (sigma in texels, amount).
+constexpr double kPrintSharpenSigma = 3.0, kPrintSharpenAmount = 1.5;
+// Boxes: the size of the prints that cover their faces (metres).
+constexpr double kBoxPrintM = 0.5;
 using Rng = std::mt19937_64;
 
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -117,8 +121,9 @@ const cv::Mat1b& photo(int index) {
 }
 
 // A random crop of a random photograph scaled to w x h (covering it, aspect kept), its grey
-// levels stretched to [lo, hi].
-cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, double max_zoom = 1.6) {
+// levels stretched to [lo, hi]; `crisp` sharpens it.
+cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, bool crisp) {
+  const double max_zoom = 1.6;
   const cv::Mat1b& source = photo(static_cast<int>(uniform(rng, 0, kPhotoCount)) % kPhotoCount);
   const double cover = std::max(static_cast<double>(w) / source.cols, static_cast<double>(h) / source.rows);
   const double scale = cover * uniform(rng, 1.0, max_zoom);
@@ -129,20 +134,28 @@ cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, double max_zo
   cv::Mat1b out;
   cv::resize(part, out, cv::Size(w, h), 0, 0, scale > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
   if (uniform(rng, 0, 1) < 0.5) cv::flip(out, out, 1);
+  if (!crisp) return out;
+  // Photographic prints are crisper than the sample JPEGs: an unsharp mask brings their fine
+  // detail (fur, foliage, brickwork) out as thin edges.
+  cv::Mat1f soft, sharp;
+  out.convertTo(sharp, CV_32F);
+  cv::GaussianBlur(sharp, soft, cv::Size(0, 0), kPrintSharpenSigma);
+  sharp = sharp + kPrintSharpenAmount * (sharp - soft);
+  sharp.convertTo(out, CV_8U);
   double a = 0, b = 0;
   cv::minMaxLoc(out, &a, &b);
   out.convertTo(out, CV_8U, (hi - lo) * 255.0 / std::max(1.0, b - a), lo * 255.0 - a * (hi - lo) * 255.0 / std::max(1.0, b - a));
   return out;
 }
 
-// A collage of photographs in a jittered grid of cells of about `cell` px over `image`, with thin
-// margins of `margin_grey` between them (as prints pinned side by side).
-void photo_collage(cv::Mat1b& image, Rng& rng, int cell, double lo, double hi) {
+// A collage of photographs in a grid of cells of `cell` px over `image` (prints side by side);
+// `crisp`: photographic prints, sharpened.
+void photo_collage(cv::Mat1b& image, Rng& rng, int cell, double lo, double hi, bool crisp) {
   for (int y = 0; y < image.rows; y += cell) {
     for (int x = 0; x < image.cols; x += cell) {
       const int w = std::min(cell, image.cols - x), h = std::min(cell, image.rows - y);
       if (w < 4 || h < 4) continue;
-      photo_crop(rng, w, h, lo, hi).copyTo(image(cv::Rect(x, y, w, h)));
+      photo_crop(rng, w, h, lo, hi, crisp).copyTo(image(cv::Rect(x, y, w, h)));
     }
   }
 }
@@ -204,7 +217,15 @@ struct Builder {
   cv::Mat1f poster_texture(int w, int h, double cell_m, double texel) {
     cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 12, 5, 0.6), 0.6, 0.8);
     const int cell = std::max(8, static_cast<int>(cell_m / texel));
-    photo_collage(image, rng, cell, 0.08, 0.92);
+    photo_collage(image, rng, cell, 0.08, 0.92, true);
+    lens_blur(image, settings.distance_m, texel);
+    return to_log(image, settings.texture_contrast);
+  }
+
+  // A floor littered with papers and prints over a carpet.
+  cv::Mat1f floor_texture(int w, int h, double texel) {
+    cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 200, 4, 0.65), 0.2, 0.7);
+    photo_collage(image, rng, static_cast<int>(0.6 / texel), 0.1, 0.9, false);
     lens_blur(image, settings.distance_m, texel);
     return to_log(image, settings.texture_contrast);
   }
@@ -222,7 +243,7 @@ struct Builder {
     const Eigen::Matrix3d R = so3_exp(Eigen::Vector3d::UnitZ() * yaw);
     const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d c = base_centre - ex * (sx / 2) - ey * (sy / 2);  // bottom corner
-    const double shade_top = 0.0, shade_side[4] = {-0.25, -0.45, -0.6, -0.35};
+    const double shade_top = 0.0, shade_side[4] = {-0.12, -0.22, -0.3, -0.18};
     struct Face {
       Eigen::Vector3d corner, u, v;
       double eu, ev, shade;
@@ -240,7 +261,8 @@ struct Builder {
       int w = 0, h = 0;
       canvas_size(f.eu, f.ev, texel, w, h);
       // Printed boxes: photographs wrapped around them.
-      cv::Mat1b image = photo_crop(rng, w, h, base_grey - 0.22, base_grey + 0.22);
+      cv::Mat1b image(h, w, static_cast<unsigned char>(base_grey * 255));
+      photo_collage(image, rng, static_cast<int>(kBoxPrintM / texel), std::max(0.03, base_grey - 0.4), std::min(0.97, base_grey + 0.4), false);
       lens_blur(image, settings.distance_m, texel);
       add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false);
     }
@@ -282,11 +304,11 @@ struct Builder {
         // Dark shapes on white paper all over the wall, one in each cell of a jittered grid, as
         // in the ECD's shapes.
         cv::Mat1b image(h, w, static_cast<unsigned char>(0.85 * 255));
-        const int cell = static_cast<int>(kShapeSpacingM / texel);
+        const int cell = static_cast<int>(kShapeSpacingM * d / 1.5 / texel);
         for (int cy = 0; cy + cell <= h; cy += cell) {
           for (int cx = 0; cx + cell <= w; cx += cell) {
             const cv::Rect area(cx + cell / 3, cy + cell / 3, cell / 3, cell / 3);
-            draw_shapes(image, rng, 1, 0.16 * cell, 0.26 * cell, 0.3, 0.4, area);
+            draw_shapes(image, rng, 1, 0.24 * cell, 0.38 * cell, 0.4, 0.5, area);
           }
         }
         lens_blur(image, d, texel);
@@ -320,14 +342,14 @@ struct Builder {
       const double floor_w = 6.0 * d, floor_l = wall_y + 1.0;
       canvas_size(floor_w, floor_l, texel_floor, w, h);
       add(Eigen::Vector3d(-floor_w / 2, -1.0, 0.0), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), floor_w, floor_l,
-          speckled_texture(w, h, 0.15, 0.75, 200, 40.0 * floor_w * floor_l, 0.02 / texel_floor, 0.06 / texel_floor),
+          floor_texture(w, h, texel_floor),
           texel_floor, 0.0, true);
       // The wall behind, with posters on it.
       const double wall_w = 6.0 * d, wall_h = 2.6;
       canvas_size(wall_w, wall_h, texel_floor, w, h);
       // A cluttered room: the wall is covered with pictures, shelves and furniture fronts.
       cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.4, 0.8);
-      photo_collage(wall_image, rng, static_cast<int>(0.4 / texel_floor), 0.1, 0.9);
+      photo_collage(wall_image, rng, static_cast<int>(0.4 / texel_floor), 0.1, 0.9, false);
       lens_blur(wall_image, wall_y, texel_floor);
       wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, settings.texture_contrast), texel_floor);
       if (desk) {
