@@ -120,8 +120,9 @@ const cv::Mat1b& photo(int index) {
   return cache.emplace(index, image).first->second;
 }
 
-// A random crop of a random photograph scaled to w x h (covering it, aspect kept), its grey
-// levels stretched to [lo, hi]; `crisp` sharpens it.
+// A random crop of a random photograph scaled to w x h (covering it, aspect kept). `crisp`
+// (photographic prints): sharpened and its grey levels stretched to [lo, hi]; otherwise (prints on
+// cardboard, carpets, walls) the photograph's own grey levels, lo and hi unused.
 cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, bool crisp) {
   const double max_zoom = 1.6;
   const cv::Mat1b& source = photo(static_cast<int>(uniform(rng, 0, kPhotoCount)) % kPhotoCount);
@@ -149,7 +150,7 @@ cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, bool crisp) {
 }
 
 // A collage of photographs in a grid of cells of `cell` px over `image` (prints side by side);
-// `crisp`: photographic prints, sharpened.
+// `crisp`, lo, hi as photo_crop's.
 void photo_collage(cv::Mat1b& image, Rng& rng, int cell, double lo, double hi, bool crisp) {
   for (int y = 0; y < image.rows; y += cell) {
     for (int x = 0; x < image.cols; x += cell) {
