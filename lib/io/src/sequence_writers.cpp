@@ -1,5 +1,6 @@
 // Writers of the ECD layout. Numbers are written in the shortest form that parses back to the same
 // double (std::to_chars), times with 9 decimals, so that writing then reading is exact.
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 
@@ -19,16 +20,33 @@ void append_number(std::string& out, double value) {
 
 }  // namespace
 
-void write_events(const std::filesystem::path& events_txt, const Events& events) {
-  // Formatted in chunks: 10^8 events are ~3 GB of text, too much to build in memory first.
+EventsWriter::EventsWriter(const std::filesystem::path& events_txt) : out_(std::make_unique<detail::AtomicStream>(events_txt)) {}
+
+EventsWriter::~EventsWriter() = default;
+
+void EventsWriter::append(const Event* events, std::size_t count) {
+  // Formatted in pieces of 2^18 events (~8 MB of text): 10^8 events are ~3 GB, too much to hold.
   constexpr std::size_t kChunk = 1 << 18;
-  detail::AtomicStream out(events_txt);
-  std::string text;
-  for (std::size_t begin = 0; begin < events.size(); begin += kChunk) {
-    text.clear();
-    append_events_text(text, events.data() + begin, std::min(kChunk, events.size() - begin));
-    out.write(text);
+  for (std::size_t begin = 0; begin < count; begin += kChunk) {
+    append_events_text(buffer_, events + begin, std::min(kChunk, count - begin));
+    if (buffer_.size() >= kChunk * 32) flush();
   }
+  count_ += count;
+}
+
+void EventsWriter::flush() {
+  out_->write(buffer_);
+  buffer_.clear();
+}
+
+void EventsWriter::commit() {
+  flush();
+  out_->commit();
+}
+
+void write_events(const std::filesystem::path& events_txt, const Events& events) {
+  EventsWriter out(events_txt);
+  out.append(events.data(), events.size());
   out.commit();
 }
 

@@ -8,6 +8,7 @@
 // Every file is optional to the reader; a tool that needs one asks for it in ReadOptions and gets an
 // InputError when it is missing. Bad lines are InputErrors naming file, line, text and expectation.
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,10 @@
 #include "es/core/types.hpp"
 
 namespace es::io {
+namespace detail {
+class AtomicStream;
+}
+
 
 struct ImageEntry {
   Nanoseconds t;
@@ -60,6 +65,27 @@ PinholeRadtan read_calib(const std::filesystem::path& calib_txt, int width, int 
 
 /// Writers of the same layout (es-sim). Each writes atomically and fast enough for 10^8 events.
 void write_events(const std::filesystem::path& events_txt, const Events& events);
+/// events.txt written piece by piece (es-sim streams its chunks so that memory stays bounded):
+/// lines go to a temporary file beside the target, which replaces it on commit(); destroyed
+/// uncommitted, the target is left as it was.
+class EventsWriter {
+ public:
+  explicit EventsWriter(const std::filesystem::path& events_txt);
+  ~EventsWriter();
+  EventsWriter(const EventsWriter&) = delete;
+  EventsWriter& operator=(const EventsWriter&) = delete;
+  /// Appends events (time-ordered across calls); buffered.
+  void append(const Event* events, std::size_t count);
+  /// Writes what is buffered, flushes to disk and renames over the target.
+  void commit();
+  std::size_t count() const { return count_; }
+
+ private:
+  void flush();
+  std::unique_ptr<detail::AtomicStream> out_;
+  std::string buffer_;
+  std::size_t count_ = 0;
+};
 void write_imu(const std::filesystem::path& imu_txt, const ImuSamples& imu);
 void write_images_txt(const std::filesystem::path& images_txt, const std::vector<ImageEntry>& images,
                       const std::filesystem::path& sequence_dir);
