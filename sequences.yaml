@@ -23,8 +23,10 @@ sensors:
     # the gravity direction wanders (issue 5 note). Put them back with --vio to run their setting.
     imu: {rate_hz: 1000, acc_n: 0.02, gyr_n: 0.002, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
     # What the device (InvenSense MPU-6150) does, which es-sim draws: the datasheet's noise
-    # densities, 400 ug/sqrt(Hz) and 0.005 deg/s/sqrt(Hz); the random walks as above.
-    imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    # densities, 400 ug/sqrt(Hz) and 0.005 deg/s/sqrt(Hz); the random walks as above; its samples
+    # 2.5 ms behind the events (time_offset_s, t_imu = t_cam + offset: the paper's Kalibr estimate).
+    imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007,
+                 time_offset_s: 0.0025}
     # Camera-IMU time offset, s (t_imu = t_cam + td). The DAVIS stamps events, frames and IMU on
     # one clock, so it is 0; event frames reach the estimator at the mean time of their events
     # (lib/vio/include/es/vio/frame_sources.hpp), which takes out the slice's lag. Estimating td online (the

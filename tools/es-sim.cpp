@@ -24,11 +24,11 @@ int main(int argc, char** argv) {
       return app.exit(e) == 0 ? 0 : es::kExitInputError;
     }
     const es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
-    const es::sim::SimResult result = es::sim::simulate(config);
-    es::sim::write_sequence(config, result, out_dir);
-    std::printf("%s: %.3f s, %zu events (%.0f ev/s), %zu pixel samples (%zu retried), %zu imu, %zu poses, %zu images -> %s\n", config.name.c_str(),
-                config.duration_s, result.events.size(), static_cast<double>(result.events.size()) / config.duration_s, result.renders,
-                result.retried_renders, result.imu.size(), result.groundtruth.size(), result.images.size(), out_dir.c_str());
+    const es::sim::SimResult result = es::sim::render_sequence(config, out_dir);
+    std::printf("%s: %.3f s, %zu events (%.0f ev/s), %zu pixel samples (%zu retried), %zu imu, %zu poses, %zu images (%zu renders) -> %s\n", config.name.c_str(),
+                config.duration_s, result.event_count, static_cast<double>(result.event_count) / config.duration_s, result.renders,
+                result.retried_renders, result.imu.size(), result.groundtruth.size(), result.images.size(), result.image_renders,
+                out_dir.c_str());
     return 0;
   });
 }

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "es/sim/event_simulator.hpp"
@@ -11,6 +12,14 @@ es::sim::EventSimulator one_pixel(double threshold, es::Nanoseconds refractory, 
   s.contrast_on = s.contrast_off = threshold;
   s.refractory = refractory;
   return es::sim::EventSimulator(1, 1, s, rng);
+}
+
+es::sim::EventSettings with_noise(double noise_rate_hz, int hot_pixels, double hot_pixel_rate_hz) {
+  es::sim::EventSettings s;
+  s.noise_rate_hz = noise_rate_hz;
+  s.hot_pixels = hot_pixels;
+  s.hot_pixel_rate_hz = hot_pixel_rate_hz;
+  return s;
 }
 
 }  // namespace
@@ -92,20 +101,102 @@ TEST(EventSimulator, NoiseRateIsWithinStatisticalBounds) {
   EXPECT_NEAR(static_cast<double>(on), 0.5 * events.size(), 5 * std::sqrt(0.25 * events.size()));
 }
 
-TEST(EventSimulator, ThresholdsSpreadAroundTheirMeans) {
+TEST(EventSimulator, ThresholdMismatchHasTheConfiguredSpread) {
+  // A DAVIS240C-sized array: the sample mean and standard deviation of each polarity's
+  // thresholds against the configured ones, within 5 standard errors (sd of a sample sd of n
+  // normal values: sigma / sqrt(2 (n - 1))); ON and OFF drawn independently.
   es::sim::EventSettings s;
   s.contrast_on = 0.3;
   s.contrast_off = 0.2;
   s.contrast_sigma = 0.03;
   std::mt19937_64 rng(3);
-  es::sim::EventSimulator sensor(100, 100, s, rng);
-  double on = 0, off = 0, on2 = 0;
-  for (std::size_t i = 0; i < 10000; ++i) {
-    on += sensor.thresholds_on()[i];
-    off += sensor.thresholds_off()[i];
-    on2 += std::pow(sensor.thresholds_on()[i] - 0.3, 2);
+  es::sim::EventSimulator sensor(240, 180, s, rng);
+  const auto& on = sensor.thresholds_on();
+  const auto& off = sensor.thresholds_off();
+  const double n = static_cast<double>(on.size());
+  auto mean = [&](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / n;
+  };
+  const double on_mean = mean(on), off_mean = mean(off);
+  double on_var = 0, off_var = 0, cov = 0;
+  for (std::size_t i = 0; i < on.size(); ++i) {
+    on_var += (on[i] - on_mean) * (on[i] - on_mean);
+    off_var += (off[i] - off_mean) * (off[i] - off_mean);
+    cov += (on[i] - on_mean) * (off[i] - off_mean);
   }
-  EXPECT_NEAR(on / 10000, 0.3, 0.002);
-  EXPECT_NEAR(off / 10000, 0.2, 0.002);
-  EXPECT_NEAR(std::sqrt(on2 / 10000), 0.03, 0.002);
+  const double on_sd = std::sqrt(on_var / (n - 1)), off_sd = std::sqrt(off_var / (n - 1));
+  const double sd_error = s.contrast_sigma / std::sqrt(2 * (n - 1)), mean_error = s.contrast_sigma / std::sqrt(n);
+  EXPECT_NEAR(on_sd, 0.03, 5 * sd_error);
+  EXPECT_NEAR(off_sd, 0.03, 5 * sd_error);
+  EXPECT_NEAR(on_mean, 0.3, 5 * mean_error);
+  EXPECT_NEAR(off_mean, 0.2, 5 * mean_error);
+  EXPECT_LT(std::abs(cov / std::sqrt(on_var * off_var)), 5 / std::sqrt(n));  // uncorrelated
+}
+
+TEST(EventSimulator, NoPixelFiresTwiceWithinTheRefractoryPeriod) {
+  // Crossings, background activity and hot pixels together, all faster than the 1 ms period.
+  es::sim::EventSettings s = with_noise(200, 5, 5000);
+  s.contrast_on = s.contrast_off = 0.05;
+  s.refractory = 1'000'000;
+  const int w = 16, h = 12;
+  std::mt19937_64 rng(11);
+  es::sim::EventSimulator sensor(w, h, s, rng);
+  std::vector<float> image(static_cast<std::size_t>(w * h));
+  auto pattern = [&](double t) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) image[static_cast<std::size_t>(y * w + x)] = static_cast<float>(std::sin(0.7 * x + 0.3 * y - 40 * t));
+  };
+  pattern(0);
+  sensor.reset(image, 0);
+  es::Events events;
+  for (int k = 1; k <= 2000; ++k) {  // 1 s in steps of 0.5 ms
+    pattern(k * 5e-4);
+    sensor.step(image, k * 500'000LL, events);
+  }
+  std::vector<es::Nanoseconds> last(static_cast<std::size_t>(w * h), -1'000'000'000LL);
+  std::size_t hot_events = 0;
+  for (const es::Event& e : events) {
+    const std::size_t i = static_cast<std::size_t>(e.y * w + e.x);
+    ASSERT_GE(e.t - last[i], s.refractory) << "pixel " << e.x << "," << e.y << " at " << e.t;
+    last[i] = e.t;
+    if (std::find(sensor.hot_pixels().begin(), sensor.hot_pixels().end(), static_cast<int>(i)) != sensor.hot_pixels().end()) ++hot_events;
+  }
+  EXPECT_GT(events.size(), 10000u);
+  // The hot pixels would fire 5 x 5000 times without the period; with it, at most 1000 each.
+  EXPECT_LE(hot_events, 5u * 1001u);
+}
+
+TEST(EventSimulator, HotPixelsFireAtTheirRateOnTopOfTheBackground) {
+  const es::sim::EventSettings s = with_noise(0.5, 6, 300);
+  const int w = 40, h = 30;
+  std::mt19937_64 rng(5);
+  es::sim::EventSimulator sensor(w, h, s, rng);
+  ASSERT_EQ(sensor.hot_pixels().size(), 6u);
+  std::vector<int> sorted = sensor.hot_pixels();
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());  // distinct
+  const std::vector<float> still(static_cast<std::size_t>(w * h), 0.1f);
+  sensor.reset(still, 0);
+  es::Events events;
+  for (int k = 1; k <= 200; ++k) sensor.step(still, k * 50'000'000LL, events);  // 10 s
+  std::vector<double> count(static_cast<std::size_t>(w * h), 0);
+  for (const es::Event& e : events) count[static_cast<std::size_t>(e.y * w + e.x)] += 1;
+  double background = 0;
+  for (std::size_t i = 0; i < count.size(); ++i) {
+    const bool hot = std::find(sorted.begin(), sorted.end(), static_cast<int>(i)) != sorted.end();
+    if (hot) {
+      const double expected = (300 + 0.5) * 10;  // Poisson: sd = sqrt(expected)
+      EXPECT_NEAR(count[i], expected, 5 * std::sqrt(expected)) << "hot pixel " << i;
+    } else {
+      background += count[i];
+    }
+  }
+  const double expected = 0.5 * 10 * (w * h - 6);
+  EXPECT_NEAR(background, expected, 5 * std::sqrt(expected));
+  // No hot pixels unless asked for.
+  es::sim::EventSettings none;
+  std::mt19937_64 rng2(5);
+  EXPECT_TRUE(es::sim::EventSimulator(w, h, none, rng2).hot_pixels().empty());
 }

@@ -93,3 +93,26 @@ TEST(Imu, NoiseHasTheConfiguredDensity) {
   EXPECT_NEAR(std::sqrt(acc2 / n), noisy.acc_n * std::sqrt(noisy.rate_hz), 0.02 * noisy.acc_n * std::sqrt(noisy.rate_hz));
   EXPECT_NEAR(std::sqrt(gyr2 / n), noisy.gyr_n * std::sqrt(noisy.rate_hz), 0.02 * noisy.gyr_n * std::sqrt(noisy.rate_hz));
 }
+
+TEST(Imu, BiasesWalkWithTheConfiguredDensity) {
+  // White noise off: a noisy run minus an exact one is the bias walk, whose steps have the
+  // standard deviation w * sqrt(dt); sample sd within 5 standard errors (sd / sqrt(2 n)).
+  const Fixture f = make();
+  es::sim::ImuSettings walking, exact;
+  exact.noise = false;
+  walking.acc_n = walking.gyr_n = 0;
+  walking.acc_w = 0.002;
+  walking.gyr_w = 4e-5;
+  std::mt19937_64 rng_a(8), rng_b(8);
+  const auto a = es::sim::simulate_imu(f.motion, f.body_T_cam, walking, 10'000'000'000LL, rng_a);
+  const auto b = es::sim::simulate_imu(f.motion, f.body_T_cam, exact, 10'000'000'000LL, rng_b);
+  double acc2 = 0, gyr2 = 0;
+  for (std::size_t k = 0; k + 1 < a.size(); ++k) {
+    acc2 += ((a[k + 1].acc - b[k + 1].acc) - (a[k].acc - b[k].acc)).squaredNorm();
+    gyr2 += ((a[k + 1].gyr - b[k + 1].gyr) - (a[k].gyr - b[k].gyr)).squaredNorm();
+  }
+  const double n = 3.0 * static_cast<double>(a.size() - 1), dt = 1.0 / walking.rate_hz;
+  const double acc_sd = walking.acc_w * std::sqrt(dt), gyr_sd = walking.gyr_w * std::sqrt(dt);
+  EXPECT_NEAR(std::sqrt(acc2 / n), acc_sd, 5 * acc_sd / std::sqrt(2 * n));
+  EXPECT_NEAR(std::sqrt(gyr2 / n), gyr_sd, 5 * gyr_sd / std::sqrt(2 * n));
+}

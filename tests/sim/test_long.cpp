@@ -16,8 +16,8 @@ TEST(SimLong, TwinsHaveEcdLikeEventRates) {
   for (const Expect e : {Expect{"shapes_6dof", 5e4, 1.5e6}, Expect{"poster_6dof", 3e5, 8e6}, Expect{"boxes_6dof", 2e5, 8e6}}) {
     const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / (std::string(e.name) + ".yaml"),
                                                  std::nullopt, 3.0);
-    const auto result = es::sim::simulate(config);
-    const double rate = static_cast<double>(result.events.size()) / 3.0;
+    const auto result = es::sim::simulate(config, [](const es::Event*, std::size_t) {});
+    const double rate = static_cast<double>(result.event_count) / 3.0;
     EXPECT_GT(rate, e.min_rate) << e.name;
     EXPECT_LT(rate, e.max_rate) << e.name;
   }
@@ -26,7 +26,7 @@ TEST(SimLong, TwinsHaveEcdLikeEventRates) {
 TEST(SimLong, ReplayOfTheEcdGroundTruth) {
   if (!es::shared_dir()) GTEST_SKIP() << "the shared ECD data is absent";
   const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / "boxes_6dof_replay.yaml", std::nullopt, 2.0);
-  const auto result = es::sim::simulate(config);
-  EXPECT_GT(result.events.size(), 1000u);
+  const auto result = es::sim::simulate(config, [](const es::Event*, std::size_t) {});
+  EXPECT_GT(result.event_count, 1000u);
   EXPECT_EQ(result.imu.size(), 2001u);
 }

@@ -2,12 +2,15 @@
 
 #include "es/core/paths.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "es/core/error.hpp"
+#include "es/io/catalog.hpp"
+#include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/sim/simulate.hpp"
@@ -44,8 +47,11 @@ std::string slurp(const fs::path& file) {
 TEST(SimSequence, WritesTheEcdLayoutThatReadsBack) {
   const fs::path dir = temp_dir("layout");
   const auto config = es::sim::load_sim_config(write_config(dir, ""));
-  const auto result = es::sim::simulate(config);
-  es::sim::write_sequence(config, result, dir / "seq");
+  es::Events events;
+  const auto result = es::sim::simulate(config, events);
+  const auto written = es::sim::render_sequence(config, dir / "seq");
+  EXPECT_EQ(written.event_count, events.size());
+  EXPECT_EQ(result.event_count, events.size());
   for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt", "images.txt", "calib.txt", "sim.json"}) {
     EXPECT_TRUE(fs::exists(dir / "seq" / name)) << name;
   }
@@ -53,11 +59,14 @@ TEST(SimSequence, WritesTheEcdLayoutThatReadsBack) {
   options.use_cache = false;
   options.require_events = options.require_imu = options.require_groundtruth = options.require_images = options.require_calib = true;
   const es::io::Sequence seq = es::io::read_sequence(dir / "seq", options);
-  ASSERT_EQ(seq.events.size(), result.events.size());
+  ASSERT_EQ(seq.events.size(), events.size());
   EXPECT_GT(seq.events.size(), 1000u);
   for (std::size_t i = 1; i < seq.events.size(); ++i) ASSERT_LE(seq.events[i - 1].t, seq.events[i].t);
-  EXPECT_EQ(seq.events[100].t, result.events[100].t);
-  EXPECT_EQ(seq.events.back().x, result.events.back().x);
+  EXPECT_EQ(seq.events[100].t, events[100].t);
+  EXPECT_EQ(seq.events.back().x, events.back().x);
+  for (const auto& entry : fs::directory_iterator(dir / "seq")) {
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();  // no temporary left
+  }
   EXPECT_EQ(seq.imu.size(), 151u);                 // 1 kHz over 0.15 s, both ends
   EXPECT_EQ(seq.groundtruth.size(), 31u);          // 200 Hz
   EXPECT_EQ(seq.images.size(), 4u);                // 24 Hz: 0, 41.7, 83.3, 125 ms
@@ -80,22 +89,31 @@ TEST(SimSequence, WritesTheEcdLayoutThatReadsBack) {
 TEST(SimSequence, SameConfigAndSeedGiveIdenticalBytes) {
   const fs::path dir = temp_dir("determinism");
   const auto config = es::sim::load_sim_config(write_config(dir, ""), std::nullopt, 0.08);
-  es::sim::write_sequence(config, es::sim::simulate(config), dir / "a");
-  es::sim::write_sequence(config, es::sim::simulate(config), dir / "b");
-  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt", "images.txt", "calib.txt", "images/frame_00000001.png"}) {
+  es::sim::render_sequence(config, dir / "a");
+  es::sim::render_sequence(config, dir / "b");
+  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt", "images.txt", "calib.txt", "sim.json", "images/frame_00000001.png"}) {
     EXPECT_EQ(slurp(dir / "a" / name), slurp(dir / "b" / name)) << name;
   }
+  EXPECT_GT(slurp(dir / "a" / "events.txt").size(), 10000u);
+  // The streamed events.txt holds the same bytes as the events collected in memory.
+  es::Events events;
+  es::sim::simulate(config, events);
+  std::string text;
+  es::io::append_events_text(text, events.data(), events.size());
+  EXPECT_EQ(text, slurp(dir / "a" / "events.txt"));
   const auto other = es::sim::load_sim_config(write_config(dir, ""), 6, 0.08);
-  EXPECT_NE(es::sim::simulate(other).events.size(), es::sim::simulate(config).events.size());
+  es::sim::render_sequence(other, dir / "c");
+  EXPECT_NE(slurp(dir / "c" / "events.txt"), slurp(dir / "a" / "events.txt"));
   fs::remove_all(dir);
 }
 
 TEST(SimSequence, BlackoutSilencesEventsOnly) {
   const fs::path dir = temp_dir("blackout");
   const auto config = es::sim::load_sim_config(write_config(dir, "blackout: [{start_s: 0.05, end_s: 0.1}]\n"));
-  const auto result = es::sim::simulate(config);
+  es::Events events;
+  const auto result = es::sim::simulate(config, events);
   std::size_t before = 0, after = 0;
-  for (const auto& e : result.events) {
+  for (const auto& e : events) {
     ASSERT_FALSE(e.t >= 50'000'000 && e.t < 100'000'000) << e.t;
     (e.t < 50'000'000 ? before : after) += 1;
   }
@@ -114,7 +132,7 @@ TEST(SimSequence, BadConfigurationsAreInputErrors) {
   std::ofstream(dir / "replay.yaml") << "scene: {type: boxes}\nmotion: {type: replay, file: missing_gt.txt}\n";
   const auto replay = es::sim::load_sim_config(dir / "replay.yaml");
   EXPECT_EQ(replay.replay_file, dir / "missing_gt.txt");
-  EXPECT_THROW(es::sim::simulate(replay), es::InputError);
+  EXPECT_THROW(es::sim::render_sequence(replay, dir / "replay"), es::InputError);
   fs::remove_all(dir);
 }
 
@@ -138,4 +156,114 @@ TEST(SimSequence, EveryConfigurationInConfigsSimLoads) {
     ++loaded;
   }
   EXPECT_GE(loaded, 12);
+}
+
+namespace {
+
+// A twin of the dot scene (few events, quick) moving briskly, with the DAVIS240C's defaults.
+es::sim::SimConfig brisk_config(const fs::path& dir, const std::string& extra, double duration_s) {
+  const fs::path file = dir / "brisk.yaml";
+  std::ofstream(file) << "name: brisk\nseed: 9\nscene: {type: dot}\n"
+                         "motion: {type: analytic, profile: 6dof, rotation_amplitude_deg: 15, f_start_hz: 1.5, f_end_hz: 2.5, ramp_s: 3}\n"
+                      << extra;
+  return es::sim::load_sim_config(file, std::nullopt, duration_s);
+}
+
+}  // namespace
+
+TEST(SimSequence, TheImuDrawsTheDevicesFiguresNotTheEstimators) {
+  const fs::path dir = temp_dir("imu_sensor");
+  const auto config = brisk_config(dir, "", 1.0);
+  const auto& sensor = es::io::Catalog::load_default().sensor("DAVIS240C");
+  EXPECT_EQ(config.imu.acc_n, sensor.imu_sensor.acc_n);
+  EXPECT_EQ(config.imu.gyr_n, sensor.imu_sensor.gyr_n);
+  EXPECT_EQ(config.imu.acc_w, sensor.imu_sensor.acc_w);
+  EXPECT_EQ(config.imu.gyr_w, sensor.imu_sensor.gyr_w);
+  EXPECT_NE(config.imu.gyr_n, sensor.imu.gyr_n);
+  // The IMU 2.5 ms behind the events is the sensor's default, separate from the estimator's td.
+  EXPECT_DOUBLE_EQ(config.imu.time_offset_s, 0.0025);
+  EXPECT_DOUBLE_EQ(sensor.td_s, 0.0);
+  EXPECT_DOUBLE_EQ(brisk_config(dir, "imu: {time_offset_s: 0}\n", 1.0).imu.time_offset_s, 0.0);
+  fs::remove_all(dir);
+}
+
+TEST(SimSequence, TheImuDelayIsRecoveredByCrossCorrelatingTheGyroscopeWithTheGroundTruth) {
+  // The ground truth's angular rate by finite differences of its 200 Hz rotations, in the body
+  // frame, at the midpoints; the gyroscope (1 kHz, noisy, biased) against it shifted by each lag
+  // from -10 to +10 ms in 0.1 ms steps, after removing both means: the lag of the largest
+  // correlation is the IMU's delay.
+  const fs::path dir = temp_dir("imu_delay");
+  const auto config = brisk_config(dir, "sampling: {max_dt_s: 0.05}\nimages: {exposure_s: 0}\n", 2.5);
+  const auto result = es::sim::simulate(config, [](const es::Event*, std::size_t) {});
+  const Eigen::Matrix3d R_bc = config.body_T_cam.topLeftCorner<3, 3>();
+  std::vector<double> mid_t;
+  std::vector<Eigen::Vector3d> rate;
+  for (std::size_t k = 0; k + 1 < result.groundtruth.size(); ++k) {
+    const auto& a = result.groundtruth[k];
+    const auto& b = result.groundtruth[k + 1];
+    const double dt = es::to_seconds(b.t - a.t);
+    const Eigen::AngleAxisd delta(a.q.conjugate() * b.q);  // camera frame
+    mid_t.push_back(0.5 * es::to_seconds(a.t + b.t));
+    rate.push_back(R_bc * (delta.angle() / dt * delta.axis()));
+  }
+  auto truth_at = [&](double t) {  // linear between the midpoints
+    const auto it = std::upper_bound(mid_t.begin(), mid_t.end(), t);
+    const std::size_t j = static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(it - mid_t.begin(), 1, static_cast<std::ptrdiff_t>(mid_t.size()) - 1));
+    const double w = (t - mid_t[j - 1]) / (mid_t[j] - mid_t[j - 1]);
+    return Eigen::Vector3d((1 - w) * rate[j - 1] + w * rate[j]);
+  };
+  double best_lag = 0, best = -2;
+  for (int step = -100; step <= 100; ++step) {
+    const double lag = step * 1e-4;
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pairs;
+    Eigen::Vector3d mean_g = Eigen::Vector3d::Zero(), mean_t = Eigen::Vector3d::Zero();
+    for (const auto& s : result.imu) {
+      const double t = es::to_seconds(s.t) - lag;
+      if (t < 0.1 || t > 2.4) continue;
+      pairs.emplace_back(s.gyr, truth_at(t));
+      mean_g += s.gyr;
+      mean_t += pairs.back().second;
+    }
+    mean_g /= static_cast<double>(pairs.size());
+    mean_t /= static_cast<double>(pairs.size());
+    double gt = 0, gg = 0, tt = 0;
+    for (const auto& [g, t] : pairs) {
+      gt += (g - mean_g).dot(t - mean_t);
+      gg += (g - mean_g).squaredNorm();
+      tt += (t - mean_t).squaredNorm();
+    }
+    const double correlation = gt / std::sqrt(gg * tt);
+    if (correlation > best) best = correlation, best_lag = lag;
+  }
+  EXPECT_NEAR(best_lag, 0.0025, 0.0005) << "correlation " << best;
+  EXPECT_GT(best, 0.99);
+  fs::remove_all(dir);
+}
+
+TEST(SimSequence, ApsFramesIntegrateTheirExposure) {
+  // Under brisk motion a 20 ms exposure blurs: less gradient energy (sum of squared differences
+  // of neighbours; the sum of absolute ones is kept by a blur across a monotone edge).
+  const fs::path dir = temp_dir("aps");
+  auto gradient = [](const std::vector<std::uint8_t>& f, int w, int h) {
+    double sum = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 1; x < w; ++x) sum += std::pow(f[static_cast<std::size_t>(y * w + x)] - f[static_cast<std::size_t>(y * w + x - 1)], 2);
+    return sum;
+  };
+  const std::string sampling = "sampling: {max_dt_s: 0.05}\n";
+  const auto sharp = es::sim::simulate(brisk_config(dir, sampling + "images: {exposure_s: 0}\n", 0.5), [](const es::Event*, std::size_t) {});
+  const auto blurred =
+      es::sim::simulate(brisk_config(dir, sampling + "images: {exposure_s: 0.02}\n", 0.5), [](const es::Event*, std::size_t) {});
+  ASSERT_EQ(sharp.images.size(), 13u);  // 24 Hz over 0.5 s, both ends
+  ASSERT_EQ(blurred.images.size(), 13u);
+  const auto& camera = brisk_config(dir, "", 0.5).camera;
+  double sharp_sum = 0, blurred_sum = 0;
+  for (std::size_t k = 3; k < 13; ++k) {
+    sharp_sum += gradient(sharp.images[k], camera.width, camera.height);
+    blurred_sum += gradient(blurred.images[k], camera.width, camera.height);
+  }
+  EXPECT_GT(sharp_sum, 0);
+  EXPECT_LT(blurred_sum, 0.9 * sharp_sum);
+  EXPECT_THROW(brisk_config(dir, "images: {rate_hz: 24, exposure_s: 0.05}\n", 0.5), es::InputError);  // longer than a frame
+  fs::remove_all(dir);
 }

@@ -44,7 +44,10 @@ SensorInfo parse_sensor(const std::string& file, const std::string& name, const 
   };
   if (const YAML::Node imu = node["imu"]) read_imu(imu, s.imu);
   s.imu_sensor = s.imu;
-  if (const YAML::Node imu = node["imu_sensor"]) read_imu(imu, s.imu_sensor);
+  if (const YAML::Node imu = node["imu_sensor"]) {
+    read_imu(imu, s.imu_sensor);
+    s.imu_sensor_time_offset_s = yaml_get_or<double>(file, imu, "time_offset_s", 0.0);
+  }
   s.td_s = yaml_get_or<double>(file, node, "td", 0.0);
   s.estimate_td = yaml_get_or<bool>(file, node, "estimate_td", false);
   s.groundtruth_rate_hz = yaml_get_or<double>(file, node, "groundtruth_rate_hz", s.groundtruth_rate_hz);

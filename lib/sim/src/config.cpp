@@ -112,13 +112,29 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
     io::yaml_fail(file, motion["type"], "type", "analytic or replay");
   }
 
+  // Sensor effects (events, APS, IMU timing): the settings of the DAVIS240C model, in one block.
   const YAML::Node events = root["events"];
-  io::yaml_check_keys(file, events, {"contrast_on", "contrast_off", "contrast_sigma", "refractory_s", "noise_rate_hz"}, "events");
+  io::yaml_check_keys(file, events,
+                      {"contrast_on", "contrast_off", "contrast_sigma", "refractory_s", "noise_rate_hz", "hot_pixels", "hot_pixel_rate_hz"},
+                      "events");
   c.events.contrast_on = positive(file, events, "contrast_on", c.events.contrast_on);
   c.events.contrast_off = positive(file, events, "contrast_off", c.events.contrast_off);
   c.events.contrast_sigma = non_negative(file, events, "contrast_sigma", 0.02);
   c.events.refractory = from_seconds(non_negative(file, events, "refractory_s", 1e-4));
   c.events.noise_rate_hz = non_negative(file, events, "noise_rate_hz", 0.05);
+  // A few pixels that fire on their own. The real ECD windows (../shared/ecd_event_samples) show
+  // no pixel above ~110 events/s over 106 ms of shapes_rotation, so they stay at 100 Hz.
+  const double hot_pixels = non_negative(file, events, "hot_pixels", 4);
+  if (hot_pixels != std::floor(hot_pixels) || hot_pixels > sensor.width * sensor.height) {
+    io::yaml_fail(file, events["hot_pixels"], "hot_pixels", "a whole number of pixels, at most the sensor's");
+  }
+  c.events.hot_pixels = static_cast<int>(hot_pixels);
+  c.events.hot_pixel_rate_hz = non_negative(file, events, "hot_pixel_rate_hz", 100);
+  const YAML::Node images = root["images"];
+  io::yaml_check_keys(file, images, {"rate_hz", "exposure_s"}, "images");
+  c.image_rate_hz = positive(file, images, "rate_hz", c.image_rate_hz);
+  c.image_exposure_s = non_negative(file, images, "exposure_s", c.image_exposure_s);
+  if (c.image_exposure_s * c.image_rate_hz > 1) io::yaml_fail(file, images["exposure_s"], "exposure_s", "an exposure not above the frame period");
 
   const YAML::Node sampling = root["sampling"];
   io::yaml_check_keys(file, sampling, {"max_log_change", "min_dt_s", "max_dt_s"}, "sampling");
@@ -126,10 +142,6 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
   c.min_dt_s = positive(file, sampling, "min_dt_s", c.min_dt_s);
   c.max_dt_s = positive(file, sampling, "max_dt_s", c.max_dt_s);
   if (c.min_dt_s > c.max_dt_s) io::yaml_fail(file, sampling["min_dt_s"], "min_dt_s", "a value not above max_dt_s");
-
-  const YAML::Node images = root["images"];
-  io::yaml_check_keys(file, images, {"rate_hz"}, "images");
-  c.image_rate_hz = positive(file, images, "rate_hz", c.image_rate_hz);
 
   const YAML::Node imu = root["imu"];
   io::yaml_check_keys(file, imu,
@@ -143,7 +155,7 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
   c.imu.gyr_w = non_negative(file, imu, "gyr_w", sensor.imu_sensor.gyr_w);
   c.imu.g_norm = sensor.imu_sensor.g_norm;
   c.imu.noise = yaml_get_or<bool>(file, imu, "noise", true);
-  c.imu.time_offset_s = yaml_get_or<double>(file, imu, "time_offset_s", 0.0);
+  c.imu.time_offset_s = yaml_get_or<double>(file, imu, "time_offset_s", sensor.imu_sensor_time_offset_s);
   c.acc_bias = vector3(file, imu, "acc_bias");
   c.gyr_bias = vector3(file, imu, "gyr_bias");
   c.acc_bias_sigma = non_negative(file, imu, "acc_bias_sigma", c.acc_bias_sigma);

@@ -19,6 +19,15 @@ EventSimulator::EventSimulator(int width, int height, const EventSettings& setti
     off_[i] = std::max(0.01, settings.contrast_off + settings.contrast_sigma * b);
   }
   last_event_.assign(n, std::numeric_limits<Nanoseconds>::min() / 2);
+  // Drawn after the thresholds, from a stream of their own, so that hot pixels leave the
+  // thresholds and the background activity as they were.
+  std::uniform_int_distribution<int> pixel(0, static_cast<int>(n) - 1);
+  const int hot = std::min(settings.hot_pixels, static_cast<int>(n));
+  while (static_cast<int>(hot_.size()) < hot) {
+    const int i = pixel(rng);
+    if (std::find(hot_.begin(), hot_.end(), i) == hot_.end()) hot_.push_back(i);
+  }
+  hot_rng_.seed(rng());
 }
 
 void EventSimulator::reset(const std::vector<float>& log_image, Nanoseconds t) {
@@ -28,6 +37,10 @@ void EventSimulator::reset(const std::vector<float>& log_image, Nanoseconds t) {
   next_noise_s_ = to_seconds(t);
   if (settings_.noise_rate_hz > 0) {
     next_noise_s_ += std::exponential_distribution<double>(settings_.noise_rate_hz * width_ * height_)(noise_rng_);
+  }
+  next_hot_s_ = to_seconds(t);
+  if (!hot_.empty() && settings_.hot_pixel_rate_hz > 0) {
+    next_hot_s_ += std::exponential_distribution<double>(settings_.hot_pixel_rate_hz * static_cast<double>(hot_.size()))(hot_rng_);
   }
 }
 
@@ -47,8 +60,6 @@ void EventSimulator::step_pixel(int x, int y, float value, Nanoseconds t_from, N
     reference += sign * threshold;
     const double fraction = std::clamp((reference - from) / slope, 0.0, 1.0);
     const Nanoseconds stamp = round_to_microsecond(t_from + static_cast<Nanoseconds>(std::llround(fraction * dt)));
-    if (stamp - last_event_[i] < settings_.refractory) continue;
-    last_event_[i] = stamp;
     out.push_back({stamp, static_cast<std::uint16_t>(x), static_cast<std::uint16_t>(y), static_cast<std::uint8_t>(up ? 1 : 0)});
   }
 }
@@ -61,17 +72,41 @@ void EventSimulator::step_region(int x0, int y0, int x1, int y1, const float* va
 }
 
 void EventSimulator::add_noise(Nanoseconds t_to, Events& out) {
-  if (settings_.noise_rate_hz <= 0) return;
   const double end_s = to_seconds(t_to);
-  std::exponential_distribution<double> gap(settings_.noise_rate_hz * width_ * height_);
-  std::uniform_int_distribution<int> pixel(0, width_ * height_ - 1);
-  while (next_noise_s_ <= end_s) {
-    const int i = pixel(noise_rng_);
-    const auto polarity = static_cast<std::uint8_t>(noise_rng_() >> 63);
-    out.push_back({round_to_microsecond(from_seconds(next_noise_s_)), static_cast<std::uint16_t>(i % width_),
-                   static_cast<std::uint16_t>(i / width_), polarity});
-    next_noise_s_ += gap(noise_rng_);
+  auto emit = [&](double t_s, int i, std::mt19937_64& rng) {
+    const auto polarity = static_cast<std::uint8_t>(rng() >> 63);
+    out.push_back({round_to_microsecond(from_seconds(t_s)), static_cast<std::uint16_t>(i % width_), static_cast<std::uint16_t>(i / width_),
+                   polarity});
+  };
+  if (settings_.noise_rate_hz > 0) {
+    std::exponential_distribution<double> gap(settings_.noise_rate_hz * width_ * height_);
+    std::uniform_int_distribution<int> pixel(0, width_ * height_ - 1);
+    while (next_noise_s_ <= end_s) {
+      emit(next_noise_s_, pixel(noise_rng_), noise_rng_);
+      next_noise_s_ += gap(noise_rng_);
+    }
   }
+  // The hot pixels together are one Poisson process of rate count * rate, each event going to one
+  // of them at random: the same as one process of `rate` per hot pixel.
+  if (!hot_.empty() && settings_.hot_pixel_rate_hz > 0) {
+    std::exponential_distribution<double> gap(settings_.hot_pixel_rate_hz * static_cast<double>(hot_.size()));
+    std::uniform_int_distribution<std::size_t> which(0, hot_.size() - 1);
+    while (next_hot_s_ <= end_s) {
+      emit(next_hot_s_, hot_[which(hot_rng_)], hot_rng_);
+      next_hot_s_ += gap(hot_rng_);
+    }
+  }
+}
+
+void EventSimulator::apply_refractory(Events& events, std::size_t first) {
+  auto kept = events.begin() + static_cast<std::ptrdiff_t>(first);
+  for (auto e = kept; e != events.end(); ++e) {
+    Nanoseconds& last = last_event_[static_cast<std::size_t>(e->y) * static_cast<std::size_t>(width_) + e->x];
+    if (e->t - last < settings_.refractory) continue;
+    last = e->t;
+    *kept++ = *e;
+  }
+  events.erase(kept, events.end());
 }
 
 void EventSimulator::step(const std::vector<float>& log_image, Nanoseconds t, Events& out) {
@@ -79,6 +114,7 @@ void EventSimulator::step(const std::vector<float>& log_image, Nanoseconds t, Ev
   step_region(0, 0, width_, height_, log_image.data(), t_previous_, t, out);
   add_noise(t, out);
   sort_events(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+  apply_refractory(out, first);
   t_previous_ = t;
 }
 

@@ -49,7 +49,7 @@ std::vector<std::uint8_t> log_to_8bit(const std::vector<float>& log_image, float
   return out;
 }
 
-SimResult simulate(const SimConfig& config) {
+SimResult simulate(const SimConfig& config, const EventSink& sink) {
   SimResult result;
   const BuiltScene built = build_scene(config.scene, stream_seed(config.seed, 1));
   const Motion motion = make_motion(config, built);
@@ -105,7 +105,6 @@ SimResult simulate(const SimConfig& config) {
   std::vector<std::int64_t> mask_owner(slots);  // which (chunk, tile) a cached mask belongs to
   std::int64_t owner = 0;
   Events pending;
-  result.events.reserve(static_cast<std::size_t>(config.duration_s * 1e6));
   std::size_t samples = 0;
   for (Nanoseconds chunk_start = 0; chunk_start < duration; chunk_start += chunk) {
     const Nanoseconds chunk_end = std::min(duration, chunk_start + chunk);
@@ -156,23 +155,46 @@ SimResult simulate(const SimConfig& config) {
       }
     }
     pixels.add_noise(chunk_end, pending);
+    sort_events(pending.begin(), pending.end());
+    pixels.apply_refractory(pending, 0);
+    // A blackout loses events after the pixels made them (their refractory state goes on).
     if (!config.blackouts.empty()) {
       pending.erase(std::remove_if(pending.begin(), pending.end(), [&](const Event& e) { return in_blackout(config.blackouts, e.t); }),
                     pending.end());
     }
-    sort_events(pending.begin(), pending.end());
-    result.events.insert(result.events.end(), pending.begin(), pending.end());
+    result.event_count += pending.size();
+    for (const Event& e : pending) result.on_count += e.polarity;
+    if (!pending.empty()) sink(pending.data(), pending.size());
   }
   result.renders = samples;
 
-  // Intensity frames at the APS rate, exposed for the first frame's median.
+  // APS frames at the APS rate. Each integrates the linear intensity over its exposure, centred on
+  // its stamp (motion blur), from renders spaced so that the image moves by about 2 pixels between
+  // two of them (at most 8 renders: each costs as much as ~40k event-model samples): the flow is
+  // bounded by the rotation (1.5 f |omega|, for the wide corners) plus the translation over half
+  // the scene distance (the nearest surfaces). 8-bit around the first frame's median.
+  const Nanoseconds exposure = from_seconds(config.image_exposure_s);
+  const double focal = std::max(config.camera.fx, config.camera.fy);
   std::vector<float> image;
+  std::vector<double> exposed;
   float reference = 0;
   for (std::int64_t k = 0;; ++k) {
     const Nanoseconds ti = from_seconds(static_cast<double>(k) / config.image_rate_hz);
     if (ti > duration) break;
-    const CameraState s = state_at(ti);
-    renderer.render(s.R, s.p, image);
+    const CameraState centre = state_at(ti);
+    const double flow_px =
+        focal * (1.5 * centre.omega_cam().norm() + centre.v.norm() / (0.5 * config.scene.distance_m)) * config.image_exposure_s;
+    const int exposure_samples = static_cast<int>(std::clamp(std::ceil(flow_px / 2), 1.0, 8.0));
+    result.image_renders += static_cast<std::size_t>(exposure_samples);
+    exposed.assign(static_cast<std::size_t>(width * height), 0.0);
+    for (int j = 0; j < exposure_samples; ++j) {
+      const double offset = (j + 0.5) / exposure_samples - 0.5;
+      const Nanoseconds t = std::clamp<Nanoseconds>(ti + std::llround(offset * static_cast<double>(exposure)), 0, duration);
+      const CameraState s = exposure_samples == 1 ? centre : state_at(t);
+      renderer.render(s.R, s.p, image);
+      for (std::size_t i = 0; i < image.size(); ++i) exposed[i] += std::exp(static_cast<double>(image[i]));
+    }
+    for (std::size_t i = 0; i < image.size(); ++i) image[i] = static_cast<float>(std::log(exposed[i] / exposure_samples));
     if (k == 0) reference = median(image);
     result.image_times.push_back(ti);
     result.images.push_back(log_to_8bit(image, reference));
@@ -196,9 +218,14 @@ SimResult simulate(const SimConfig& config) {
   return result;
 }
 
-void write_sequence(const SimConfig& config, const SimResult& result, const std::filesystem::path& dir) {
-  std::filesystem::create_directories(dir / "images");
-  io::write_events(dir / "events.txt", result.events);
+SimResult simulate(const SimConfig& config, Events& events) {
+  return simulate(config, [&](const Event* chunk, std::size_t count) { events.insert(events.end(), chunk, chunk + count); });
+}
+
+namespace {
+
+// Everything of the ECD layout but events.txt.
+void write_sequence_files(const SimConfig& config, const SimResult& result, const std::filesystem::path& dir) {
   io::write_imu(dir / "imu.txt", result.imu);
   io::write_tum(dir / "groundtruth.txt", result.groundtruth);
   io::write_calib(dir / "calib.txt", config.camera);
@@ -233,7 +260,9 @@ void write_sequence(const SimConfig& config, const SimResult& result, const std:
   }
   const auto& e = config.events;
   j["events"] = {{"contrast_on", e.contrast_on},   {"contrast_off", e.contrast_off}, {"contrast_sigma", e.contrast_sigma},
-                 {"refractory_s", to_seconds(e.refractory)}, {"noise_rate_hz", e.noise_rate_hz}};
+                 {"refractory_s", to_seconds(e.refractory)}, {"noise_rate_hz", e.noise_rate_hz}, {"hot_pixels", e.hot_pixels},
+                 {"hot_pixel_rate_hz", e.hot_pixel_rate_hz}};
+  j["images"] = {{"rate_hz", config.image_rate_hz}, {"exposure_s", config.image_exposure_s}};
   j["sampling"] = {{"max_log_change", config.max_log_change}, {"min_dt_s", config.min_dt_s}, {"max_dt_s", config.max_dt_s}};
   j["blackout"] = nlohmann::json::array();
   for (const Interval& b : config.blackouts) j["blackout"].push_back({{"start_s", to_seconds(b.start)}, {"end_s", to_seconds(b.end)}});
@@ -251,9 +280,20 @@ void write_sequence(const SimConfig& config, const SimResult& result, const std:
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) body.push_back(config.body_T_cam(r, c));
   j["body_T_cam"] = body;
-  j["counts"] = {{"events", result.events.size()}, {"renders", result.renders}, {"imu", result.imu.size()},
-                 {"groundtruth", result.groundtruth.size()}, {"images", result.images.size()}};
+  j["counts"] = {{"events", result.event_count}, {"on_events", result.on_count}, {"renders", result.renders}, {"image_renders", result.image_renders},
+                 {"imu", result.imu.size()}, {"groundtruth", result.groundtruth.size()}, {"images", result.images.size()}};
   write_file_atomic(dir / "sim.json", j.dump(2) + "\n");
+}
+
+}  // namespace
+
+SimResult render_sequence(const SimConfig& config, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "images");
+  io::EventsWriter events(dir / "events.txt");
+  const SimResult result = simulate(config, [&](const Event* chunk, std::size_t count) { events.append(chunk, count); });
+  write_sequence_files(config, result, dir);
+  events.commit();
+  return result;
 }
 
 }  // namespace es::sim

@@ -36,7 +36,7 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
     const std::optional<double> duration =
         sequence.sim_duration_s > 0 ? std::optional<double>(sequence.sim_duration_s) : std::nullopt;
     const sim::SimConfig config = sim::load_sim_config(sequence.path, std::nullopt, duration);
-    sim::write_sequence(config, sim::simulate(config), dir);
+    sim::render_sequence(config, dir);
     write_file_atomic(done, sequence.path.string() + "\n");
   }
   ::close(fd);

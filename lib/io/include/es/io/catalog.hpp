@@ -28,6 +28,9 @@ struct SensorInfo {
   Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();
   ImuNoise imu;         ///< what the estimator assumes (VINS tuning, inflated for unmodelled errors)
   ImuNoise imu_sensor;  ///< what the device does (datasheet), which es-sim draws; defaults to `imu`
+  /// imu_sensor.time_offset_s: how far the device's IMU stamps lag the events (t_imu = t_cam +
+  /// offset), which es-sim draws; the estimator's td is separate.
+  double imu_sensor_time_offset_s = 0.0;
   double td_s = 0.0;
   bool estimate_td = false;
   double groundtruth_rate_hz = 200;

@@ -7,10 +7,12 @@
 //              rotation_amplitude_deg, f_start_hz, f_end_hz, ramp_s}
 //          or {type: replay, file: PATH, knot_spacing_s, smoothing}; PATH relative to the config,
 //             or starting with "${ES_SHARED_DIR}" or "shared:" for es::shared_dir()
-//   events:   {contrast_on, contrast_off, contrast_sigma, refractory_s, noise_rate_hz}
+//   events:   {contrast_on, contrast_off, contrast_sigma, refractory_s, noise_rate_hz, hot_pixels,
+//              hot_pixel_rate_hz}
 //   sampling: {max_log_change (fraction of the smaller mean threshold), min_dt_s, max_dt_s}
-//   images:   {rate_hz}
-//   imu:      {rate_hz, acc_n, gyr_n, acc_w, gyr_w, noise, time_offset_s,
+//   images:   {rate_hz, exposure_s}
+//   imu:      {rate_hz, acc_n, gyr_n, acc_w, gyr_w, noise, time_offset_s (default: the sensor's
+//              imu_sensor.time_offset_s, 2.5 ms behind the events on the DAVIS240C),
 //              acc_bias: [x,y,z] | acc_bias_sigma, gyr_bias: [x,y,z] | gyr_bias_sigma}
 //   blackout: [{start_s, end_s}, ...]   no events in [start, end)
 #include <cstdint>
@@ -51,6 +53,7 @@ struct SimConfig {
   double max_log_change = 0.5;  ///< per render step, as a fraction of min(contrast_on, contrast_off)
   double min_dt_s = 2e-5, max_dt_s = 1e-2;
   double image_rate_hz = 24;
+  double image_exposure_s = 0.01;  ///< APS exposure, centred on each frame's stamp (motion blur)
   ImuSettings imu;
   double acc_bias_sigma = 0.02, gyr_bias_sigma = 0.002;  ///< used when no bias vector is given
   std::optional<Eigen::Vector3d> acc_bias, gyr_bias;
