@@ -106,8 +106,8 @@ RealismResult run_realism_case(const RealismCases& cases, const RealismCase& whi
   config.duration_s = result.twin_time_s - config.start_s;
   if (!(config.duration_s > 0)) throw InputError(cases.file.string(), "case " + which.sample + ": a twin time after 0 s");
   result.twin_motion = config.motion_type;
-  const sim::SimResult sim = sim::simulate(config);
-  const Events& twin = sim.events;
+  Events twin;
+  sim::simulate(config, twin);
   if (twin.size() < n) {
     throw InputError(which.twin_config.string(), "the twin gives only " + std::to_string(twin.size()) + " events in " +
                                                      std::to_string(config.duration_s) + " s before " +
