@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/accumulator/compare.hpp"
 #include "es/accumulator/frame_directory.hpp"
 #include "es/core/atomic_file.hpp"
@@ -56,14 +57,10 @@ int main(int argc, char** argv) {
     app.add_option("--end", end_text, "last frame time, seconds (default: last event)");
     app.add_option("--width", width, "sensor width when SEQ_DIR is not a catalog sequence (default 240)");
     app.add_option("--height", height, "sensor height when SEQ_DIR is not a catalog sequence (default 180)");
-    app.add_option("--sequences", catalog_file, "catalog (sequences.yaml)");
+    es::add_catalog_flag(app, catalog_file);
     app.add_option("--compare", compare_file, "YAML list of labelled settings: writes OUT/compare.png instead");
     app.add_option("--at", at_text, "with --compare: comma-separated times in seconds, e.g. 1.0,2.5");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     if (!compare_file.empty() && at_text.empty()) throw es::InputError("--at", "--compare needs --at TIMES");
 
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
@@ -119,7 +120,7 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_flag("--json", pair.json, "print JSON");
   app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");
-  app.add_option("--sequences", sequences_yaml, "the catalog (sequences.yaml)");
+  es::add_catalog_flag(app, sequences_yaml);
   app.add_option("--table1", table1_csv,
                  "print Table 1 from a results CSV (sequence,mean_position_error_pct,mean_yaw_error_deg_per_m)");
   app.add_flag("--table2", table2, "print Table 2 (accumulator settings) from the catalog");
@@ -130,7 +131,7 @@ int main(int argc, char** argv) {
   app.add_option("-j,--jobs", paper_jobs, "with --paper: parallel run processes")->check(CLI::PositiveNumber);
   app.add_flag("--markdown", markdown, "tables as Markdown (default)");
   app.add_flag("--csv", csv_table, "CSV output: one header and row for a pair, or the table as CSV");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
   return es::run_tool("es-eval", [&] {
     const es::io::Catalog catalog = es::io::Catalog::load(sequences_yaml);

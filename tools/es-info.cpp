@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
@@ -59,8 +60,8 @@ int main(int argc, char** argv) {
     app.add_option("--cache-dir", cache_dir, "binary event cache directory (default: user cache dir/events)");
     app.add_option("--width", width, "sensor width (default: the catalog sensor of SEQ_DIR's name, else 240)");
     app.add_option("--height", height, "sensor height (default: the catalog sensor of SEQ_DIR's name, else 180)");
-    app.add_option("--sequences", sequences_yaml, "catalog of sequences and sensors")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+    es::add_catalog_flag(app, sequences_yaml)->capture_default_str();
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
     const es::io::Catalog catalog = es::io::Catalog::load(sequences_yaml);
     const es::io::SequenceEntry* entry = es::io::catalog_entry_for(dir, catalog);

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/tool.hpp"
 #include "es/sim/simulate.hpp"
@@ -18,11 +19,7 @@ int main(int argc, char** argv) {
     app.add_option("--out", out_dir, "output sequence directory")->required();
     app.add_option("--duration", duration, "seconds to render (default: the configuration's duration_s)");
     app.add_option("--seed", seed, "random seed (default: the configuration's seed)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : es::kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
     const es::sim::SimResult result = es::sim::simulate(config);
     es::sim::write_sequence(config, result, out_dir);

@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
@@ -72,7 +73,7 @@ int main(int argc, char** argv) {
     CLI::App app{"es-sweep: sweep accumulator and estimator settings over sequences, reproduce the paper, gate regressions"};
     app.require_subcommand(0, 1);
     std::string catalog_file = default_sequences_yaml().string();
-    app.add_option("--catalog", catalog_file, "sequences.yaml")->capture_default_str();
+    es::add_catalog_flag(app, catalog_file)->capture_default_str();
 
     std::string grid_file, out_dir, runner_name = "pipeline", shard, data_root;
     int jobs = 1;
@@ -124,11 +125,7 @@ int main(int argc, char** argv) {
 
     CLI::App* info_cmd = app.add_subcommand("info", "this build's version (part of every run key)");
 
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     if (*info_cmd) {
       std::cout << "version " << es_version() << "\n";
       return 0;

@@ -13,16 +13,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "es/accumulator/frame_generator.hpp"
-#include "es/accumulator/settings.hpp"
-#include "es/core/error.hpp"
+#include "es/core/cli.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
-#include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
-#include "es/io/yaml.hpp"
-#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 
 int main(int argc, char** argv) {
@@ -40,44 +35,28 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"events", "images"}));
     app.add_option("--output-frame", output_frame, "camera (as ECD ground truth) or body (IMU)")
         ->check(CLI::IsMember({"camera", "body"}));
-    app.add_option("--sequences", catalog_file, "catalog (sequences.yaml)");
+    es::add_catalog_flag(app, catalog_file);
     app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
     app.add_flag("--json", json, "print a JSON summary on stdout");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
-    const std::filesystem::path dir(sequence_dir);
-    const es::vio::VioSequence input =
-        es::vio::read_vio_sequence(catalog, dir, frames_kind, es::vio::read_vio_overrides(vio_file), vio_file);
-    const es::io::Sequence& sequence = input.sequence;
-    const es::vio::VioConfig& config = input.config;
-
-    es::vio::FrameSource source;
-    std::unique_ptr<es::accumulator::FrameGenerator> generator;
-    if (frames_kind == "events") {
-      es::accumulator::AccumulatorSettings settings = es::accumulator::settings_for_directory(catalog, sequence_dir);
-      if (!settings_file.empty()) settings = es::accumulator::load_settings_file(settings_file, settings);
-      if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");
-      generator = std::make_unique<es::accumulator::FrameGenerator>(settings, sequence.events, sequence.width,
-                                                                     sequence.height);
-      source = es::vio::event_frame_source(*generator);
-    } else {
-      source = es::vio::image_frame_source(sequence.images);
-    }
+    const es::vio::RunSettings settings = es::vio::resolve(
+        catalog, es::vio::sequence_for_directory(catalog, sequence_dir),
+        es::vio::overrides_from_files(es::vio::parse_frame_kind(frames_kind, "--frames"), settings_file, vio_file));
+    const es::vio::VioInput input = es::vio::load_run(settings, sequence_dir);
 
     const bool terminal = isatty(STDERR_FILENO);
     int last_percent = -1;
-    const es::vio::VioRunResult result = es::vio::run_vio(config, source, sequence.imu, [&](double done) {
+    es::vio::RunOptions options;
+    options.progress = [&](double done) {
       const int percent = static_cast<int>(done * 100);
       if (terminal && percent != last_percent) {
         std::fprintf(stderr, "\res-vio: %3d%%", percent);
         last_percent = percent;
       }
-    });
+    };
+    const es::vio::VioRunResult result = es::vio::run(input, options);
     if (terminal) std::fprintf(stderr, "\n");
     for (const std::string& failure : result.stats.failures) std::cerr << "es-vio: failure at " << failure << "\n";
 

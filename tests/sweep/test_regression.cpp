@@ -50,7 +50,7 @@ TEST(Regression, AWrongEventContributionFailsTheGate) {
   EXPECT_TRUE(report.regressed);
   EXPECT_EQ(report.table.rows[0][5], "REGRESSION");
   // A failed run is a regression too.
-  options.overrides = {"accumulator.event_contribution=-1"};  // the fake cannot initialize with it
+  options.overrides = {"accumulator.event_contribution=0.95"};  // the fake cannot initialize with it
   const RegressionReport failed = run_regression(options, catalog(), kFake);
   EXPECT_TRUE(failed.regressed);
   EXPECT_NE(failed.table.rows[0][5].find("failed: no initialization"), std::string::npos) << failed.table.rows[0][5];
@@ -61,6 +61,9 @@ TEST(Regression, OverridesAreValidatedLikeGridKeys) {
   options.overrides = {"accumulator.event_contributions=0.01"};
   EXPECT_THROW(run_regression(options, catalog(), kFake), InputError);
   options.overrides = {"event_contribution"};
+  EXPECT_THROW(run_regression(options, catalog(), kFake), InputError);
+  // A known key with a bad value is caught at plan time too, before any run.
+  options.overrides = {"accumulator.event_contribution=-1"};
   EXPECT_THROW(run_regression(options, catalog(), kFake), InputError);
 }
 

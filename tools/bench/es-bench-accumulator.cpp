@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/accumulator/frame_generator.hpp"
 #include "es/core/tool.hpp"
 #include "bench_timing.hpp"
@@ -52,11 +53,7 @@ int main(int argc, char** argv) {
     app.add_option("--events", count, "synthetic events (about 1 M per second of stream)");
     app.add_option("--repeats", repeats, "runs per figure; the fastest is printed");
     app.add_option("--window", window, "event_window_size N for frame production");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::Events events = sweeping_edges(count, 42);
     std::printf("%zu events, %.1f s of stream, %dx%d\n", events.size(), es::to_seconds(events.back().t), kWidth,
                 kHeight);

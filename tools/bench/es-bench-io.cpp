@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_timing.hpp"
+#include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/event_cache.hpp"
 #include "es/io/events_text.hpp"
@@ -56,7 +57,7 @@ int main(int argc, char** argv) {
     app.add_option("--events", count, "number of synthetic events")->capture_default_str();
     app.add_option("--repeats", repeats, "runs per figure; the best is printed")->capture_default_str();
     app.add_option("--work-dir", work, "scratch directory (removed afterwards)")->capture_default_str();
-    CLI11_PARSE(app, argc, argv);
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
     std::filesystem::create_directories(work);
     const auto events_txt = work / "events.txt";

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "bench_timing.hpp"
@@ -28,11 +29,7 @@ int main(int argc, char** argv) {
     app.add_option("--twins", twins, "twin configurations of configs/sim/ (names without .yaml)");
     app.add_option("--duration", duration, "seconds to render per twin");
     app.add_flag("--keep", keep, "keep the rendered sequences");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : es::kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     std::printf("%-16s %8s %10s %10s %9s %9s %12s %12s %8s\n", "twin", "seconds", "events", "renders", "sim_cpu_s", "write_s",
                 "wall_s", "events/s", "x_real");
     for (const std::string& twin : twins) {

@@ -8,23 +8,16 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
-#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <Eigen/SVD>
 #include <nlohmann/json.hpp>
 
-#include "es/accumulator/frame_generator.hpp"
-#include "es/accumulator/settings.hpp"
-#include "es/core/error.hpp"
+#include "es/core/cli.hpp"
 #include "es/core/so3.hpp"
 #include "es/core/tool.hpp"
-#include "es/io/catalog.hpp"
-#include "es/io/sequence.hpp"
 #include "es/vio/estimator.hpp"
-#include "es/vio/feature_tracker.hpp"
-#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 
 namespace {
@@ -138,60 +131,46 @@ int main(int argc, char** argv) {
     app.add_option("--frames", frames_kind, "events (accumulated, catalog settings) or images")
         ->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const std::filesystem::path dir(sequence_dir);
-    const es::vio::VioSequence input = es::vio::read_vio_sequence(catalog, dir, frames_kind,
-                                                            es::vio::read_vio_overrides(vio_file), vio_file, true);
-    const es::io::Sequence& sequence = input.sequence;
-    const es::vio::VioConfig& config = input.config;
+    const es::vio::RunSettings settings =
+        es::vio::resolve(catalog, es::vio::sequence_for_directory(catalog, dir),
+                         es::vio::overrides_from_files(es::vio::parse_frame_kind(frames_kind, "--frames"), "", vio_file));
+    const es::vio::VioInput input = es::vio::load_run(settings, dir, true);
 
-    std::unique_ptr<es::accumulator::FrameGenerator> generator;
-    es::vio::FrameSource next_frame;
-    if (frames_kind == "events") {
-      generator = std::make_unique<es::accumulator::FrameGenerator>(
-          es::accumulator::settings_for_directory(catalog, dir), sequence.events, sequence.width, sequence.height);
-      next_frame = es::vio::event_frame_source(*generator);
-    } else {
-      next_frame = es::vio::image_frame_source(sequence.images);
-    }
-
-    es::vio::FeatureTracker tracker(config.camera, es::vio::tracker_options_for(config));
-    es::vio::Estimator estimator(config);
-    std::size_t next_imu = 0;
-    es::vio::FrameInput frame;
-    es::Nanoseconds first_t = -1;
+    // The run stops at the frame whose initialize() succeeded; until then every failed attempt is
+    // counted by its reason's text up to its first digit, so that attempts failing alike count together.
     std::map<std::string, int> failures;
     int last_attempts = 0;
-    while (!estimator.initialized() && next_frame(frame)) {
-      if (first_t < 0) first_t = frame.t;
-      const es::vio::FeatureFrame features = tracker.track(frame.t, frame.gray);
-      es::vio::feed_frame(estimator, features, sequence.imu, next_imu);
-      if (estimator.timing().initialization_attempts > last_attempts && !estimator.initialized()) {
-        // The reason's text up to its first digit, so that attempts failing alike count together.
-        const std::string& why = estimator.init_failure();
-        ++failures[why.substr(0, why.find_first_of("0123456789"))];
-      }
-      last_attempts = estimator.timing().initialization_attempts;
-    }
-    const es::vio::EstimatorTiming& timing = estimator.timing();
+    bool initialized = false;
+    std::string init_failure;
+    es::vio::EstimatorTiming timing;
+    es::vio::InitialWindow initial;
+    es::vio::RunOptions options;
+    options.observer = [&](const es::vio::Estimator& estimator) {
+      initialized = estimator.initialized();
+      init_failure = estimator.init_failure();
+      timing = estimator.timing();
+      if (timing.initialization_attempts > last_attempts && !initialized)
+        ++failures[init_failure.substr(0, init_failure.find_first_of("0123456789"))];
+      last_attempts = timing.initialization_attempts;
+      if (initialized) initial = estimator.initial_window();
+      return !initialized;
+    };
+    const es::vio::VioRunResult result = es::vio::run(input, options);
     std::cout << "attempts: " << timing.initialization_attempts << ", " << timing.initialization_ms << " ms in total\n";
     for (const auto& [why, count] : failures) std::cout << "  failed " << count << "x: " << why << "...\n";
-    if (!estimator.initialized()) {
-      std::cout << "not initialized (" << estimator.init_failure() << ")\n";
+    if (!initialized) {
+      std::cout << "not initialized (" << init_failure << ")\n";
       return 1;
     }
-    std::cout << "initialized at " << es::to_seconds(frame.t - first_t) << " s\n";
+    std::cout << "initialized at " << result.stats.initialized_at_s << " s\n";
     bool bg_known = false;
     const Eigen::Vector3d bg_true = true_gyr_bias(dir, bg_known);
-    const es::vio::InitialWindow& initial = estimator.initial_window();
     std::cout << "alignment: scale relative std " << initial.scale_relative_std << ", unconstrained |g| "
               << initial.unrefined_gravity_norm << " m/s^2\n";
-    report(initial.frames, sequence.groundtruth, config.body_T_cam, bg_true, bg_known);
+    report(initial.frames, input.sequence.groundtruth, input.settings.vio.body_T_cam, bg_true, bg_known);
     return 0;
   });
 }

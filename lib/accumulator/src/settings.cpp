@@ -134,13 +134,17 @@ AccumulatorSettings settings_for_directory(const io::Catalog& catalog, const std
   return settings_for_unknown_sequence(catalog);
 }
 
-AccumulatorSettings load_settings_file(const std::filesystem::path& path, const AccumulatorSettings& base) {
+YAML::Node read_settings_file(const std::filesystem::path& path) {
   const std::string file = path.string();
   const YAML::Node root = io::load_yaml_file(path);
   if (!root || root.IsNull()) throw InputError(file, "empty settings file: expected a map with the key 'accumulator'");
   io::yaml_check_keys(file, root, {"accumulator"}, "settings file");
   if (!root["accumulator"]) throw InputError(file, "expected the top-level key 'accumulator'");
-  return settings_from_yaml(root["accumulator"], file, base);
+  return root["accumulator"];
+}
+
+AccumulatorSettings load_settings_file(const std::filesystem::path& path, const AccumulatorSettings& base) {
+  return settings_from_yaml(read_settings_file(path), path.string(), base);
 }
 
 YAML::Node to_yaml(const AccumulatorSettings& s) {

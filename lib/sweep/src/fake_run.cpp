@@ -20,8 +20,9 @@ RunOutcome fake_run(const RunSpec& run, RunContext& context) {
   const double window = setting_or(accumulator, "event_window_size", 10000);
   context.log << "fake run: contribution " << contribution << ", window " << window << "\n";
   RunOutcome outcome;
-  if (contribution <= 0) {
-    outcome.reason = "no initialization (fake: event_contribution <= 0)";
+  // Settings are validated at plan time, so the fake fails on a valid but saturating value.
+  if (contribution <= 0 || contribution >= 0.9) {
+    outcome.reason = "no initialization (fake: event_contribution <= 0 or >= 0.9)";
     return outcome;
   }
   // A bowl with its minimum at the paper's typical setting, plus a small per-sequence offset from

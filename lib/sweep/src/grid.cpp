@@ -6,7 +6,7 @@
 
 #include "es/core/error.hpp"
 #include "es/io/yaml.hpp"
-#include "es/vio/run.hpp"
+#include "es/vio/vio_config.hpp"
 
 namespace es::sweep {
 namespace {

@@ -9,11 +9,8 @@
 #include "es/sweep/results.hpp"
 #include "es/sweep/sha256.hpp"
 
-#include "es/accumulator/frame_generator.hpp"
-#include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/io/sequence.hpp"
-#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 #include "es/sim/config.hpp"
 #include "es/sim/simulate.hpp"
@@ -51,24 +48,11 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
   const std::filesystem::path dir = run.sequence.source == SequenceSource::sim
                                         ? materialize_sim_twin(run.sequence, sim_cache_dir)
                                         : run.sequence.path;
-  const io::SensorInfo& sensor = catalog.sensor(run.sequence.sensor);
-  io::ReadOptions read;
-  read.width = sensor.width;
-  read.height = sensor.height;
-  read.require_events = read.require_imu = read.require_groundtruth = true;
-  const io::Sequence sequence = io::read_sequence(dir, read);
+  const vio::VioInput input = vio::load_run(resolve_run(catalog, run), dir, true);
+  const io::Sequence& sequence = input.sequence;
   context.log << "sequence " << dir.string() << ": " << sequence.events.size() << " events, " << sequence.imu.size()
               << " IMU samples, " << sequence.groundtruth.size() << " ground-truth poses\n";
-
-  const std::string settings_file = (context.run_dir / "settings.yaml").string();
-  const accumulator::AccumulatorSettings accumulator_settings = accumulator::settings_from_yaml(
-      json_to_yaml(run.settings.at("accumulator")), settings_file, accumulator::AccumulatorSettings{});
-  const vio::VioConfig vio_config =
-      vio::make_vio_config(catalog, run.sequence.sensor, json_to_yaml(run.settings.at("vio")), settings_file);
-
-  accumulator::FrameGenerator frames(accumulator_settings, sequence.events, sequence.width, sequence.height);
-  const vio::FrameSource source = vio::event_frame_source(frames);
-  const vio::VioRunResult result = vio::run_vio(vio_config, source, sequence.imu);
+  const vio::VioRunResult result = vio::run(input);
   context.log << "estimator: " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
               << "initialized at " << result.stats.initialized_at_s << " s, " << result.stats.reinitializations
               << " reinitializations, real-time factor " << result.stats.realtime_factor << "\n";

@@ -9,6 +9,7 @@
 #include "es/core/text_file.hpp"
 #include "es/io/yaml.hpp"
 #include "es/sweep/sha256.hpp"
+#include "es/vio/run_settings.hpp"
 
 #ifndef ES_VERSION
 #define ES_VERSION "unknown"
@@ -34,7 +35,65 @@ json sequence_to_json(const SequenceRef& s) {
           {"sim_duration_s", s.sim_duration_s}, {"sensor", s.sensor}};
 }
 
+struct Overrides {
+  YAML::Node accumulator;
+  YAML::Node vio;
+};
+
+using Combination = std::vector<std::pair<std::string, YAML::Node>>;
+
+/// The sequence's catalog accumulator settings, then the grid's base, then the combination's values.
+Overrides overrides_for(const Grid& grid, const io::SequenceEntry& entry, const Combination& combination) {
+  Overrides o{io::yaml_merge(entry.accumulator, grid.base_accumulator), YAML::Clone(grid.base_vio)};
+  for (const auto& [key, value] : combination) {
+    const auto dot = key.find('.');
+    (key.compare(0, dot, "accumulator") == 0 ? o.accumulator : o.vio)[key.substr(dot + 1)] = YAML::Clone(value);
+  }
+  return o;
+}
+
+vio::RunSettings resolve_overrides(const io::Catalog& catalog, const std::string& sequence, const Overrides& o,
+                                   const std::string& file) {
+  vio::RunOverrides overrides;
+  overrides.accumulator = o.accumulator;
+  overrides.vio = o.vio;
+  overrides.accumulator_file = overrides.vio_file = file;
+  return vio::resolve(catalog, sequence, overrides);
+}
+
+json to_json(const vio::RunSettings& settings) { return yaml_to_json(vio::to_yaml(settings)); }
+
+/// The resolved settings of one combination. A bad value is an InputError naming the grid file, the
+/// axis and the value (found by resolving each of the combination's values alone over the base).
+json resolve_combination(const Grid& grid, const io::Catalog& catalog, const io::SequenceEntry& entry,
+                         const Combination& combination) {
+  const std::string file = grid.file.string();
+  try {
+    return to_json(resolve_overrides(catalog, entry.name, overrides_for(grid, entry, combination), file));
+  } catch (const InputError& error) {
+    for (const auto& single : combination) {
+      try {
+        resolve_overrides(catalog, entry.name, overrides_for(grid, entry, {single}), file);
+      } catch (const InputError& e) {
+        throw InputError(file, single.second.Mark().line + 1, single.second.Scalar(),
+                         "a valid value of axis " + single.first + " (" + e.what() + ")");
+      }
+    }
+    throw InputError(file, "the base settings for " + entry.name + " do not resolve: " + error.what());
+  }
+}
+
 }  // namespace
+
+vio::RunSettings resolve_run(const io::Catalog& catalog, const RunSpec& run) {
+  const std::string where = "sweep run " + run.id;
+  const Overrides o{json_to_yaml(run.settings.at("accumulator")), json_to_yaml(run.settings.at("vio"))};
+  const vio::RunSettings settings = resolve_overrides(catalog, run.sequence.name, o, where);
+  if (run.settings.contains("resolved") && to_json(settings) != run.settings.at("resolved")) {
+    throw InputError(where, "the catalog's settings changed since the sweep was planned: plan it again");
+  }
+  return settings;
+}
 
 std::string es_version() { return ES_VERSION; }
 
@@ -125,17 +184,13 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
       sequence.path = grid.data_root / name;
     }
     for (const auto& combination : all_combinations) {
-      YAML::Node accumulator = io::yaml_merge(entry.accumulator, grid.base_accumulator);
-      YAML::Node vio = YAML::Clone(grid.base_vio);
       RunSpec run;
-      for (const auto& [key, value] : combination) {
-        const auto dot = key.find('.');
-        (key.compare(0, dot, "accumulator") == 0 ? accumulator : vio)[key.substr(dot + 1)] = YAML::Clone(value);
-        run.swept.emplace_back(key, value.Scalar());
-      }
-      run.settings = {{"accumulator", yaml_to_json(accumulator)},
-                      {"vio", yaml_to_json(vio)},
-                      {"evaluation", yaml_to_json(catalog.evaluation())}};
+      const Overrides overrides = overrides_for(grid, entry, combination);
+      for (const auto& [key, value] : combination) run.swept.emplace_back(key, value.Scalar());
+      run.settings = {{"accumulator", yaml_to_json(overrides.accumulator)},
+                      {"vio", yaml_to_json(overrides.vio)},
+                      {"evaluation", yaml_to_json(catalog.evaluation())},
+                      {"resolved", resolve_combination(grid, catalog, entry, combination)}};
       run.index = plan.runs.size();
       run.sequence = sequence;
       run.key = run_key(sequence, run.settings, version + "/runner=" + runner);

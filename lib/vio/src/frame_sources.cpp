@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "es/core/error.hpp"
+#include "es/core/time.hpp"
 
 namespace es::vio {
 
@@ -40,6 +41,25 @@ FrameSource image_frame_source(const std::vector<io::ImageEntry>& images) {
     in.gray = cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE);
     if (in.gray.empty()) throw InputError(image.path.string(), "not a readable image");
     return true;
+  };
+}
+
+FrameSource memory_frame_source(const std::vector<FrameInput>& frames) {
+  auto next = std::make_shared<std::size_t>(0);
+  return [&frames, next](FrameInput& in) {
+    if (*next >= frames.size()) return false;
+    in = frames[(*next)++];
+    return true;
+  };
+}
+
+FrameSource first_seconds(FrameSource source, double seconds) {
+  if (seconds <= 0) return source;
+  auto first_t = std::make_shared<Nanoseconds>(-1);
+  return [source = std::move(source), seconds, first_t](FrameInput& in) {
+    if (!source(in)) return false;
+    if (*first_t < 0) *first_t = in.t;
+    return to_seconds(in.t - *first_t) <= seconds;
   };
 }
 

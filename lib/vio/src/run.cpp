@@ -1,109 +1,49 @@
 #include "es/vio/run.hpp"
 
 #include <chrono>
-#include <set>
 #include <sstream>
 
 #include "es/core/atomic_file.hpp"
 #include "es/core/error.hpp"
 #include "es/core/time.hpp"
-#include "es/io/sequence_sensor.hpp"
-#include "es/io/yaml.hpp"
+#include "es/accumulator/frame_generator.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
 #include "es/vio/stage_clock.hpp"
 
 namespace es::vio {
 
-const std::set<std::string>& vio_setting_keys() {
-  static const std::set<std::string> keys = {
-      "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
-      "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
-      "body_T_cam", "frame_rate_hz", "function_tolerance"};
-  return keys;
-}
-
-namespace {
-
-/// Applies the VINS-named keys of `map` (all optional) over `c`, validating ranges.
-void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
-  if (!map || map.IsNull()) return;
-  if (!map.IsMap()) io::yaml_fail(file, map, "estimator", "a map of estimator settings");
-  io::yaml_check_keys(file, map, vio_setting_keys(), "estimator");
-  auto positive = [&](const char* key, double value) {
-    if (!(value > 0)) io::yaml_fail(file, map[key], key, "a positive number");
-    return value;
-  };
-  if (map["max_cnt"]) c.max_cnt = static_cast<int>(positive("max_cnt", io::yaml_get<int>(file, map, "max_cnt")));
-  if (map["min_dist"]) c.min_dist = positive("min_dist", io::yaml_get<double>(file, map, "min_dist"));
-  if (map["F_threshold"]) c.F_threshold = positive("F_threshold", io::yaml_get<double>(file, map, "F_threshold"));
-  c.flow_back = io::yaml_get_or<bool>(file, map, "flow_back", c.flow_back);
-  if (map["keyframe_parallax"])
-    c.keyframe_parallax = positive("keyframe_parallax", io::yaml_get<double>(file, map, "keyframe_parallax"));
-  if (map["max_num_iterations"])
-    c.max_num_iterations =
-        static_cast<int>(positive("max_num_iterations", io::yaml_get<int>(file, map, "max_num_iterations")));
-  if (map["window_size"]) {
-    c.window_size = io::yaml_get<int>(file, map, "window_size");
-    if (c.window_size < 4) io::yaml_fail(file, map["window_size"], "window_size", "an integer of at least 4");
-  }
-  for (auto [key, field] : {std::pair<const char*, double*>{"acc_n", &c.acc_n}, {"gyr_n", &c.gyr_n},
-                            {"acc_w", &c.acc_w}, {"gyr_w", &c.gyr_w}, {"g_norm", &c.g_norm},
-                            {"frame_rate_hz", &c.frame_rate_hz}, {"function_tolerance", &c.function_tolerance}}) {
-    if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
-  }
-  c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
-  c.td = io::yaml_get_or<double>(file, map, "td", c.td);
-  if (map["body_T_cam"]) {
-    const std::vector<double> v = io::yaml_get<std::vector<double>>(file, map, "body_T_cam");
-    if (v.size() != 16) io::yaml_fail(file, map["body_T_cam"], "body_T_cam", "16 numbers (row-major 4x4)");
-    for (int r = 0; r < 4; ++r)
-      for (int col = 0; col < 4; ++col) c.body_T_cam(r, col) = v[4 * r + col];
-  }
-}
-
-}  // namespace
-
-VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
-                          const std::string& overrides_file) {
-  const io::SensorInfo& s = catalog.sensor(sensor);
-  if (!s.camera) throw InputError(catalog.file().string(), "sensor " + sensor + " has no camera calibration");
-  VioConfig c;
-  c.camera = *s.camera;
-  c.body_T_cam = s.body_T_cam;
-  c.acc_n = s.imu.acc_n;
-  c.gyr_n = s.imu.gyr_n;
-  c.acc_w = s.imu.acc_w;
-  c.gyr_w = s.imu.gyr_w;
-  c.g_norm = s.imu.g_norm;
-  c.td = s.td_s;
-  c.estimate_td = s.estimate_td;
-  apply_keys(c, catalog.estimator(), catalog.file().string());
-  apply_keys(c, overrides, overrides_file);
-  return c;
-}
-
-VioConfig vio_config_for_directory(const io::Catalog& catalog, const std::filesystem::path& seq_dir,
-                                   const YAML::Node& overrides, const std::string& overrides_file) {
-  const io::SequenceEntry* entry = io::catalog_entry_for(seq_dir, catalog);
-  return make_vio_config(catalog, entry ? entry->sensor : "DAVIS240C", overrides, overrides_file);
-}
-
-VioSequence read_vio_sequence(const io::Catalog& catalog, const std::filesystem::path& dir, const std::string& frames,
-                              const YAML::Node& overrides, const std::string& overrides_file,
-                              bool require_groundtruth) {
-  VioSequence out{vio_config_for_directory(catalog, dir, overrides, overrides_file), {}};
-  const io::SensorSize size = io::sensor_size_for(dir, catalog);
+VioInput load_run(const RunSettings& settings, const std::filesystem::path& dir, bool require_groundtruth) {
+  VioInput out{settings, {}};
   io::ReadOptions options;
-  options.width = size.width;
-  options.height = size.height;
-  options.load_events = options.require_events = frames == "events";
-  options.require_images = frames == "images";
+  options.width = settings.sensor.width;
+  options.height = settings.sensor.height;
+  options.load_events = options.require_events = settings.frames == FrameKind::events;
+  options.require_images = settings.frames == FrameKind::images;
   options.require_imu = true;
   options.require_groundtruth = require_groundtruth;
   out.sequence = io::read_sequence(dir, options);
-  if (out.sequence.calib) out.config.camera = *out.sequence.calib;
+  if (out.sequence.calib) out.settings.vio.camera = *out.sequence.calib;
+  if (settings.frames == FrameKind::events && out.sequence.events.empty())
+    throw InputError((dir / "events.txt").string(), "no events");
   return out;
+}
+
+VioRunResult run(const VioInput& input, const RunOptions& options) {
+  const io::Sequence& sequence = input.sequence;
+  if (input.settings.frames == FrameKind::events) {
+    accumulator::FrameGenerator generator(input.settings.accumulator, sequence.events, sequence.width, sequence.height);
+    return run_vio(input.settings.vio, first_seconds(event_frame_source(generator), options.max_seconds), sequence.imu,
+                   options);
+  }
+  if (!options.decode_images_first) {
+    return run_vio(input.settings.vio, first_seconds(image_frame_source(sequence.images), options.max_seconds),
+                   sequence.imu, options);
+  }
+  std::vector<FrameInput> images;
+  const FrameSource decode = first_seconds(image_frame_source(sequence.images), options.max_seconds);
+  for (FrameInput image; decode(image);) images.push_back(image);
+  return run_vio(input.settings.vio, memory_frame_source(images), sequence.imu, options);
 }
 
 TrackerOptions tracker_options_for(const VioConfig& config) {
@@ -113,12 +53,6 @@ TrackerOptions tracker_options_for(const VioConfig& config) {
   options.F_threshold = config.F_threshold;
   options.flow_back = config.flow_back;
   return options;
-}
-
-YAML::Node read_vio_overrides(const std::string& file) {
-  if (file.empty()) return YAML::Node();
-  const YAML::Node doc = io::load_yaml_file(file);
-  return doc["estimator"] ? doc["estimator"] : doc;
 }
 
 void write_states_csv(const std::string& file, const std::vector<VioFrameState>& states) {
@@ -135,7 +69,7 @@ void write_states_csv(const std::string& file, const std::vector<VioFrameState>&
 }
 
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
-                     const ProgressCallback& progress) {
+                     const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start_ms = thread_cpu_ms();
   FeatureTracker tracker(config.camera, tracker_options_for(config));
@@ -161,6 +95,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       features = tracker.track(frame.t, frame.gray);
     }
     feed_frame(estimator, features, imu, next_imu);
+    const bool go_on = !options.observer || options.observer(estimator);
     if (estimator.initialized()) {
       if (result.stats.initialized_at_s < 0) result.stats.initialized_at_s = to_seconds(frame.t - first_t);
       result.camera_trajectory.push_back(estimator.camera_pose());
@@ -168,7 +103,9 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       result.states.push_back({result.body_trajectory.back().t, estimator.velocity(), estimator.acc_bias(),
                                estimator.gyr_bias(), estimator.td()});
     }
-    if (progress && imu_end > first_t) progress(std::min(1.0, to_seconds(frame.t - first_t) / to_seconds(imu_end - first_t)));
+    if (options.progress && imu_end > first_t)
+      options.progress(std::min(1.0, to_seconds(frame.t - first_t) / to_seconds(imu_end - first_t)));
+    if (!go_on) break;
   }
   result.stats.keyframes = static_cast<std::size_t>(estimator.keyframes());
   result.stats.reinitializations = estimator.reinitializations();

@@ -51,6 +51,10 @@ AccumulatorSettings settings_for_unknown_sequence(const io::Catalog& catalog);
 /// settings_for_unknown_sequence.
 AccumulatorSettings settings_for_directory(const io::Catalog& catalog, const std::filesystem::path& sequence_dir);
 
+/// The accumulator: map of a settings file whose top-level key is `accumulator:` (any other
+/// top-level key is an error).
+YAML::Node read_settings_file(const std::filesystem::path& path);
+
 /// Loads a settings file whose top-level key is `accumulator:` and applies it over `base`.
 /// Any other top-level key is an error (a typo would otherwise be ignored).
 AccumulatorSettings load_settings_file(const std::filesystem::path& path, const AccumulatorSettings& base);

@@ -10,6 +10,7 @@
 
 #include "es/io/catalog.hpp"
 #include "es/sweep/grid.hpp"
+#include "es/vio/run_settings.hpp"
 
 namespace es::sweep {
 
@@ -28,7 +29,9 @@ struct RunSpec {
   std::string key;        ///< SHA-256 of identity, settings and version (hex)
   SequenceRef sequence;
   std::vector<std::pair<std::string, std::string>> swept;  ///< axis key -> value as written
-  /// Resolved settings: {"accumulator": {...}, "vio": {...}, "evaluation": {...}}.
+  /// {"accumulator": {...}, "vio": {...}} as the grid sets them over the catalog (the catalog's
+  /// accumulator settings included), "evaluation": {...}, and "resolved": every setting of the run as
+  /// vio::resolve() typed it at plan time (vio::to_yaml of the RunSettings).
   nlohmann::json settings;
 };
 
@@ -67,6 +70,10 @@ Plan plan_from_json(const nlohmann::json& manifest, const std::string& file);
 /// DIR/manifest.json, written atomically.
 void write_plan(const std::filesystem::path& dir, const Plan& plan);
 Plan read_plan(const std::filesystem::path& dir);
+
+/// The run's settings, resolved again from its overrides; an InputError if they no longer match
+/// what the plan recorded (the catalog changed under a planned sweep).
+vio::RunSettings resolve_run(const io::Catalog& catalog, const RunSpec& run);
 
 std::filesystem::path run_dir(const std::filesystem::path& sweep_dir, const RunSpec& run);
 

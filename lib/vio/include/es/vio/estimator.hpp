@@ -19,7 +19,7 @@
 #include "es/vio/imu_preintegration.hpp"
 #include "es/vio/initial_sfm.hpp"
 #include "es/vio/marginalization.hpp"
-#include "es/vio/run.hpp"
+#include "es/vio/vio_config.hpp"
 
 namespace es::vio {
 

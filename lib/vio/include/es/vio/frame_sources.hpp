@@ -9,13 +9,24 @@
 // slice's lag, which changes with the event rate. Frames that show nothing new (repeated by the
 // no-motion rule, or no event since the previous frame) keep the previous frame's lag, and the
 // times handed on always increase (by at least 1 ms).
+#include <functional>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include "es/accumulator/frame_generator.hpp"
+#include "es/core/types.hpp"
 #include "es/io/sequence.hpp"
-#include "es/vio/run.hpp"
 
 namespace es::vio {
+
+struct FrameInput {
+  Nanoseconds t;
+  cv::Mat gray;  ///< CV_8UC1, raw (distorted) sensor pixels
+};
+
+/// Pulls frames in time order; returns false at the end.
+using FrameSource = std::function<bool(FrameInput&)>;
 
 /// A FrameSource pulling from `generator`, which must outlive it.
 FrameSource event_frame_source(accumulator::FrameGenerator& generator);
@@ -23,5 +34,11 @@ FrameSource event_frame_source(accumulator::FrameGenerator& generator);
 /// A FrameSource decoding `images` (which must outlive it) one at a time, at their stamps; an
 /// unreadable image is an InputError naming its file.
 FrameSource image_frame_source(const std::vector<io::ImageEntry>& images);
+
+/// A FrameSource handing on `frames` (which must outlive it) in order.
+FrameSource memory_frame_source(const std::vector<FrameInput>& frames);
+
+/// `source` up to the first frame more than `seconds` after its first frame (seconds <= 0: all).
+FrameSource first_seconds(FrameSource source, double seconds);
 
 }  // namespace es::vio

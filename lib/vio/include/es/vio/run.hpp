@@ -1,86 +1,29 @@
 #pragma once
-// The estimator's entry point for tools and sweeps: frames in memory (from the accumulator or the
-// sequence's images) plus the IMU stream in, a trajectory and run statistics out. Offline and
-// deterministic: a fixed number of solver iterations, single-threaded, no wall-clock limits.
+// The estimator's entry point for tools and sweeps. A run is resolved (run_settings.hpp), its
+// sequence loaded (load_run), then run (run): frames (from the accumulator or the sequence's
+// images) plus the IMU stream in, a trajectory and run statistics out. Offline and deterministic:
+// a fixed number of solver iterations, single-threaded, no wall-clock limits. es-vio, es-bench-vio,
+// es-bench-vio-init and the sweep pipeline all go through these three steps.
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <set>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
-#include <opencv2/core.hpp>
-#include <yaml-cpp/yaml.h>
 
-#include "es/core/camera.hpp"
 #include "es/core/types.hpp"
-#include "es/io/catalog.hpp"
 #include "es/io/sequence.hpp"
 #include "es/vio/feature_tracker.hpp"
+#include "es/vio/frame_sources.hpp"
+#include "es/vio/run_settings.hpp"
+#include "es/vio/vio_config.hpp"
 
 namespace es::vio {
-
-/// Estimator settings, VINS-Mono names. Defaults from sequences.yaml (sensor + estimator blocks).
-struct VioConfig {
-  PinholeRadtan camera;
-  Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();
-  int max_cnt = 100;
-  double min_dist = 10;
-  double F_threshold = 1.0;
-  bool flow_back = true;
-  double keyframe_parallax = 10;
-  int max_num_iterations = 10;
-  /// Ceres stops a solve when the cost changes by less than this fraction. The window's cost is a
-  /// chi-square over ~2000 residuals, whose own spread is ~3 % of it: 1e-3 stops where further
-  /// steps no longer matter (Ceres' 1e-6 took 40-60 % more iterations for the same trajectories).
-  double function_tolerance = 1e-3;
-  int window_size = 10;
-  double acc_n = 0.02, gyr_n = 0.002, acc_w = 0.002, gyr_w = 4e-5, g_norm = 9.81007;
-  bool estimate_td = false;
-  double td = 0.0;  ///< seconds, t_imu = t_cam + td
-  double frame_rate_hz = 30;
-};
 
 /// The front end's options from the VINS names of `config` (max_cnt, min_dist, F_threshold,
 /// flow_back); the rest keep TrackerOptions' defaults.
 TrackerOptions tracker_options_for(const VioConfig& config);
-
-/// A sequence directory read for the estimator: vio_config_for_directory(dir, overrides) with the
-/// directory's calib.txt over the catalog camera, and the sequence at its catalog sensor's size with
-/// the IMU and what `frames` ("events" or "images") needs (and the ground truth if asked).
-struct VioSequence {
-  VioConfig config;
-  io::Sequence sequence;
-};
-VioSequence read_vio_sequence(const io::Catalog& catalog, const std::filesystem::path& dir, const std::string& frames,
-                              const YAML::Node& overrides, const std::string& overrides_file,
-                              bool require_groundtruth = false);
-
-/// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
-const std::set<std::string>& vio_setting_keys();
-
-/// Builds a VioConfig from sequences.yaml defaults for `sensor`, then applies `overrides` (a map of
-/// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
-VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
-                          const std::string& overrides_file);
-
-/// The settings for the sequence directory `seq_dir`: make_vio_config for the catalog sensor of the
-/// sequence it is named after (io::catalog_entry_for; else DAVIS240C, the sensor of the ECD).
-VioConfig vio_config_for_directory(const io::Catalog& catalog, const std::filesystem::path& seq_dir,
-                                   const YAML::Node& overrides, const std::string& overrides_file);
-
-/// The estimator settings of a --vio file: VINS names at the top level or under `estimator:`.
-/// An empty path gives an empty node.
-YAML::Node read_vio_overrides(const std::string& file);
-
-struct FrameInput {
-  Nanoseconds t;
-  cv::Mat gray;  ///< CV_8UC1, raw (distorted) sensor pixels
-};
-
-/// Pulls frames in time order; returns false at the end.
-using FrameSource = std::function<bool(FrameInput&)>;
 
 struct VioRunStats {
   std::size_t frames = 0;
@@ -118,7 +61,32 @@ void write_states_csv(const std::string& file, const std::vector<VioFrameState>&
 
 using ProgressCallback = std::function<void(double done_fraction)>;
 
+class Estimator;
+/// Called after each frame has been fed to the estimator; returning false ends the run there.
+using FrameObserver = std::function<bool(const Estimator& estimator)>;
+
+struct RunOptions {
+  ProgressCallback progress;
+  FrameObserver observer;
+  double max_seconds = 0;       ///< only the frames of the first S seconds (0: all)
+  bool decode_images_first = false;  ///< images: decode them all before the timed run (benchmarks)
+};
+
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
-                     const ProgressCallback& progress = {});
+                     const RunOptions& options = {});
+
+/// A resolved run with its sequence read.
+struct VioInput {
+  RunSettings settings;  ///< vio.camera is the sequence's calib.txt when it has one
+  io::Sequence sequence;
+};
+
+/// Reads `dir` for `settings`: at the sensor's size, the IMU and what the frame kind needs (events
+/// or images), and the ground truth if asked; the directory's calib.txt over the catalog camera.
+VioInput load_run(const RunSettings& settings, const std::filesystem::path& dir, bool require_groundtruth = false);
+
+/// Runs the estimator on a loaded run: event frames from the accumulator with its settings, or the
+/// sequence's images.
+VioRunResult run(const VioInput& input, const RunOptions& options = {});
 
 }  // namespace es::vio

@@ -1,0 +1,52 @@
+#pragma once
+// The estimator's settings and their keys (as Basalt keeps its VioConfig in vio_config.h): the
+// catalog's sensor and estimator blocks, then overrides by their VINS-Mono names.
+#include <set>
+#include <string>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+#include "es/core/camera.hpp"
+#include "es/io/catalog.hpp"
+
+namespace es::vio {
+
+/// Estimator settings, VINS-Mono names. Defaults from sequences.yaml (sensor + estimator blocks).
+struct VioConfig {
+  PinholeRadtan camera;
+  Eigen::Matrix4d body_T_cam = Eigen::Matrix4d::Identity();
+  int max_cnt = 100;
+  double min_dist = 10;
+  double F_threshold = 1.0;
+  bool flow_back = true;
+  double keyframe_parallax = 10;
+  int max_num_iterations = 10;
+  /// Ceres stops a solve when the cost changes by less than this fraction. The window's cost is a
+  /// chi-square over ~2000 residuals, whose own spread is ~3 % of it: 1e-3 stops where further
+  /// steps no longer matter (Ceres' 1e-6 took 40-60 % more iterations for the same trajectories).
+  double function_tolerance = 1e-3;
+  int window_size = 10;
+  double acc_n = 0.02, gyr_n = 0.002, acc_w = 0.002, gyr_w = 4e-5, g_norm = 9.81007;
+  bool estimate_td = false;
+  double td = 0.0;  ///< seconds, t_imu = t_cam + td
+  double frame_rate_hz = 30;
+};
+
+/// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
+const std::set<std::string>& vio_setting_keys();
+
+/// Builds a VioConfig from sequences.yaml defaults for `sensor`, then applies `overrides` (a map of
+/// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
+VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
+                          const std::string& overrides_file);
+
+/// The estimator settings of a --vio file: VINS names at the top level or under `estimator:`.
+/// An empty path gives an empty node.
+YAML::Node read_vio_overrides(const std::string& file);
+
+/// Every setting, resolved (the camera as its parameters), as a map that records a run: what its
+/// key hashes and its manifest shows. Numbers are written with 17 significant digits.
+YAML::Node to_yaml(const VioConfig& config);
+
+}  // namespace es::vio

@@ -1,0 +1,112 @@
+#include "es/vio/vio_config.hpp"
+
+#include <vector>
+
+#include "es/core/error.hpp"
+#include "es/io/yaml.hpp"
+
+namespace es::vio {
+
+const std::set<std::string>& vio_setting_keys() {
+  static const std::set<std::string> keys = {
+      "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
+      "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
+      "body_T_cam", "frame_rate_hz", "function_tolerance"};
+  return keys;
+}
+
+namespace {
+
+/// Applies the VINS-named keys of `map` (all optional) over `c`, validating ranges.
+void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
+  if (!map || map.IsNull()) return;
+  if (!map.IsMap()) io::yaml_fail(file, map, "estimator", "a map of estimator settings");
+  io::yaml_check_keys(file, map, vio_setting_keys(), "estimator");
+  auto positive = [&](const char* key, double value) {
+    if (!(value > 0)) io::yaml_fail(file, map[key], key, "a positive number");
+    return value;
+  };
+  if (map["max_cnt"]) c.max_cnt = static_cast<int>(positive("max_cnt", io::yaml_get<int>(file, map, "max_cnt")));
+  if (map["min_dist"]) c.min_dist = positive("min_dist", io::yaml_get<double>(file, map, "min_dist"));
+  if (map["F_threshold"]) c.F_threshold = positive("F_threshold", io::yaml_get<double>(file, map, "F_threshold"));
+  c.flow_back = io::yaml_get_or<bool>(file, map, "flow_back", c.flow_back);
+  if (map["keyframe_parallax"])
+    c.keyframe_parallax = positive("keyframe_parallax", io::yaml_get<double>(file, map, "keyframe_parallax"));
+  if (map["max_num_iterations"])
+    c.max_num_iterations =
+        static_cast<int>(positive("max_num_iterations", io::yaml_get<int>(file, map, "max_num_iterations")));
+  if (map["window_size"]) {
+    c.window_size = io::yaml_get<int>(file, map, "window_size");
+    if (c.window_size < 4) io::yaml_fail(file, map["window_size"], "window_size", "an integer of at least 4");
+  }
+  for (auto [key, field] : {std::pair<const char*, double*>{"acc_n", &c.acc_n}, {"gyr_n", &c.gyr_n},
+                            {"acc_w", &c.acc_w}, {"gyr_w", &c.gyr_w}, {"g_norm", &c.g_norm},
+                            {"frame_rate_hz", &c.frame_rate_hz}, {"function_tolerance", &c.function_tolerance}}) {
+    if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
+  }
+  c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
+  c.td = io::yaml_get_or<double>(file, map, "td", c.td);
+  if (map["body_T_cam"]) {
+    const std::vector<double> v = io::yaml_get<std::vector<double>>(file, map, "body_T_cam");
+    if (v.size() != 16) io::yaml_fail(file, map["body_T_cam"], "body_T_cam", "16 numbers (row-major 4x4)");
+    for (int r = 0; r < 4; ++r)
+      for (int col = 0; col < 4; ++col) c.body_T_cam(r, col) = v[4 * r + col];
+  }
+}
+
+}  // namespace
+
+VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
+                          const std::string& overrides_file) {
+  const io::SensorInfo& s = catalog.sensor(sensor);
+  if (!s.camera) throw InputError(catalog.file().string(), "sensor " + sensor + " has no camera calibration");
+  VioConfig c;
+  c.camera = *s.camera;
+  c.body_T_cam = s.body_T_cam;
+  c.acc_n = s.imu.acc_n;
+  c.gyr_n = s.imu.gyr_n;
+  c.acc_w = s.imu.acc_w;
+  c.gyr_w = s.imu.gyr_w;
+  c.g_norm = s.imu.g_norm;
+  c.td = s.td_s;
+  c.estimate_td = s.estimate_td;
+  apply_keys(c, catalog.estimator(), catalog.file().string());
+  apply_keys(c, overrides, overrides_file);
+  return c;
+}
+
+YAML::Node read_vio_overrides(const std::string& file) {
+  if (file.empty()) return YAML::Node();
+  const YAML::Node doc = io::load_yaml_file(file);
+  return doc["estimator"] ? doc["estimator"] : doc;
+}
+
+YAML::Node to_yaml(const VioConfig& c) {
+  YAML::Node n;
+  const PinholeRadtan& k = c.camera;
+  n["camera"] = std::vector<double>{static_cast<double>(k.width), static_cast<double>(k.height), k.fx, k.fy, k.cx, k.cy,
+                                    k.k1, k.k2, k.p1, k.p2, k.k3};
+  std::vector<double> body_T_cam;
+  for (int r = 0; r < 4; ++r)
+    for (int col = 0; col < 4; ++col) body_T_cam.push_back(c.body_T_cam(r, col));
+  n["body_T_cam"] = body_T_cam;
+  n["max_cnt"] = c.max_cnt;
+  n["min_dist"] = c.min_dist;
+  n["F_threshold"] = c.F_threshold;
+  n["flow_back"] = c.flow_back;
+  n["keyframe_parallax"] = c.keyframe_parallax;
+  n["max_num_iterations"] = c.max_num_iterations;
+  n["function_tolerance"] = c.function_tolerance;
+  n["window_size"] = c.window_size;
+  n["acc_n"] = c.acc_n;
+  n["gyr_n"] = c.gyr_n;
+  n["acc_w"] = c.acc_w;
+  n["gyr_w"] = c.gyr_w;
+  n["g_norm"] = c.g_norm;
+  n["estimate_td"] = c.estimate_td;
+  n["td"] = c.td;
+  n["frame_rate_hz"] = c.frame_rate_hz;
+  return n;
+}
+
+}  // namespace es::vio
