@@ -7,3 +7,10 @@ foreach(module core io accumulator eval sim vio sweep)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# Every executable of tools/ and tools/bench/ exits 2 on a bad flag (one CLI convention).
+get_property(es_tools DIRECTORY ${PROJECT_SOURCE_DIR}/tools PROPERTY BUILDSYSTEM_TARGETS)
+get_property(es_benches DIRECTORY ${PROJECT_SOURCE_DIR}/tools/bench PROPERTY BUILDSYSTEM_TARGETS)
+add_test(NAME cli_bad_flags_exit_2
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches})
+set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)

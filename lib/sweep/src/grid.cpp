@@ -116,7 +116,7 @@ Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const
     }
     for (const auto& value : entry.second) {
       if (!value.IsScalar()) io::yaml_fail(f, value, axis.key, "scalar values");
-      axis.values.push_back(YAML::Clone(value));
+      axis.values.push_back(value);  // not a clone: the node keeps its line for plan-time errors
     }
     grid.axes.push_back(std::move(axis));
   }

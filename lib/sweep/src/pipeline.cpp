@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <memory>
+
 #include "es/core/atomic_file.hpp"
 #include "es/core/paths.hpp"
 #include "es/sweep/results.hpp"
@@ -28,7 +30,13 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
   std::filesystem::create_directories(dir);
   // Parallel workers wanting the same twin: one renders, the others wait for it.
   const int fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + (dir / "lock").string());
+  if (fd < 0) throw std::runtime_error("cannot open " + (dir / "lock").string());
+  // Closed (and so unlocked) on every way out: a failed flock or a failed render.
+  const std::unique_ptr<int, void (*)(int*)> lock(new int(fd), [](int* p) {
+    ::close(*p);
+    delete p;
+  });
+  if (::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + (dir / "lock").string());
   if (!std::filesystem::exists(done)) {
     const std::optional<double> duration =
         sequence.sim_duration_s > 0 ? std::optional<double>(sequence.sim_duration_s) : std::nullopt;
@@ -36,7 +44,6 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
     sim::write_sequence(config, sim::simulate(config), dir);
     write_file_atomic(done, sequence.path.string() + "\n");
   }
-  ::close(fd);
   return dir;
 }
 

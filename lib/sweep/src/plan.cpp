@@ -8,6 +8,8 @@
 #include "es/core/paths.hpp"
 #include "es/core/text_file.hpp"
 #include "es/io/yaml.hpp"
+#include "es/sim/config.hpp"
+#include "es/sweep/content_hash.hpp"
 #include "es/sweep/sha256.hpp"
 #include "es/vio/run_settings.hpp"
 
@@ -76,7 +78,7 @@ json resolve_combination(const Grid& grid, const io::Catalog& catalog, const io:
         resolve_overrides(catalog, entry.name, overrides_for(grid, entry, {single}), file);
       } catch (const InputError& e) {
         throw InputError(file, single.second.Mark().line + 1, single.second.Scalar(),
-                         "a valid value of axis " + single.first + " (" + e.what() + ")");
+                         "a valid value of axis " + single.first + " (" + e.expected() + ")");
       }
     }
     throw InputError(file, "the base settings for " + entry.name + " do not resolve: " + error.what());
@@ -95,7 +97,7 @@ vio::RunSettings resolve_run(const io::Catalog& catalog, const RunSpec& run) {
   return settings;
 }
 
-std::string es_version() { return ES_VERSION; }
+std::string es_version() { return std::string(ES_VERSION) + "+exe." + code_identity(); }
 
 json yaml_scalar_to_json(const YAML::Node& scalar) {
   const std::string text = scalar.Scalar();
@@ -144,19 +146,17 @@ json sequence_identity(const SequenceRef& sequence) {
     // another catalog is another twin.
     identity["catalog"] = read_text(default_sequences_yaml());
     identity["duration_s"] = sequence.sim_duration_s;
+    // A twin replaying a recorded trajectory (the shared ground truth) depends on that file too.
+    const sim::SimConfig config = sim::load_sim_config(sequence.path, std::nullopt, std::nullopt);
+    if (!config.replay_file.empty()) identity["replay"] = file_content_hash(config.replay_file);
     return identity;
   }
   identity["dir"] = std::filesystem::absolute(sequence.path).lexically_normal().string();
-  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt"}) {
+  // Every file the pipeline reads, by content (file_content_hash caches digests by size, inode,
+  // mtime and ctime).
+  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt", "calib.txt"}) {
     const std::filesystem::path file = sequence.path / name;
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(file, ec);
-    if (ec) {
-      identity[name] = "missing";
-      continue;
-    }
-    const auto mtime = std::filesystem::last_write_time(file, ec).time_since_epoch().count();
-    identity[name] = {{"size", size}, {"mtime", mtime}};
+    identity[name] = std::filesystem::exists(file) ? json(file_content_hash(file)) : json("missing");
   }
   return identity;
 }

@@ -95,9 +95,13 @@ std::array<std::uint8_t, 32> Sha256::finish() {
 std::string sha256_hex(std::string_view bytes) {
   Sha256 hash;
   hash.update(bytes);
+  return to_hex(hash.finish());
+}
+
+std::string to_hex(const std::array<std::uint8_t, 32>& digest) {
   static const char* digits = "0123456789abcdef";
   std::string hex;
-  for (const std::uint8_t byte : hash.finish()) {
+  for (const std::uint8_t byte : digest) {
     hex += digits[byte >> 4];
     hex += digits[byte & 0xf];
   }

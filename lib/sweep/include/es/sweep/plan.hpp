@@ -44,7 +44,9 @@ struct Plan {
   std::vector<RunSpec> runs;
 };
 
-/// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time.
+/// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time (for
+/// people), then "+exe." and code_identity(), the hash of the running binary (for the key: a rebuild
+/// with changed code is another version, whatever git says).
 std::string es_version();
 
 /// A YAML scalar as JSON: integers and decimals become numbers, true/false booleans, else strings.
@@ -52,8 +54,9 @@ nlohmann::json yaml_scalar_to_json(const YAML::Node& scalar);
 nlohmann::json yaml_to_json(const YAML::Node& node);
 YAML::Node json_to_yaml(const nlohmann::json& value);
 
-/// The identity of a sequence's inputs: for a directory its path and the size and mtime of
-/// events.txt, imu.txt and groundtruth.txt; for a sim twin the configuration's text and duration.
+/// The identity of a sequence's inputs: for a directory its path and the content hashes of
+/// events.txt, imu.txt, groundtruth.txt and calib.txt; for a sim twin the configuration's text, the
+/// catalog's, the duration and the content hash of a replayed trajectory.
 nlohmann::json sequence_identity(const SequenceRef& sequence);
 
 /// The run key: SHA-256 over identity, settings and version, each canonically dumped.
