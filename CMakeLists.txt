@@ -19,6 +19,15 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 # Bit-identical results across runs and machines of one kind: no -ffast-math, no -march=native.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# ES_SANITIZE=ON: everything (libraries, tools, tests) with AddressSanitizer and
+# UndefinedBehaviorSanitizer; any report aborts the process, so a test that triggers one fails.
+# CI builds it in build-asan/ and runs the unit and e2e labels and the fuzz targets under it.
+option(ES_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(ES_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs video calib3d features2d)
 find_package(Ceres REQUIRED)
@@ -44,4 +53,5 @@ endforeach()
 add_subdirectory(tools)
 if(ES_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(fuzz)
 endif()

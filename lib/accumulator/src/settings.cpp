@@ -144,7 +144,7 @@ YAML::Node read_settings_file(const std::filesystem::path& path) {
 }
 
 AccumulatorSettings load_settings_file(const std::filesystem::path& path, const AccumulatorSettings& base) {
-  return settings_from_yaml(read_settings_file(path), path.string(), base);
+  return io::yaml_guard(path.string(), [&] { return settings_from_yaml(read_settings_file(path), path.string(), base); });
 }
 
 YAML::Node to_yaml(const AccumulatorSettings& s) {

@@ -61,6 +61,10 @@ PaperResult parse_result(const std::string& file, const YAML::Node& node, const 
 }  // namespace
 
 Catalog Catalog::load(const std::filesystem::path& path) {
+  return yaml_guard(path.string(), [&] { return load_checked(path); });
+}
+
+Catalog Catalog::load_checked(const std::filesystem::path& path) {
   Catalog c;
   c.file_ = path;
   const std::string file = path.string();

@@ -16,6 +16,10 @@ YAML::Node load_yaml_file(const std::filesystem::path& path) {
   }
 }
 
+void throw_yaml_error(const std::string& file, const YAML::Exception& e) {
+  throw InputError(file, static_cast<std::size_t>(e.mark.line + 1), e.msg, "a document of the expected shape");
+}
+
 void yaml_fail(const std::string& file, const YAML::Node& node, const std::string& key, const std::string& expected) {
   std::string text;
   if (node && node.IsScalar()) {

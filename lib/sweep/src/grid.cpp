@@ -147,7 +147,7 @@ Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const
 }
 
 Grid load_grid(const std::filesystem::path& file, const io::Catalog& catalog) {
-  return parse_grid(io::load_yaml_file(file), file, catalog);
+  return io::yaml_guard(file.string(), [&] { return parse_grid(io::load_yaml_file(file), file, catalog); });
 }
 
 std::vector<std::vector<std::pair<std::string, YAML::Node>>> combinations(const Grid& grid) {

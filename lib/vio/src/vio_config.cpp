@@ -70,15 +70,15 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
   c.g_norm = s.imu.g_norm;
   c.td = s.td_s;
   c.estimate_td = s.estimate_td;
-  apply_keys(c, catalog.estimator(), catalog.file().string());
-  apply_keys(c, overrides, overrides_file);
+  io::yaml_guard(catalog.file().string(), [&] { apply_keys(c, catalog.estimator(), catalog.file().string()); });
+  io::yaml_guard(overrides_file, [&] { apply_keys(c, overrides, overrides_file); });
   return c;
 }
 
 YAML::Node read_vio_overrides(const std::string& file) {
   if (file.empty()) return YAML::Node();
   const YAML::Node doc = io::load_yaml_file(file);
-  return doc["estimator"] ? doc["estimator"] : doc;
+  return doc.IsMap() && doc["estimator"] ? doc["estimator"] : doc;
 }
 
 YAML::Node to_yaml(const VioConfig& c) {

@@ -71,6 +71,8 @@ class Catalog {
   const YAML::Node& root() const { return root_; }
 
  private:
+  static Catalog load_checked(const std::filesystem::path& path);
+
   std::filesystem::path file_;
   YAML::Node root_;
   YAML::Node estimator_;

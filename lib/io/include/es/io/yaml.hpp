@@ -25,6 +25,19 @@ T yaml_get_or(const std::string& file, const YAML::Node& map, const std::string&
 void yaml_check_keys(const std::string& file, const YAML::Node& map, const std::set<std::string>& allowed,
                      const std::string& section);
 
+/// An InputError for what yaml-cpp threw while reading `file`: its line, its message.
+[[noreturn]] void throw_yaml_error(const std::string& file, const YAML::Exception& e);
+
+/// Runs `read` (which walks YAML read from `file`) and turns what yaml-cpp throws on a document of
+/// the wrong shape (a scalar subscripted, a map used as a string) into an InputError at its line.
+template <typename Read>
+auto yaml_guard(const std::string& file, Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const YAML::Exception& e) {
+    throw_yaml_error(file, e);
+  }
+}
 /// Copies `overrides` over `base` key by key (recursively for maps), returning a new node.
 YAML::Node yaml_merge(const YAML::Node& base, const YAML::Node& overrides);
 

@@ -1,0 +1,160 @@
+# The Event Camera Dataset (Mueggler et al., IJRR 2017) sequences of the paper
+# "Research on Event Accumulator Settings for Event-Based SLAM" (Xiao et al., ICRCA 2022),
+# with the paper's Table 2 accumulator settings and Table 1 results, and the sensor facts the
+# authors' VINS configuration used. Tools take their defaults from here.
+
+sensors:
+  DAVIS240C:
+    width: 240
+    height: 180
+    # Pinhole, radial-tangential, from the authors' VINS configuration.
+    camera: {fx: 200.9354865692783, fy: 200.89946616435034, cx: 133.58676606909603, cy: 112.08505671136956,
+             k1: -0.38640748987579837, k2: 0.20391235914789577, p1: 0.0012730390721902355,
+             p2: -0.00032779390763385696, k3: 0.0}
+    # Camera to IMU body, row-major 4x4: p_body = body_T_cam * p_cam.
+    body_T_cam: [0.99991843, -0.01197069, 0.00445458, 0.0046474,
+                 0.01194681, 0.99991433, 0.00534932, -0.00591917,
+                 -0.00451823, -0.00529567, 0.99997577, 0.02987307,
+                 0, 0, 0, 1]
+    # The estimator's IMU noise (continuous-time densities): the device's (imu_sensor) inflated
+    # 5x for the accelerometer and 23x for the gyroscope, for what the model leaves out. The
+    # authors' VINS configuration had acc_n 0.1 and gyr_n 0.05: with those the IMU weighs so little
+    # against 200 px pixels that pixel noise shrinks the scale (x0.6 on 1 px synthetic tracks) and
+    # the gravity direction wanders (issue 5 note). Put them back with --vio to run their setting.
+    imu: {rate_hz: 1000, acc_n: 0.02, gyr_n: 0.002, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    # What the device (InvenSense MPU-6150) does, which es-sim draws: the datasheet's noise
+    # densities, 400 ug/sqrt(Hz) and 0.005 deg/s/sqrt(Hz); the random walks as above.
+    imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    # Camera-IMU time offset, s (t_imu = t_cam + td). The DAVIS stamps events, frames and IMU on
+    # one clock, so it is 0; event frames reach the estimator at the mean time of their events
+    # (lib/vio/include/es/vio/frame_sources.hpp), which takes out the slice's lag. Estimating td online (the
+    # authors' estimate_td: true, from 0.0025) drifted by 10-30 ms on the twins (boxes_6dof: yaw
+    # error 0.094 against 0.022 deg/m); the option stays for sensors without a common clock.
+    td: 0.0
+    estimate_td: false
+    groundtruth_rate_hz: 200
+    aps_rate_hz: 24
+  DAVIS346:               # the paper's UAV flight; no ECD sequence uses it
+    width: 346
+    height: 260
+
+# The authors' estimator settings (VINS-Mono names).
+estimator:
+  max_cnt: 100
+  min_dist: 10
+  F_threshold: 1.0
+  flow_back: true
+  max_num_iterations: 10
+  keyframe_parallax: 10
+  frame_rate_hz: 30
+  # Ours, not the authors' (VINS stops on its 8-10 iterations or a time budget): Ceres' relative cost
+  # change at which a solve stops. 1e-3 scores like 1e-6 on the twins with 40-60 % fewer
+  # iterations (lib/vio/include/es/vio/run.hpp).
+  function_tolerance: 1.0e-3
+
+evaluation:
+  align: se3
+  align_window_s: [3, 8]       # seconds after the first ground-truth stamp
+  max_time_difference_s: 0.02
+
+# Table 2 of the paper: every ECD sequence slices by time and number at 30 Hz, rectifies polarity
+# and uses step decay; they differ in event contribution and event window size.
+accumulator_defaults:
+  slice_method: time_and_number
+  frame_rate_hz: 30
+  no_motion_threshold: 0
+  polarity: rectify
+  decay_function: step
+  decay_param: 0.1
+  min_potential: 0.0
+  max_potential: 1.0
+  neutral_potential: 0.0
+
+sequences:
+  dynamic_6dof:
+    sensor: DAVIS240C
+    scene: dynamic
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/dynamic_6dof.zip
+    sim_twin: configs/sim/dynamic_6dof.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 10000}
+    table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.56, yaw_deg_per_m: 0.41}}
+  dynamic_translation:
+    sensor: DAVIS240C
+    scene: dynamic
+    motion: translation
+    url: https://rpg.ifi.uzh.ch/datasets/davis/dynamic_translation.zip
+    sim_twin: configs/sim/dynamic_translation.yaml
+    accumulator: {event_contribution: 0.33, event_window_size: 10000}
+    table1: {proposed: {position_pct: 0.24, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.39, yaw_deg_per_m: 0.06}}
+  shapes_6dof:
+    sensor: DAVIS240C
+    scene: shapes
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/shapes_6dof.zip
+    sim_twin: configs/sim/shapes_6dof.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 3000}
+    table1: {proposed: {position_pct: 0.55, yaw_deg_per_m: 0.08}, state_of_the_art: {position_pct: 0.42, yaw_deg_per_m: 0.18}}
+  shapes_translation:
+    sensor: DAVIS240C
+    scene: shapes
+    motion: translation
+    url: https://rpg.ifi.uzh.ch/datasets/davis/shapes_translation.zip
+    sim_twin: configs/sim/shapes_translation.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 3000}
+    table1: {proposed: {position_pct: 0.45, yaw_deg_per_m: 0.11}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
+  boxes_6dof:
+    sensor: DAVIS240C
+    scene: boxes
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/boxes_6dof.zip
+    sim_twin: configs/sim/boxes_6dof.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 15000}
+    table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.36, yaw_deg_per_m: 0.11}}
+  boxes_translation:
+    sensor: DAVIS240C
+    scene: boxes
+    motion: translation
+    url: https://rpg.ifi.uzh.ch/datasets/davis/boxes_translation.zip
+    sim_twin: configs/sim/boxes_translation.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 15000}
+    table1: {proposed: {position_pct: 0.28, yaw_deg_per_m: 0.03}, state_of_the_art: {position_pct: 0.31, yaw_deg_per_m: 0.08}}
+  poster_6dof:
+    sensor: DAVIS240C
+    scene: poster
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/poster_6dof.zip
+    sim_twin: configs/sim/poster_6dof.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 10000}
+    table1: {proposed: {position_pct: 0.21, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.40, yaw_deg_per_m: 0.16}}
+  poster_translation:
+    sensor: DAVIS240C
+    scene: poster
+    motion: translation
+    url: https://rpg.ifi.uzh.ch/datasets/davis/poster_translation.zip
+    sim_twin: configs/sim/poster_translation.yaml
+    accumulator: {event_contribution: 0.33, event_window_size: 10000}
+    table1: {proposed: {position_pct: 0.13, yaw_deg_per_m: 0.04}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
+  hdr_poster:
+    sensor: DAVIS240C
+    scene: hdr_poster
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/hdr_poster.zip
+    sim_twin: configs/sim/hdr_poster.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 10000}
+    table1: {proposed: {position_pct: 0.30, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.33, yaw_deg_per_m: 0.19}}
+  hdr_boxes:
+    sensor: DAVIS240C
+    scene: hdr_boxes
+    motion: 6dof
+    url: https://rpg.ifi.uzh.ch/datasets/davis/hdr_boxes.zip
+    sim_twin: configs/sim/hdr_boxes.yaml
+    accumulator: {event_contribution: 0.2, event_window_size: 20000}
+    table1: {proposed: {position_pct: 0.27, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.59, yaw_deg_per_m: 0.20}}
+
+# Not an ECD sequence: the paper's own UAV flight with a DAVIS346 (Table 2, last row).
+other_settings:
+  uav_flight:
+    sensor: DAVIS346
+    accumulator: {slice_method: time_and_number, frame_rate_hz: 30, polarity: rectify, decay_function: step,
+                  event_contribution: 0.5, event_window_size: 20000, no_motion_threshold: 200}
