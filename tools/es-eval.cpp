@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
   app.add_option("--vio-json", pair.vio_json, "with --plot: es-vio's --json output, to mark its restarts");
   app.add_option("--states", pair.states, "with --plot: es-vio's --states CSV, to mark its restarts (gaps)");
   app.add_option("--name", pair.name, "with --plot: the sequence name in titles (default: the ground truth's directory)");
-  app.add_option("--sequences", sequences_yaml, "the catalog (sequences.yaml)");
+  es::add_catalog_flag(app, sequences_yaml);
   app.add_option("--table1", table1_csv,
                  "print Table 1 from a results CSV (sequence,mean_position_error_pct,mean_yaw_error_deg_per_m)");
   app.add_flag("--table2", table2, "print Table 2 (accumulator settings) from the catalog");
@@ -148,7 +149,7 @@ int main(int argc, char** argv) {
   app.add_option("-j,--jobs", paper_jobs, "with --paper: parallel run processes")->check(CLI::PositiveNumber);
   app.add_flag("--markdown", markdown, "tables as Markdown (default)");
   app.add_flag("--csv", csv_table, "CSV output: one header and row for a pair, or the table as CSV");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
   return es::run_tool("es-eval", [&] {
     const es::io::Catalog catalog = es::io::Catalog::load(sequences_yaml);

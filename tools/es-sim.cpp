@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/tool.hpp"
 #include "es/sim/simulate.hpp"
@@ -21,11 +22,7 @@ int main(int argc, char** argv) {
     app.add_option("--start", start, "second of the motion at which the render starts (the output's time 0), default 0")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--seed", seed, "random seed (default: the configuration's seed)");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : es::kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     es::sim::SimConfig config = es::sim::load_sim_config(config_path, seed, duration);
     config.start_s = start;
     const es::sim::SimResult result = es::sim::render_sequence(config, out_dir);

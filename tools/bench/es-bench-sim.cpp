@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_timing.hpp"
+#include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
@@ -57,11 +58,7 @@ int main(int argc, char** argv) {
     app.add_option("--duration", duration, "seconds to render per twin");
     app.add_option("--dir", root, "where to render (each twin in es-bench-sim-<twin>/ below it; ~100 MB per second of twin)");
     app.add_flag("--keep", keep, "keep the rendered sequences");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : es::kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     std::printf("%-18s %7s %11s %8s %8s %8s %7s %10s %8s %9s\n", "twin", "seconds", "events", "aps_rend", "wall_s", "cpu_s", "x_real",
                 "events/s", "rss_MB", "text_MB");
     int status = 0;

@@ -6,7 +6,7 @@
 
 #include "es/core/error.hpp"
 #include "es/io/yaml.hpp"
-#include "es/vio/run.hpp"
+#include "es/vio/vio_config.hpp"
 
 namespace es::sweep {
 namespace {
@@ -116,7 +116,7 @@ Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const
     }
     for (const auto& value : entry.second) {
       if (!value.IsScalar()) io::yaml_fail(f, value, axis.key, "scalar values");
-      axis.values.push_back(YAML::Clone(value));
+      axis.values.push_back(value);  // not a clone: the node keeps its line for plan-time errors
     }
     grid.axes.push_back(std::move(axis));
   }
@@ -147,7 +147,7 @@ Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const
 }
 
 Grid load_grid(const std::filesystem::path& file, const io::Catalog& catalog) {
-  return parse_grid(io::load_yaml_file(file), file, catalog);
+  return io::yaml_guard(file.string(), [&] { return parse_grid(io::load_yaml_file(file), file, catalog); });
 }
 
 std::vector<std::vector<std::pair<std::string, YAML::Node>>> combinations(const Grid& grid) {

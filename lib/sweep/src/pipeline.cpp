@@ -4,17 +4,16 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <memory>
+
 #include "es/core/atomic_file.hpp"
 #include "es/core/paths.hpp"
 #include "es/sweep/results.hpp"
 #include "es/sweep/sha256.hpp"
 
-#include "es/accumulator/frame_generator.hpp"
-#include "es/accumulator/settings.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/eval/plot.hpp"
 #include "es/io/sequence.hpp"
-#include "es/vio/frame_sources.hpp"
 #include "es/vio/run.hpp"
 #include "es/sim/config.hpp"
 #include "es/sim/simulate.hpp"
@@ -32,7 +31,13 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
   std::filesystem::create_directories(dir);
   // Parallel workers wanting the same twin: one renders, the others wait for it.
   const int fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0 || ::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + (dir / "lock").string());
+  if (fd < 0) throw std::runtime_error("cannot open " + (dir / "lock").string());
+  // Closed (and so unlocked) on every way out: a failed flock or a failed render.
+  const std::unique_ptr<int, void (*)(int*)> lock(new int(fd), [](int* p) {
+    ::close(*p);
+    delete p;
+  });
+  if (::flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock " + (dir / "lock").string());
   if (!std::filesystem::exists(done)) {
     const std::optional<double> duration =
         sequence.sim_duration_s > 0 ? std::optional<double>(sequence.sim_duration_s) : std::nullopt;
@@ -40,7 +45,6 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
     sim::render_sequence(config, dir);
     write_file_atomic(done, sequence.path.string() + "\n");
   }
-  ::close(fd);
   return dir;
 }
 
@@ -52,24 +56,11 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
   const std::filesystem::path dir = run.sequence.source == SequenceSource::sim
                                         ? materialize_sim_twin(run.sequence, sim_cache_dir)
                                         : run.sequence.path;
-  const io::SensorInfo& sensor = catalog.sensor(run.sequence.sensor);
-  io::ReadOptions read;
-  read.width = sensor.width;
-  read.height = sensor.height;
-  read.require_events = read.require_imu = read.require_groundtruth = true;
-  const io::Sequence sequence = io::read_sequence(dir, read);
+  const vio::VioInput input = vio::load_run(resolve_run(catalog, run), dir, true);
+  const io::Sequence& sequence = input.sequence;
   context.log << "sequence " << dir.string() << ": " << sequence.events.size() << " events, " << sequence.imu.size()
               << " IMU samples, " << sequence.groundtruth.size() << " ground-truth poses\n";
-
-  const std::string settings_file = (context.run_dir / "settings.yaml").string();
-  const accumulator::AccumulatorSettings accumulator_settings = accumulator::settings_from_yaml(
-      json_to_yaml(run.settings.at("accumulator")), settings_file, accumulator::AccumulatorSettings{});
-  const vio::VioConfig vio_config =
-      vio::make_vio_config(catalog, run.sequence.sensor, json_to_yaml(run.settings.at("vio")), settings_file);
-
-  accumulator::FrameGenerator frames(accumulator_settings, sequence.events, sequence.width, sequence.height);
-  const vio::FrameSource source = vio::event_frame_source(frames);
-  const vio::VioRunResult result = vio::run_vio(vio_config, source, sequence.imu);
+  const vio::VioRunResult result = vio::run(input);
   context.log << "estimator: " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
               << "initialized at " << result.stats.initialized_at_s << " s, " << result.stats.reinitializations
               << " reinitializations, real-time factor " << result.stats.realtime_factor << "\n";

@@ -10,6 +10,7 @@
 
 #include "es/io/catalog.hpp"
 #include "es/sweep/grid.hpp"
+#include "es/vio/run_settings.hpp"
 
 namespace es::sweep {
 
@@ -28,7 +29,9 @@ struct RunSpec {
   std::string key;        ///< SHA-256 of identity, settings and version (hex)
   SequenceRef sequence;
   std::vector<std::pair<std::string, std::string>> swept;  ///< axis key -> value as written
-  /// Resolved settings: {"accumulator": {...}, "vio": {...}, "evaluation": {...}}.
+  /// {"accumulator": {...}, "vio": {...}} as the grid sets them over the catalog (the catalog's
+  /// accumulator settings included), "evaluation": {...}, and "resolved": every setting of the run as
+  /// vio::resolve() typed it at plan time (vio::to_yaml of the RunSettings).
   nlohmann::json settings;
 };
 
@@ -41,7 +44,9 @@ struct Plan {
   std::vector<RunSpec> runs;
 };
 
-/// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time.
+/// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time (for
+/// people), then "+exe." and code_identity(), the hash of the running binary (for the key: a rebuild
+/// with changed code is another version, whatever git says).
 std::string es_version();
 
 /// A YAML scalar as JSON: integers and decimals become numbers, true/false booleans, else strings.
@@ -49,8 +54,9 @@ nlohmann::json yaml_scalar_to_json(const YAML::Node& scalar);
 nlohmann::json yaml_to_json(const YAML::Node& node);
 YAML::Node json_to_yaml(const nlohmann::json& value);
 
-/// The identity of a sequence's inputs: for a directory its path and the size and mtime of
-/// events.txt, imu.txt and groundtruth.txt; for a sim twin the configuration's text and duration.
+/// The identity of a sequence's inputs: for a directory its path and the content hashes of
+/// events.txt, imu.txt, groundtruth.txt and calib.txt; for a sim twin the configuration's text, the
+/// catalog's, the duration and the content hash of a replayed trajectory.
 nlohmann::json sequence_identity(const SequenceRef& sequence);
 
 /// The run key: SHA-256 over identity, settings and version, each canonically dumped.
@@ -67,6 +73,10 @@ Plan plan_from_json(const nlohmann::json& manifest, const std::string& file);
 /// DIR/manifest.json, written atomically.
 void write_plan(const std::filesystem::path& dir, const Plan& plan);
 Plan read_plan(const std::filesystem::path& dir);
+
+/// The run's settings, resolved again from its overrides; an InputError if they no longer match
+/// what the plan recorded (the catalog changed under a planned sweep).
+vio::RunSettings resolve_run(const io::Catalog& catalog, const RunSpec& run);
 
 std::filesystem::path run_dir(const std::filesystem::path& sweep_dir, const RunSpec& run);
 
