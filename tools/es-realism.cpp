@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "es/core/cli.hpp"
 #include "es/core/atomic_file.hpp"
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
@@ -26,11 +27,7 @@ int main(int argc, char** argv) {
     app.add_option("--only", only, "comma-separated samples to run (default: all)");
     app.add_option("--out", out_dir, "directory for realism.md, realism.json and the pictures");
     app.add_flag("--check", check, "exit 1 when a case with targets misses them");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e) == 0 ? 0 : es::kExitInputError;
-    }
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::realism::RealismCases cases = es::realism::load_realism_cases(cases_path);
     std::set<std::string> wanted;
     std::stringstream list(only);
