@@ -34,9 +34,27 @@ sensors:
     estimate_td: false
     groundtruth_rate_hz: 200
     aps_rate_hz: 24
-  DAVIS346:               # the paper's UAV flight; no ECD sequence uses it
+  # The paper's UAV flight and most other DAVIS recordings (MVSEC, ...); no ECD sequence uses it.
+  # Their bags carry the same topics and messages as the ECD's (`topics:` below sets others) and
+  # their own sensor_msgs/CameraInfo, which es reads over this nominal camera: a 4.5 mm lens on the
+  # 18.5 um pixels (fx = fy ~ 243 px, principal point at the centre, no distortion), what es-sim
+  # renders a DAVIS346 twin with. Same IMU (InvenSense MPU-6150) and clock as the DAVIS240C.
+  DAVIS346:
     width: 346
     height: 260
+    camera: {fx: 243.0, fy: 243.0, cx: 172.5, cy: 129.5, k1: 0.0, k2: 0.0, p1: 0.0, p2: 0.0, k3: 0.0}
+    body_T_cam: [1, 0, 0, 0,
+                 0, 1, 0, 0,
+                 0, 0, 1, 0,
+                 0, 0, 0, 1]
+    imu: {rate_hz: 1000, acc_n: 0.02, gyr_n: 0.002, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007}
+    td: 0.0
+    estimate_td: false
+    groundtruth_rate_hz: 200
+    aps_rate_hz: 24
+    topics: {events: /dvs/events, imu: /dvs/imu, image: /dvs/image_raw, camera_info: /dvs/camera_info,
+             pose: /optitrack/davis}
 
 # The authors' estimator settings (VINS-Mono names).
 estimator:

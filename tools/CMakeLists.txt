@@ -7,6 +7,7 @@ macro(es_tool_if name lib)
 endmacro()
 
 es_tool_if(es-info es_io)
+es_tool_if(es-convert es_io)
 # es-eval --paper runs the pipeline through the sweep library's cached machinery.
 es_tool_if(es-eval es_eval es_sweep)
 es_tool_if(es-accumulate es_accumulator)

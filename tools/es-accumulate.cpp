@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     es::io::ReadOptions options;
     options.width = size.width;
     options.height = size.height;
+    options.topics = size.topics;
     options.require_events = true;
     const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
     if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");

@@ -14,6 +14,7 @@
 #include "es/core/tool.hpp"
 #include "es/eval/evaluate.hpp"
 #include "es/eval/tables.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/tum.hpp"
 #include "es/sweep/paper.hpp"
@@ -49,12 +50,8 @@ void print_human(const es::eval::EvalResult& r) {
   }
 }
 
-/// A trajectory file that holds no pose is the file's fault, so an InputError (exit 2).
-es::Trajectory read_trajectory(const std::string& path) {
-  es::Trajectory trajectory = es::io::read_tum(path);
-  if (trajectory.empty()) throw es::InputError(path, "holds no poses; expected TUM lines 't px py pz qx qy qz qw'");
-  return trajectory;
-}
+/// A TUM file, or a sequence's ground truth (directory, .zip or .bag); no pose is an InputError.
+es::Trajectory read_trajectory(const std::string& path) { return es::io::read_trajectory(path); }
 
 int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
   if (f.groundtruth.empty() || f.estimate.empty()) {

@@ -1,8 +1,13 @@
-// es-info SEQ_DIR: what an ECD-layout sequence directory holds (files, counts, time spans, event
-// rates, sensor size, calibration), as text or as one JSON object (--json).
+// es-info SEQ: what a sequence holds (a directory of the ECD layout, a .zip of one, or a ROS bag):
+// files or topics, counts, time spans, event rates, sensor size, calibration, as text or as one JSON
+// object (--json). Events are streamed, never held: memory stays bounded on any length.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -10,13 +15,18 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/sequence_info.hpp"
 #include "es/io/sequence_sensor.hpp"
 
 namespace {
 
-constexpr const char* kLayout[] = {"events.txt", "imu.txt", "groundtruth.txt", "images.txt", "calib.txt"};
+// The dataset's streams by their names in its form, and whether each is there.
+std::vector<std::pair<std::string, bool>> streams_of(const es::io::Dataset& d) {
+  return {{d.events_name(), d.has_events()}, {d.imu_name(), d.has_imu()}, {d.groundtruth_name(), d.has_groundtruth()},
+          {d.images_name(), d.has_images()}, {d.calib_name(), d.has_calib()}};
+}
 
 nlohmann::json span_json(const std::optional<es::io::StreamSpan>& span) {
   if (!span) return nullptr;
@@ -47,15 +57,16 @@ void print_span(const char* name, const std::optional<es::io::StreamSpan>& span,
 
 int main(int argc, char** argv) {
   return es::run_tool("es-info", [&] {
-    CLI::App app{"Summarize an ECD-layout sequence directory"};
+    CLI::App app{"Summarize a sequence: an ECD-layout directory, a .zip of one, or a ROS bag"};
     std::filesystem::path dir;
     bool json = false, no_cache = false;
     std::filesystem::path cache_dir;
     std::filesystem::path sequences_yaml = es::default_sequences_yaml();
     std::optional<int> width, height;
-    app.add_option("SEQ_DIR", dir, "sequence directory (events.txt, imu.txt, groundtruth.txt, ...)")->required();
+    app.add_option("SEQ", dir, "sequence: directory (events.txt, imu.txt, groundtruth.txt, ...), .zip of one, or .bag")
+        ->required();
     app.add_flag("--json", json, "print one JSON object instead of the text report");
-    app.add_flag("--no-cache", no_cache, "parse events.txt; neither read nor write the binary cache");
+    app.add_flag("--no-cache", no_cache, "read the events from the sequence; neither read nor write the binary cache");
     app.add_option("--cache-dir", cache_dir, "binary event cache directory (default: user cache dir/events)");
     app.add_option("--width", width, "sensor width (default: the catalog sensor of SEQ_DIR's name, else 240)");
     app.add_option("--height", height, "sensor height (default: the catalog sensor of SEQ_DIR's name, else 180)");
@@ -70,10 +81,15 @@ int main(int argc, char** argv) {
     options.height = size.height;
     options.use_cache = !no_cache;
     options.cache_dir = cache_dir;
-    const es::io::Sequence seq = es::io::read_sequence(dir, options);
-    const es::io::SequenceInfo info = es::io::summarize_sequence(seq);
+    options.topics = size.topics;
+    es::io::Sequence seq;
+    const es::io::SequenceInfo info = es::io::summarize_sequence_streaming(dir, options, seq);
+    const std::unique_ptr<es::io::Dataset> dataset = es::io::open_dataset(dir, size.topics);
+    const auto streams = streams_of(*dataset);
+    const std::size_t events = info.events ? info.events->count : 0;
     std::optional<es::PinholeRadtan> camera = seq.calib;
-    const char* camera_source = "calib.txt";
+    const std::string calib_name = dataset->calib_name();
+    const char* camera_source = calib_name.c_str();
     if (!camera) {
       camera = es::io::camera_for(dir, catalog, size);
       camera_source = "sequences.yaml";
@@ -82,15 +98,16 @@ int main(int argc, char** argv) {
     if (json) {
       nlohmann::json out;
       out["dir"] = std::filesystem::absolute(dir).lexically_normal().string();
+      out["format"] = es::io::format_name(dataset->format());
       out["sequence"] = entry ? nlohmann::json(entry->name) : nlohmann::json(nullptr);
       out["sensor"] = entry ? nlohmann::json(entry->sensor) : nlohmann::json(nullptr);
       nlohmann::json files;
-      for (const char* name : kLayout) files[name] = std::filesystem::exists(dir / name);
+      for (const auto& [name, present] : streams) files[name] = present;
       out["files"] = files;
       out["missing_files"] = seq.missing_files;
       out["width"] = size.width;
       out["height"] = size.height;
-      out["events"] = seq.events.size();
+      out["events"] = events;
       out["imu_samples"] = seq.imu.size();
       out["groundtruth_poses"] = seq.groundtruth.size();
       out["images"] = seq.images.size();
@@ -109,10 +126,10 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    std::printf("sequence    %s%s%s\n", dir.string().c_str(), entry ? "  (catalog: " : "",
-                entry ? (entry->name + ", " + entry->sensor + ")").c_str() : "");
-    std::printf("files      ");
-    for (const char* name : kLayout) std::printf(" %s:%s", name, std::filesystem::exists(dir / name) ? "yes" : "MISSING");
+    std::printf("sequence    %s (%s)%s%s\n", dir.string().c_str(), es::io::format_name(dataset->format()),
+                entry ? "  (catalog: " : "", entry ? (entry->name + ", " + entry->sensor + ")").c_str() : "");
+    std::printf(dataset->format() == es::io::DatasetFormat::bag ? "topics     " : "files      ");
+    for (const auto& [name, present] : streams) std::printf(" %s:%s", name.c_str(), present ? "yes" : "MISSING");
     std::printf("\nsensor      %dx%d\n", size.width, size.height);
     print_span("events", info.events, "events");
     if (info.events) {
@@ -129,7 +146,7 @@ int main(int argc, char** argv) {
                   camera_source, camera->fx, camera->fy, camera->cx, camera->cy, camera->k1, camera->k2, camera->p1,
                   camera->p2, camera->k3);
     } else {
-      std::printf("camera      none (no calib.txt, no catalog sensor)\n");
+      std::printf("camera      none (no %s, no catalog sensor)\n", calib_name.c_str());
     }
     return 0;
   });

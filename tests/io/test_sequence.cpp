@@ -1,4 +1,5 @@
 // Writers then readers give back the same data exactly; every bad table is an InputError.
+#include <map>
 #include <random>
 
 #include "es/io/sequence.hpp"
@@ -202,6 +203,44 @@ TEST_F(SequenceIo, BadCalib) {
   expect_input_error([&] { read("-200 200 120 90 0 0 0 0 0\n"); }, 1, "positive focal length fx");
   expect_input_error([&] { read("200 200 120 90 0 0 0 0 0\n200 200 120 90 0 0 0 0 0\n"); }, 2, "single calibration line");
   expect_input_error([&] { read(""); }, 0, "empty");
+}
+
+}  // namespace
+}  // namespace es::io
+
+namespace es::io {
+namespace {
+
+TEST_F(SequenceIo, CrlfLineEndingsReadLikeLf) {
+  // Public copies of ECD files carry Windows line endings: every table reads the same with them.
+  const std::map<std::string, std::string> files = {
+      {"events.txt", "1468941032.275531768 1 2 1\n1468941032.275532768 239 179 0\n1468941032.2755338 5 6 1\n"},
+      {"imu.txt", "1468941032.2755 0.1 -9.8 0.2 0.01 0.02 -0.03\n1468941032.2765 0.1 -9.8 0.2 0.01 0.02 -0.03\n"},
+      {"groundtruth.txt", "# t px py pz qx qy qz qw\n1468941032.2755 1 2 3 0 0 0 1\n"},
+      {"images.txt", "1468941032.2755 images/frame_00000000.png\n"},
+      {"calib.txt", "200 201 120 90 -0.3 0.1 0.001 -0.002 0\n"}};
+  for (const auto& [name, text] : files) {
+    write("lf/" + name, text);
+    std::string crlf;
+    for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    write("crlf/" + name, crlf);
+  }
+  const Sequence lf = read_sequence(dir() / "lf", no_cache());
+  const Sequence crlf = read_sequence(dir() / "crlf", no_cache());
+  ASSERT_EQ(crlf.events.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(crlf.events[i].t, lf.events[i].t);
+    EXPECT_EQ(crlf.events[i].x, lf.events[i].x);
+    EXPECT_EQ(crlf.events[i].polarity, lf.events[i].polarity);
+  }
+  EXPECT_EQ(crlf.events[2].t, 1468941032275533800);
+  ASSERT_EQ(crlf.imu.size(), 2u);
+  EXPECT_EQ(crlf.imu[1].gyr, lf.imu[1].gyr);
+  ASSERT_EQ(crlf.groundtruth.size(), 1u);
+  EXPECT_EQ(crlf.groundtruth[0].p, lf.groundtruth[0].p);
+  ASSERT_EQ(crlf.images.size(), 1u);
+  EXPECT_EQ(crlf.images[0].path, dir() / "crlf" / "images" / "frame_00000000.png");
+  EXPECT_EQ(crlf.calib->k3, lf.calib->k3);
 }
 
 }  // namespace

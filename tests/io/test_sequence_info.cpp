@@ -50,5 +50,46 @@ TEST(SequenceInfo, SpansAndRates) {
   EXPECT_DOUBLE_EQ(info.imu->rate_hz(), 1 / 2.5);
 }
 
+TEST(SequenceInfo, PeakRateIsNeverBelowTheMean) {
+  // 30,000 events over 11 ms, shorter than one 33 ms window: the peak was 30000 / 0.033 = 0.91 M/s
+  // against a mean of 2.73 M/s. A window longer than the events reports their mean.
+  Sequence seq;
+  for (int i = 0; i < 30000; ++i) seq.events.push_back({1'000'000'000 + i * 11'000'000LL / 29999, 0, 0, 0});
+  SequenceInfo info = summarize_sequence(seq);
+  EXPECT_NEAR(info.event_rate_mean_hz, 29999 / 0.011, 1e-3);
+  EXPECT_GE(info.event_rate_peak_hz, info.event_rate_mean_hz);
+  EXPECT_DOUBLE_EQ(info.event_rate_peak_hz, info.event_rate_mean_hz);
+  // Two bursts 50 ms apart: no 33 ms window holds more than one, so the sliding peak (1000 / 33 ms)
+  // is below the mean (1999 / 50 ms); the mean is reported.
+  seq.events.clear();
+  for (int burst = 0; burst < 2; ++burst)
+    for (int i = 0; i < 1000; ++i) seq.events.push_back({burst * 50'000'000LL + i, 0, 0, 0});
+  info = summarize_sequence(seq);
+  EXPECT_DOUBLE_EQ(info.event_rate_peak_hz, info.event_rate_mean_hz);
+  // A real burst inside a long sequence: the densest window wins.
+  seq.events.clear();
+  for (int i = 0; i < 1000; ++i) seq.events.push_back({i * 1'000'000LL, 0, 0, 0});  // 1 kHz for 1 s
+  for (int i = 0; i < 500; ++i) seq.events.push_back({1'000'000'000LL + i * 1000, 0, 0, 0});  // 500 in 0.5 ms
+  info = summarize_sequence(seq);
+  EXPECT_DOUBLE_EQ(info.event_rate_peak_hz, (500 + 32) / 0.033);  // 0.968 .. 0.999 s and the burst
+  EXPECT_GT(info.event_rate_peak_hz, info.event_rate_mean_hz);
+}
+
+TEST(SequenceInfo, TheStreamingMeterMatchesTheWholeSequence) {
+  std::mt19937_64 rng(3);
+  Events events;
+  Nanoseconds t = 0;
+  for (int i = 0; i < 5000; ++i) events.push_back({t += static_cast<Nanoseconds>(rng() % 20000), 0, 0, 0});
+  EventRateMeter whole(33'000'000), pieces(33'000'000);
+  whole.add(events.data(), events.size());
+  for (std::size_t begin = 0; begin < events.size(); begin += 777) {
+    pieces.add(events.data() + begin, std::min<std::size_t>(777, events.size() - begin));
+  }
+  EXPECT_EQ(pieces.max_in_window(), whole.max_in_window());
+  EXPECT_EQ(pieces.max_in_window(), brute_force_max_in_window(events, 33'000'000));
+  EXPECT_EQ(pieces.span()->count, events.size());
+  EXPECT_DOUBLE_EQ(pieces.peak_hz(), whole.peak_hz());
+}
+
 }  // namespace
 }  // namespace es::io

@@ -1,7 +1,11 @@
-// es-bench-io: how fast events.txt is parsed from text and loaded from the binary cache.
-// Generates a synthetic ECD-like events.txt (absolute timestamps with 9 decimals, DAVIS240C
-// coordinates, a few hundred thousand to a few million events per second), then times each path,
-// best of N, on one core. Prints figures; asserts nothing.
+// es-bench-io: how fast events come out of every form of a sequence, side by side: events.txt
+// parsed in memory and from the file, the same file in a zip (deflated and stored), ROS bags
+// (uncompressed and lz4; bz2 with --bz2), and the binary cache. Generates a synthetic ECD-like
+// events.txt (absolute timestamps with 9 decimals, DAVIS240C coordinates, ~1 M events/s), writes
+// the other forms from it, then times each reader through its event stream (batches counted, never
+// collected), best of N, on one core. Prints figures; asserts nothing.
+#include <zip.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +18,8 @@
 
 #include "bench_timing.hpp"
 #include "es/core/tool.hpp"
+#include "es/io/convert.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/event_cache.hpp"
 #include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
@@ -45,6 +51,28 @@ void print(const char* what, const Timing& timing, double million_events, double
               million_events / timing.cpu_s, megabytes / timing.cpu_s);
 }
 
+// Events through a dataset's stream: counted batch by batch, as es-info reads them.
+std::size_t stream_count(const std::filesystem::path& path, const std::filesystem::path& cache_dir = {}) {
+  const std::unique_ptr<es::io::Dataset> dataset = es::io::open_dataset(path);
+  const std::unique_ptr<es::io::EventStream> stream = dataset->events(240, 180, cache_dir);
+  es::Events batch;
+  std::size_t n = 0;
+  while (stream->next(batch)) n += batch.size();
+  return n;
+}
+
+void zip_events_txt(const std::filesystem::path& file, const std::filesystem::path& zip_path, bool deflate) {
+  int error = 0;
+  zip_t* zip = zip_open(zip_path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
+  if (zip == nullptr) throw std::runtime_error("cannot create " + zip_path.string());
+  zip_source_t* source = zip_source_file(zip, file.c_str(), 0, -1);
+  const zip_int64_t index = zip_file_add(zip, "events.txt", source, ZIP_FL_OVERWRITE);
+  zip_set_file_compression(zip, static_cast<zip_uint64_t>(index), deflate ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 1);
+  if (zip_close(zip) != 0) throw std::runtime_error("cannot write " + zip_path.string());
+}
+
+double megabytes(const std::filesystem::path& file) { return static_cast<double>(std::filesystem::file_size(file)) / 1e6; }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -56,10 +84,12 @@ int main(int argc, char** argv) {
     app.add_option("--events", count, "number of synthetic events")->capture_default_str();
     app.add_option("--repeats", repeats, "runs per figure; the best is printed")->capture_default_str();
     app.add_option("--work-dir", work, "scratch directory (removed afterwards)")->capture_default_str();
+    bool bz2 = false;
+    app.add_flag("--bz2", bz2, "also a bz2 bag (slow to write and to read: bzip2 runs at ~10-30 MB/s)");
     CLI11_PARSE(app, argc, argv);
 
-    std::filesystem::create_directories(work);
-    const auto events_txt = work / "events.txt";
+    std::filesystem::create_directories(work / "text");
+    const auto events_txt = work / "text" / "events.txt";
     const es::Events events = synthetic_events(count, 1);
     std::string formatted;
     const Timing format = best_of(repeats, [&] {
@@ -70,8 +100,8 @@ int main(int argc, char** argv) {
     const Timing write = best_of(1, [&] { es::io::write_events(events_txt, events); });
     const double text_mb = static_cast<double>(std::filesystem::file_size(events_txt)) / 1e6;
     const double million = static_cast<double>(count) / 1e6;
-    std::printf("events.txt: %zu events, %.1f MB; best of %d; MB/s of events.txt for text, of the cache file for it\n",
-                count, text_mb, repeats);
+    std::printf("events.txt: %zu events, %.1f MB; best of %d; MB/s of the file each reader reads\n", count, text_mb,
+                repeats);
     print("format events (in memory)", format, million, text_mb);
     print("write_events (format, write, fsync)", write, million, text_mb);
 
@@ -91,6 +121,37 @@ int main(int argc, char** argv) {
     const Timing parse_file = best_of(repeats, [&] { parsed = es::io::read_events(events_txt, text_only).size(); });
     print("text parse (read_events, file, no cache)", parse_file, million, text_mb);
 
+    const Timing stream_text = best_of(repeats, [&] { parsed = stream_count(work / "text"); });
+    print("directory: events.txt stream", stream_text, million, text_mb);
+    const bool all_text = parsed == count;
+
+    // The other forms, written from the text.
+    zip_events_txt(events_txt, work / "deflated.zip", true);
+    zip_events_txt(events_txt, work / "stored.zip", false);
+    std::size_t read_zip_deflated = 0, read_zip_stored = 0;
+    const Timing zip_deflated = best_of(repeats, [&] { read_zip_deflated = stream_count(work / "deflated.zip"); });
+    print("zip (deflated): events.txt entry stream", zip_deflated, million, megabytes(work / "deflated.zip"));
+    const Timing zip_stored = best_of(repeats, [&] { read_zip_stored = stream_count(work / "stored.zip"); });
+    print("zip (stored): events.txt entry stream", zip_stored, million, megabytes(work / "stored.zip"));
+    std::filesystem::remove(work / "deflated.zip");
+    std::filesystem::remove(work / "stored.zip");
+
+    bool all_bags = true;
+    std::vector<std::string> codecs = {"none", "lz4"};
+    if (bz2) codecs.push_back("bz2");
+    for (const std::string& codec : codecs) {
+      es::io::BagWriteOptions options;
+      options.compression = codec;
+      const auto bag = work / ("events_" + codec + ".bag");
+      const Timing write_bag = best_of(1, [&] { es::io::write_bag(*es::io::open_dataset(work / "text"), 240, 180, bag, options); });
+      print(("bag write (" + codec + ", 10 ms EventArrays)").c_str(), write_bag, million, megabytes(bag));
+      std::size_t n = 0;
+      const Timing read_bag = best_of(repeats, [&] { n = stream_count(bag); });
+      print(("bag (" + codec + "): /dvs/events stream").c_str(), read_bag, million, megabytes(bag));
+      all_bags = all_bags && n == count;
+      std::filesystem::remove(bag);
+    }
+
     es::io::ReadOptions cached;
     cached.cache_dir = work / "cache";
     const auto key = es::io::event_cache_key(events_txt, cached.width, cached.height);
@@ -101,7 +162,12 @@ int main(int argc, char** argv) {
     std::size_t loaded = 0;
     const Timing load = best_of(repeats, [&] { loaded = es::io::read_events(events_txt, cached).size(); });
     print("cache load (read_events, cache hit)", load, million, cache_mb);
+    std::size_t streamed = 0;
+    const Timing cache_stream = best_of(repeats, [&] { streamed = stream_count(work / "text", cached.cache_dir); });
+    print("cache stream (directory, cache hit)", cache_stream, million, cache_mb);
     std::filesystem::remove_all(work);
-    return parsed == count && loaded == count ? 0 : es::kExitFailure;
+    const bool all = all_text && loaded == count && streamed == count && read_zip_deflated == count &&
+                     read_zip_stored == count && all_bags;
+    return all ? 0 : es::kExitFailure;
   });
 }

@@ -41,6 +41,19 @@ void AtomicStream::write(const void* data, std::size_t size) {
   }
 }
 
+void AtomicStream::write_at(std::size_t offset, const void* data, std::size_t size) {
+  const char* bytes = static_cast<const char*>(data);
+  std::size_t written = 0;
+  while (written < size) {
+    const ssize_t n = ::pwrite(fd_, bytes + written, size - written, static_cast<off_t>(offset + written));
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("cannot write " + target_.string() + ": " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+}
+
 void AtomicStream::commit() {
   ::fchmod(fd_, 0644);
   const bool flushed = ::fsync(fd_) == 0;

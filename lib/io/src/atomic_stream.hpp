@@ -19,6 +19,8 @@ class AtomicStream {
 
   void write(const void* data, std::size_t size);
   void write(std::string_view text) { write(text.data(), text.size()); }
+  /// Overwrites bytes already written (a header completed at the end).
+  void write_at(std::size_t offset, const void* data, std::size_t size);
   /// Flushes to disk and renames over the target.
   void commit();
 

@@ -45,6 +45,14 @@ SensorInfo parse_sensor(const std::string& file, const std::string& name, const 
   if (const YAML::Node imu = node["imu"]) read_imu(imu, s.imu);
   s.imu_sensor = s.imu;
   if (const YAML::Node imu = node["imu_sensor"]) read_imu(imu, s.imu_sensor);
+  if (const YAML::Node topics = node["topics"]) {
+    if (!topics.IsMap()) yaml_fail(file, topics, "topics", "a map of bag topics (events, imu, image, camera_info, pose)");
+    yaml_check_keys(file, topics, {"events", "imu", "image", "camera_info", "pose"}, "topics");
+    for (auto [key, field] : {std::pair<const char*, std::string*>{"events", &s.topics.events}, {"imu", &s.topics.imu},
+                              {"image", &s.topics.image}, {"camera_info", &s.topics.camera_info}, {"pose", &s.topics.pose}}) {
+      *field = yaml_get_or<std::string>(file, topics, key, *field);
+    }
+  }
   s.td_s = yaml_get_or<double>(file, node, "td", 0.0);
   s.estimate_td = yaml_get_or<bool>(file, node, "estimate_td", false);
   s.groundtruth_rate_hz = yaml_get_or<double>(file, node, "groundtruth_rate_hz", s.groundtruth_rate_hz);

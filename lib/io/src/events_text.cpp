@@ -113,9 +113,11 @@ bool parse_strict_line(std::string_view line, const std::string& file, std::size
 }
 
 // Parses lines in [p, end), where end[-1] == '\n'. Appends to events, advances line_number.
+// previous_t: the last event's time so far (numeric_limits::min() before the first).
 void parse_block(const char* p, const char* end, const std::string& file, int width, int height,
-                 bool last_without_newline, std::size_t& line_number, Events& events) {
-  Nanoseconds previous_t = events.empty() ? std::numeric_limits<Nanoseconds>::min() : events.back().t;
+                 bool last_without_newline, std::size_t& line_number, Nanoseconds& previous_t, Events& events) {
+  const std::size_t before = events.size();
+  const bool had_previous = previous_t != std::numeric_limits<Nanoseconds>::min();
   while (p < end) {
     ++line_number;
     Event event;
@@ -128,8 +130,8 @@ void parse_block(const char* p, const char* end, const std::string& file, int wi
     }
     const char* newline = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const std::string_view line(p, static_cast<std::size_t>(newline - p));
-    if (parse_strict_line(line, file, line_number, width, height, last_without_newline, previous_t, !events.empty(),
-                          event)) {
+    if (parse_strict_line(line, file, line_number, width, height, last_without_newline, previous_t,
+                          had_previous || events.size() > before, event)) {
       events.push_back(event);
       previous_t = event.t;
     }
@@ -162,33 +164,37 @@ std::size_t count_lines(std::string_view text) {
 
 }  // namespace
 
-EventsTextParser::EventsTextParser(std::string file, int width, int height, Events& events)
-    : file_(std::move(file)), width_(width), height_(height), events_(events) {}
+EventsTextParser::EventsTextParser(std::string file, int width, int height)
+    : file_(std::move(file)), width_(width), height_(height), previous_t_(std::numeric_limits<Nanoseconds>::min()) {}
 
-void EventsTextParser::parse_lines(const char* begin, const char* end) {
-  parse_block(begin, end, file_, width_, height_, false, line_number_, events_);
+void EventsTextParser::parse(const char* begin, const char* end, bool last_without_newline, Events& out) {
+  const std::size_t before = out.size();
+  parse_block(begin, end, file_, width_, height_, last_without_newline, line_number_, previous_t_, out);
+  count_ += out.size() - before;
 }
 
-void EventsTextParser::parse_last_line(std::string_view line) {
+void EventsTextParser::parse_lines(const char* begin, const char* end, Events& out) { parse(begin, end, false, out); }
+
+void EventsTextParser::parse_last_line(std::string_view line, Events& out) {
   // Give the line its newline in a copy so that the block parser applies unchanged.
   std::string copy(line);
   copy.push_back('\n');
-  parse_block(copy.data(), copy.data() + copy.size(), file_, width_, height_, true, line_number_, events_);
+  parse(copy.data(), copy.data() + copy.size(), true, out);
 }
 
 void EventsTextParser::finish() const {
-  if (events_.empty()) throw InputError(file_, "no events (the file is empty or holds only comments)");
+  if (count_ == 0) throw InputError(file_, "no events (the file is empty or holds only comments)");
 }
 
 Events parse_events_text(std::string_view text, const std::string& file, int width, int height) {
   Events events;
   // One event per line at most: counting newlines is far cheaper than regrowing a GB vector.
   detail::reserve_events(events, count_lines(text));
-  EventsTextParser parser(file, width, height, events);
+  EventsTextParser parser(file, width, height);
   const std::size_t last_newline = text.rfind('\n');
   const std::size_t body_size = last_newline == std::string_view::npos ? 0 : last_newline + 1;
-  parser.parse_lines(text.data(), text.data() + body_size);
-  if (body_size < text.size()) parser.parse_last_line(text.substr(body_size));
+  parser.parse_lines(text.data(), text.data() + body_size, events);
+  if (body_size < text.size()) parser.parse_last_line(text.substr(body_size), events);
   parser.finish();
   return events;
 }

@@ -3,7 +3,10 @@
 
 #include "es/core/error.hpp"
 #include "es/core/text_file.hpp"
+#include "es/core/paths.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/tum.hpp"
+#include "event_readers.hpp"
 
 namespace es::io {
 namespace {
@@ -14,10 +17,7 @@ void check_order(const FieldLine& f, Nanoseconds t, bool has_previous, Nanosecon
   if (has_previous && t < previous) f.fail(0, "a time not before the previous line's " + format_seconds(previous));
 }
 
-}  // namespace
-
-ImuSamples read_imu(const std::filesystem::path& imu_txt) {
-  TextFile file(imu_txt.string());
+ImuSamples imu_table(TextFile& file) {
   static constexpr const char* kNames[] = {"t", "ax", "ay", "az", "gx", "gy", "gz"};
   ImuSamples samples;
   std::string_view line;
@@ -35,9 +35,8 @@ ImuSamples read_imu(const std::filesystem::path& imu_txt) {
   return samples;
 }
 
-std::vector<ImageEntry> read_images(const std::filesystem::path& images_txt) {
-  TextFile file(images_txt.string());
-  const std::filesystem::path dir = std::filesystem::absolute(images_txt).parent_path();
+// Paths as written, relative to the sequence.
+std::vector<ImageEntry> images_table(TextFile& file) {
   std::vector<ImageEntry> images;
   std::string_view line;
   std::size_t number = 0;
@@ -46,15 +45,14 @@ std::vector<ImageEntry> read_images(const std::filesystem::path& images_txt) {
     ImageEntry entry;
     entry.t = f.seconds(0, "t");
     check_order(f, entry.t, !images.empty(), images.empty() ? 0 : images.back().t);
-    entry.path = (dir / std::string(f.field(1))).lexically_normal();
+    entry.path = std::string(f.field(1));
     images.push_back(std::move(entry));
   }
   if (images.empty()) fail_empty(file);
   return images;
 }
 
-PinholeRadtan read_calib(const std::filesystem::path& calib_txt, int width, int height) {
-  TextFile file(calib_txt.string());
+PinholeRadtan calib_table(TextFile& file, int width, int height) {
   std::string_view line;
   std::size_t number = 0;
   if (!file.next(line, number)) fail_empty(file);
@@ -75,32 +73,76 @@ PinholeRadtan read_calib(const std::filesystem::path& calib_txt, int width, int 
   return camera;
 }
 
+}  // namespace
+
+ImuSamples read_imu(const std::filesystem::path& imu_txt) {
+  TextFile file(imu_txt.string());
+  return imu_table(file);
+}
+
+std::vector<ImageEntry> read_images(const std::filesystem::path& images_txt) {
+  TextFile file(images_txt.string());
+  std::vector<ImageEntry> images = images_table(file);
+  const std::filesystem::path dir = std::filesystem::absolute(images_txt).parent_path();
+  for (ImageEntry& image : images) image.path = (dir / image.path).lexically_normal();
+  return images;
+}
+
+PinholeRadtan read_calib(const std::filesystem::path& calib_txt, int width, int height) {
+  TextFile file(calib_txt.string());
+  return calib_table(file, width, height);
+}
+
+ImuSamples parse_imu_text(std::string name, std::string text) {
+  TextFile file(std::move(name), std::move(text));
+  return imu_table(file);
+}
+
+std::vector<ImageEntry> parse_images_text(std::string name, std::string text) {
+  TextFile file(std::move(name), std::move(text));
+  return images_table(file);
+}
+
+PinholeRadtan parse_calib_text(std::string name, std::string text, int width, int height) {
+  TextFile file(std::move(name), std::move(text));
+  return calib_table(file, width, height);
+}
+
+std::filesystem::path event_cache_dir(const ReadOptions& options) {
+  if (!options.use_cache) return {};
+  return options.cache_dir.empty() ? user_cache_dir() / "events" : options.cache_dir;
+}
+
 Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& options) {
-  if (!std::filesystem::is_directory(dir)) throw InputError(dir.string(), "not a sequence directory (missing or not a directory)");
+  const std::unique_ptr<Dataset> dataset = open_dataset(dir, options.topics);
   Sequence seq;
   seq.dir = dir;
   seq.width = options.width;
   seq.height = options.height;
-  // Returns whether the file is there; a missing file is noted, and is an error when required.
-  auto present = [&](const char* name, bool required) {
-    const std::filesystem::path path = dir / name;
-    if (std::filesystem::exists(path)) return true;
-    if (required) throw InputError(path.string(), "missing, and it is required here");
-    seq.missing_files.emplace_back(name);
+  // Returns whether the stream is there; a missing one is noted, and is an error when required.
+  auto present = [&](bool has, const std::string& name, bool required) {
+    if (has) return true;
+    if (required) throw InputError(dataset->where(name), "missing, and it is required here");
+    seq.missing_files.push_back(name);
     return false;
   };
-  seq.has_events = present("events.txt", options.require_events);
-  if (seq.has_events && options.load_events) seq.events = read_events(dir / "events.txt", options);
-  seq.has_imu = present("imu.txt", options.require_imu);
-  if (seq.has_imu) seq.imu = read_imu(dir / "imu.txt");
-  seq.has_groundtruth = present("groundtruth.txt", options.require_groundtruth);
-  if (seq.has_groundtruth) {
-    seq.groundtruth = read_tum(dir / "groundtruth.txt");
-    if (seq.groundtruth.empty()) throw InputError((dir / "groundtruth.txt").string(), "no data lines (the file is empty)");
+  seq.has_events = present(dataset->has_events(), dataset->events_name(), options.require_events);
+  if (seq.has_events && options.load_events) {
+    detail::check_sensor_size(dataset->where(dataset->events_name()), options.width, options.height);
+    seq.events = collect_events(*dataset->events(options.width, options.height, event_cache_dir(options)));
   }
-  seq.has_images = present("images.txt", options.require_images);
-  if (seq.has_images) seq.images = read_images(dir / "images.txt");
-  if (present("calib.txt", options.require_calib)) seq.calib = read_calib(dir / "calib.txt", options.width, options.height);
+  seq.has_imu = present(dataset->has_imu(), dataset->imu_name(), options.require_imu);
+  if (seq.has_imu) seq.imu = dataset->imu();
+  seq.has_groundtruth = present(dataset->has_groundtruth(), dataset->groundtruth_name(), options.require_groundtruth);
+  if (seq.has_groundtruth) {
+    seq.groundtruth = dataset->groundtruth();
+    if (seq.groundtruth.empty()) throw InputError(dataset->where(dataset->groundtruth_name()), "no data lines (the file is empty)");
+  }
+  seq.has_images = present(dataset->has_images(), dataset->images_name(), options.require_images);
+  if (seq.has_images) seq.images = dataset->images();
+  if (present(dataset->has_calib(), dataset->calib_name(), options.require_calib)) {
+    seq.calib = dataset->calib(options.width, options.height);
+  }
   return seq;
 }
 

@@ -1,62 +1,110 @@
-// read_events: events.txt through block reads and the fast parser, with the binary cache in front.
+// read_events and the events.txt stream: block reads and the fast parser, with the binary cache in
+// front.
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
-#include <iostream>
-#include <vector>
 #include <string_view>
+#include <vector>
 
 #include "es/core/error.hpp"
-#include "es/core/paths.hpp"
 #include "es/io/event_cache.hpp"
 #include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
+#include "event_readers.hpp"
 #include "events_memory.hpp"
 
 namespace es::io {
+namespace detail {
 namespace {
 
-// events.txt read in large blocks into one reused buffer: copying from the page cache is cheaper
-// than mapping the file page by page, and the buffer's memory is touched only once.
-Events parse_events_file(const std::filesystem::path& path, int width, int height) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw InputError(path.string(), "cannot open file (missing or unreadable)");
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw InputError(path.string(), "not a regular file");
-  Events events;
-  // ECD lines are at least 18 bytes ("0.000000000 x y p"); guessing 16 rarely regrows, and capacity
-  // beyond the end is never touched, so it costs address space only.
-  detail::reserve_events(events, static_cast<std::size_t>(st.st_size) / 16 + 1);
-  EventsTextParser parser(path.string(), width, height, events);
-  std::vector<char> buffer(std::size_t{8} << 20);
-  std::size_t carried = 0;  // bytes of an unfinished line at the start of the buffer
-  while (true) {
-    if (carried == buffer.size()) buffer.resize(buffer.size() * 2);  // a line longer than the buffer
-    const ssize_t n = ::read(fd, buffer.data() + carried, buffer.size() - carried);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw InputError(path.string(), std::string("cannot read file: ") + std::strerror(errno));
-    if (n == 0) break;
-    const std::size_t filled = carried + static_cast<std::size_t>(n);
-    const char* last_newline = static_cast<const char*>(::memrchr(buffer.data(), '\n', filled));
-    if (last_newline == nullptr) {
-      carried = filled;
-      continue;
+class FileBytes : public ByteSource {
+ public:
+  explicit FileBytes(const std::filesystem::path& path) : path_(path.string()) {
+    fd_ = ::open(path.c_str(), O_RDONLY);
+    if (fd_ < 0) throw InputError(path_, "cannot open file (missing or unreadable)");
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+      ::close(fd_);
+      throw InputError(path_, "not a regular file");
     }
-    const std::size_t lines_end = static_cast<std::size_t>(last_newline - buffer.data()) + 1;
-    parser.parse_lines(buffer.data(), buffer.data() + lines_end);
-    carried = filled - lines_end;
-    std::memmove(buffer.data(), buffer.data() + lines_end, carried);
   }
-  if (carried > 0) parser.parse_last_line(std::string_view(buffer.data(), carried));
-  parser.finish();
-  return events;
+  ~FileBytes() override { ::close(fd_); }
+  std::size_t read(char* out, std::size_t size) override {
+    while (true) {
+      const ssize_t n = ::read(fd_, out, size);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw InputError(path_, std::string("cannot read file: ") + std::strerror(errno));
+      return static_cast<std::size_t>(n);
+    }
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// Copying from the page cache into one reused buffer is cheaper than mapping a file page by page,
+// and the buffer's memory is touched only once. Each batch is the whole lines of one block.
+class TextEventStream : public EventStream {
+ public:
+  TextEventStream(std::unique_ptr<ByteSource> bytes, std::string name, int width, int height)
+      : bytes_(std::move(bytes)), parser_(std::move(name), width, height), buffer_(kBlock) {}
+
+  bool next(Events& batch) override {
+    batch.clear();
+    while (batch.empty() && !done_) {
+      if (carried_ == buffer_.size()) buffer_.resize(buffer_.size() * 2);  // a line longer than the buffer
+      const std::size_t n = bytes_->read(buffer_.data() + carried_, buffer_.size() - carried_);
+      if (n == 0) {
+        done_ = true;
+        if (carried_ > 0) parser_.parse_last_line(std::string_view(buffer_.data(), carried_), batch);
+        parser_.finish();
+        break;
+      }
+      const std::size_t filled = carried_ + n;
+      const char* last_newline = static_cast<const char*>(::memrchr(buffer_.data(), '\n', filled));
+      if (last_newline == nullptr) {
+        carried_ = filled;
+        continue;
+      }
+      const std::size_t lines_end = static_cast<std::size_t>(last_newline - buffer_.data()) + 1;
+      // ECD lines are at least 18 bytes: one event per 16 bytes rarely regrows the batch.
+      batch.reserve(lines_end / 16 + 1);
+      parser_.parse_lines(buffer_.data(), buffer_.data() + lines_end, batch);
+      carried_ = filled - lines_end;
+      std::memmove(buffer_.data(), buffer_.data() + lines_end, carried_);
+    }
+    return !batch.empty();
+  }
+
+ private:
+  static constexpr std::size_t kBlock = std::size_t{4} << 20;
+  std::unique_ptr<ByteSource> bytes_;
+  EventsTextParser parser_;
+  std::vector<char> buffer_;
+  std::size_t carried_ = 0;  // bytes of an unfinished line at the start of the buffer
+  bool done_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<ByteSource> file_bytes(const std::filesystem::path& path) { return std::make_unique<FileBytes>(path); }
+
+std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteSource> bytes, std::string name, int width,
+                                               int height) {
+  return std::make_unique<TextEventStream>(std::move(bytes), std::move(name), width, height);
+}
+
+std::unique_ptr<EventStream> events_txt_stream(const std::filesystem::path& file, int width, int height,
+                                               const std::filesystem::path& cache_dir) {
+  check_sensor_size(file, width, height);
+  auto open_text = [=] { return text_event_stream(file_bytes(file), file.string(), width, height); };
+  if (cache_dir.empty()) return open_text();
+  if (!std::filesystem::exists(file)) throw InputError(file.string(), "cannot open file (missing or unreadable)");
+  return cached_event_stream(cache_dir, event_cache_key(file, width, height), file, open_text);
 }
 
 void check_sensor_size(const std::filesystem::path& file, int width, int height) {
@@ -66,29 +114,24 @@ void check_sensor_size(const std::filesystem::path& file, int width, int height)
   }
 }
 
-}  // namespace
+}  // namespace detail
+
+Events collect_events(EventStream& stream) {
+  Events all;
+  Events batch;
+  while (stream.next(batch)) {
+    if (all.empty()) {
+      std::swap(all, batch);
+      continue;
+    }
+    if (all.size() + batch.size() > all.capacity()) detail::reserve_events(all, 2 * (all.size() + batch.size()));
+    all.insert(all.end(), batch.begin(), batch.end());
+  }
+  return all;
+}
 
 Events read_events(const std::filesystem::path& events_txt, const ReadOptions& options) {
-  check_sensor_size(events_txt, options.width, options.height);
-  if (!options.use_cache) return parse_events_file(events_txt, options.width, options.height);
-
-  if (!std::filesystem::exists(events_txt)) throw InputError(events_txt.string(), "cannot open file (missing or unreadable)");
-  const EventCacheKey key = event_cache_key(events_txt, options.width, options.height);
-  const std::filesystem::path cache_dir = options.cache_dir.empty() ? user_cache_dir() / "events" : options.cache_dir;
-  const std::filesystem::path cache_file = event_cache_file(cache_dir, key);
-  if (auto cached = load_event_cache(cache_file, key)) return std::move(*cached);
-
-  Events events = parse_events_file(events_txt, options.width, options.height);
-  // A file rewritten while it was parsed must not be cached under its old key.
-  const EventCacheKey after = event_cache_key(events_txt, options.width, options.height);
-  if (after.size != key.size || after.mtime_ns != key.mtime_ns) return events;
-  try {
-    write_event_cache(cache_file, key, events);
-  } catch (const std::exception& e) {
-    // The events are read correctly either way; only the next read is slower.
-    std::cerr << "warning: cannot write the event cache " << cache_file.string() << ": " << e.what() << "\n";
-  }
-  return events;
+  return collect_events(*detail::events_txt_stream(events_txt, options.width, options.height, event_cache_dir(options)));
 }
 
 }  // namespace es::io

@@ -19,17 +19,32 @@ void append_number(std::string& out, double value) {
 
 }  // namespace
 
-void write_events(const std::filesystem::path& events_txt, const Events& events) {
+struct EventsTextWriter::State {
+  detail::AtomicStream out;
+  std::string text;
+};
+
+EventsTextWriter::EventsTextWriter(const std::filesystem::path& events_txt)
+    : state_(new State{detail::AtomicStream(events_txt), {}}) {}
+
+EventsTextWriter::~EventsTextWriter() = default;
+
+void EventsTextWriter::append(const Event* events, std::size_t count) {
   // Formatted in chunks: 10^8 events are ~3 GB of text, too much to build in memory first.
   constexpr std::size_t kChunk = 1 << 18;
-  detail::AtomicStream out(events_txt);
-  std::string text;
-  for (std::size_t begin = 0; begin < events.size(); begin += kChunk) {
-    text.clear();
-    append_events_text(text, events.data() + begin, std::min(kChunk, events.size() - begin));
-    out.write(text);
+  for (std::size_t begin = 0; begin < count; begin += kChunk) {
+    state_->text.clear();
+    append_events_text(state_->text, events + begin, std::min(kChunk, count - begin));
+    state_->out.write(state_->text);
   }
-  out.commit();
+}
+
+void EventsTextWriter::commit() { state_->out.commit(); }
+
+void write_events(const std::filesystem::path& events_txt, const Events& events) {
+  EventsTextWriter writer(events_txt);
+  writer.append(events.data(), events.size());
+  writer.commit();
 }
 
 void write_imu(const std::filesystem::path& imu_txt, const ImuSamples& imu) {

@@ -1,5 +1,6 @@
 #include "es/io/tum.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -8,8 +9,9 @@
 
 namespace es::io {
 
-Trajectory read_tum(const std::filesystem::path& path) {
-  TextFile file(path.string());
+namespace {
+
+Trajectory tum_table(TextFile& file, bool normalized) {
   Trajectory trajectory;
   std::string_view line;
   std::size_t number = 0;
@@ -24,7 +26,7 @@ Trajectory read_tum(const std::filesystem::path& path) {
     pose.q = Eigen::Quaterniond(v[6], v[3], v[4], v[5]);
     const double norm = pose.q.norm();
     if (std::abs(norm - 1.0) > 1e-2) f.fail_line("a unit quaternion 'qx qy qz qw' (norm " + std::to_string(norm) + ")");
-    pose.q.normalize();
+    if (normalized) pose.q.normalize();
     if (!trajectory.empty() && pose.t < trajectory.back().t) {
       f.fail(0, "a time not before the previous line's " + format_seconds(trajectory.back().t));
     }
@@ -33,10 +35,32 @@ Trajectory read_tum(const std::filesystem::path& path) {
   return trajectory;
 }
 
-std::string format_tum(const Trajectory& trajectory, bool header) {
+}  // namespace
+
+Trajectory read_tum(const std::filesystem::path& path, bool normalized) {
+  TextFile file(path.string());
+  return tum_table(file, normalized);
+}
+
+Trajectory parse_tum_text(std::string name, std::string text, bool normalized) {
+  TextFile file(std::move(name), std::move(text));
+  return tum_table(file, normalized);
+}
+
+std::string format_tum(const Trajectory& trajectory, bool header, bool exact) {
   std::string out = header ? "# timestamp tx ty tz qx qy qz qw\n" : "";
   char buffer[256];
   for (const auto& pose : trajectory) {
+    if (exact) {
+      out += format_seconds(pose.t);
+      for (double v : {pose.p.x(), pose.p.y(), pose.p.z(), pose.q.x(), pose.q.y(), pose.q.z(), pose.q.w()}) {
+        out.push_back(' ');
+        const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+        out.append(buffer, result.ptr);
+      }
+      out.push_back('\n');
+      continue;
+    }
     std::snprintf(buffer, sizeof buffer, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", format_seconds(pose.t).c_str(),
                   pose.p.x(), pose.p.y(), pose.p.z(), pose.q.x(), pose.q.y(), pose.q.z(), pose.q.w());
     out += buffer;
@@ -44,8 +68,8 @@ std::string format_tum(const Trajectory& trajectory, bool header) {
   return out;
 }
 
-void write_tum(const std::filesystem::path& path, const Trajectory& trajectory) {
-  write_file_atomic(path, format_tum(trajectory));
+void write_tum(const std::filesystem::path& path, const Trajectory& trajectory, bool exact) {
+  write_file_atomic(path, format_tum(trajectory, true, exact));
 }
 
 }  // namespace es::io

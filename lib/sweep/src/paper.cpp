@@ -3,15 +3,11 @@
 #include "es/eval/tables.hpp"
 
 #include "es/core/error.hpp"
+#include "es/io/dataset.hpp"
 
 namespace es::sweep {
 
-bool has_ecd_layout(const std::filesystem::path& dir) {
-  for (const char* name : {"events.txt", "imu.txt", "groundtruth.txt"}) {
-    if (!std::filesystem::is_regular_file(dir / name)) return false;
-  }
-  return true;
-}
+bool has_ecd_layout(const std::filesystem::path& dir) { return io::has_events_imu_groundtruth(dir); }
 
 PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Catalog& catalog,
                             const Runner& runner, const PaperOptions& options) {
@@ -23,7 +19,7 @@ PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Ca
   grid.source = SequenceSource::data;
   grid.data_root = std::filesystem::absolute(data_root);
   for (const auto& sequence : catalog.sequences()) {
-    if (has_ecd_layout(data_root / sequence.name)) {
+    if (has_ecd_layout(io::find_sequence(data_root, sequence.name))) {
       grid.sequences.push_back(sequence.name);
     } else {
       report.missing.push_back({sequence.name, sequence.url});

@@ -55,6 +55,7 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
   io::ReadOptions read;
   read.width = sensor.width;
   read.height = sensor.height;
+  read.topics = sensor.topics;
   read.require_events = read.require_imu = read.require_groundtruth = true;
   const io::Sequence sequence = io::read_sequence(dir, read);
   context.log << "sequence " << dir.string() << ": " << sequence.events.size() << " events, " << sequence.imu.size()

@@ -7,6 +7,7 @@
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/text_file.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/yaml.hpp"
 #include "es/sweep/sha256.hpp"
 
@@ -122,7 +123,7 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
       if (entry.sim_twin.empty()) throw InputError(catalog.file().string(), "sequence " + name + " has no sim_twin");
       sequence.path = entry.sim_twin;
     } else {
-      sequence.path = grid.data_root / name;
+      sequence.path = io::find_sequence(grid.data_root, name);  // a directory, NAME.zip or NAME.bag
     }
     for (const auto& combination : all_combinations) {
       YAML::Node accumulator = io::yaml_merge(entry.accumulator, grid.base_accumulator);

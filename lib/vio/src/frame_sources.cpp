@@ -37,8 +37,7 @@ FrameSource image_frame_source(const std::vector<io::ImageEntry>& images) {
     if (*next >= images.size()) return false;
     const io::ImageEntry& image = images[(*next)++];
     in.t = image.t;
-    in.gray = cv::imread(image.path.string(), cv::IMREAD_GRAYSCALE);
-    if (in.gray.empty()) throw InputError(image.path.string(), "not a readable image");
+    io::load_image_gray(image, in.gray);  // a file, or an image inside a zip or bag
     return true;
   };
 }

@@ -97,6 +97,7 @@ VioSequence read_vio_sequence(const io::Catalog& catalog, const std::filesystem:
   io::ReadOptions options;
   options.width = size.width;
   options.height = size.height;
+  options.topics = size.topics;
   options.load_events = options.require_events = frames == "events";
   options.require_images = frames == "images";
   options.require_imu = true;

@@ -15,6 +15,8 @@ class TextFile {
  public:
   /// Reads the whole file; throws InputError if it is missing or unreadable.
   explicit TextFile(std::string path);
+  /// A table already in memory (an archive entry); `name` stands for the file in errors.
+  TextFile(std::string name, std::string content) : path_(std::move(name)), content_(std::move(content)) {}
 
   const std::string& path() const { return path_; }
   bool empty_of_data() const;  ///< true if the file holds no data line

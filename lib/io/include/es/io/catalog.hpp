@@ -11,6 +11,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "es/core/camera.hpp"
+#include "es/io/sequence.hpp"
 
 namespace es::io {
 
@@ -32,6 +33,7 @@ struct SensorInfo {
   bool estimate_td = false;
   double groundtruth_rate_hz = 200;
   double aps_rate_hz = 24;
+  BagTopics topics;  ///< the bag topics of its recordings (`topics:`; the ECD's by default)
 };
 
 struct PaperResult {

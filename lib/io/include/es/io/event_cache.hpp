@@ -5,16 +5,19 @@
 // text is parsed again. Cache files live under a cache directory, never beside the dataset.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
 #include "es/core/types.hpp"
+#include "es/io/event_stream.hpp"
 
 namespace es::io {
 
 /// What a cache file must match to stand in for its events.txt.
 struct EventCacheKey {
-  std::string source;  ///< absolute path of events.txt
+  std::string source;  ///< absolute path of events.txt (of an archive: "ARCHIVE#ENTRY", of a bag "BAG#TOPIC")
   std::uint64_t size = 0;
   std::int64_t mtime_ns = 0;
   int width = 0;
@@ -23,6 +26,8 @@ struct EventCacheKey {
 
 /// The key of events.txt as it is now; throws InputError if it cannot be stat'ed.
 EventCacheKey event_cache_key(const std::filesystem::path& events_txt, int width, int height);
+/// The key of events inside `file` (a zip entry, a bag topic): `inside` is appended to the source.
+EventCacheKey event_cache_key(const std::filesystem::path& file, const std::string& inside, int width, int height);
 
 /// The cache file of `key` under `cache_dir` (one file per source and sensor size).
 std::filesystem::path event_cache_file(const std::filesystem::path& cache_dir, const EventCacheKey& key);
@@ -33,5 +38,30 @@ std::optional<Events> load_event_cache(const std::filesystem::path& cache_file, 
 
 /// Writes the cache file atomically. Throws std::runtime_error when it cannot.
 void write_event_cache(const std::filesystem::path& cache_file, const EventCacheKey& key, const Events& events);
+
+/// A valid cache file for `key` read batch by batch; null as load_event_cache's nullopt.
+std::unique_ptr<EventStream> open_event_cache(const std::filesystem::path& cache_file, const EventCacheKey& key);
+
+/// A cache file written as events stream past: nothing is published unless commit() is called.
+class EventCacheWriter {
+ public:
+  /// Throws std::runtime_error when the file cannot be created.
+  EventCacheWriter(const std::filesystem::path& cache_file, EventCacheKey key);
+  ~EventCacheWriter();
+  void append(const Event* events, std::size_t count);
+  /// Completes the header and publishes the file.
+  void commit();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+/// `source` with the cache in front: the cache file's events when it is valid for `key`, else the
+/// source's, written to the cache as they pass and published when the stream ends and the source
+/// file (`key.source`'s file, `stat_file`) is unchanged. An empty `cache_dir` is no cache.
+std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& cache_dir, const EventCacheKey& key,
+                                                 const std::filesystem::path& stat_file,
+                                                 const std::function<std::unique_ptr<EventStream>()>& open_source);
 
 }  // namespace es::io

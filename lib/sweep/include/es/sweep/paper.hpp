@@ -29,7 +29,8 @@ struct PaperReport {
   std::vector<MissingSequence> missing;
 };
 
-/// A directory holds a sequence in ECD layout when events.txt, imu.txt and groundtruth.txt exist.
+/// A sequence can be run when it has events, IMU and ground truth: events.txt, imu.txt and
+/// groundtruth.txt of a directory or a .zip, or the topics of a .bag (io::has_events_imu_groundtruth).
 bool has_ecd_layout(const std::filesystem::path& dir);
 
 PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Catalog& catalog,
