@@ -41,6 +41,9 @@ class EntryBytes : public ByteSource {
  public:
   EntryBytes(std::shared_ptr<Archive> archive, const std::string& entry) : archive_(std::move(archive)), entry_(entry) {
     std::lock_guard<std::mutex> lock(archive_->mutex);
+    zip_stat_t st;
+    zip_stat_init(&st);
+    if (zip_stat(archive_->zip, entry.c_str(), 0, &st) == 0 && (st.valid & ZIP_STAT_SIZE)) size_ = st.size;
     file_ = zip_fopen(archive_->zip, entry.c_str(), 0);
     if (file_ == nullptr) {
       throw InputError(archive_->name_of(entry), std::string("cannot open the zip entry: ") +
@@ -60,11 +63,13 @@ class EntryBytes : public ByteSource {
     }
     return static_cast<std::size_t>(n);
   }
+  std::size_t size() const override { return size_; }
 
  private:
   std::shared_ptr<Archive> archive_;
   std::string entry_;
   zip_file_t* file_ = nullptr;
+  std::size_t size_ = 0;
 };
 
 std::string read_entry(const std::shared_ptr<Archive>& archive, const std::string& entry) {

@@ -125,6 +125,7 @@ class CacheStream : public EventStream {
     left_ -= n;
     return true;
   }
+  std::size_t size_hint() const override { return static_cast<std::size_t>(left_); }
 
  private:
   FileDescriptor file_;
@@ -158,6 +159,7 @@ class TeeStream : public EventStream {
     }
     return true;
   }
+  std::size_t size_hint() const override { return source_->size_hint(); }
 
  private:
   void warn(const char* what) const {

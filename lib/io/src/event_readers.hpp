@@ -16,6 +16,8 @@ class ByteSource {
   virtual ~ByteSource() = default;
   /// Up to `size` bytes into `out`; 0 at the end. Throws InputError when the bytes cannot be read.
   virtual std::size_t read(char* out, std::size_t size) = 0;
+  /// The number of bytes in all, 0 if unknown.
+  virtual std::size_t size() const { return 0; }
 };
 
 /// events.txt as a file; throws InputError when it cannot be opened or is not a regular file.

@@ -30,7 +30,9 @@ class FileBytes : public ByteSource {
       ::close(fd_);
       throw InputError(path_, "not a regular file");
     }
+    size_ = static_cast<std::size_t>(st.st_size);
   }
+  std::size_t size() const override { return size_; }
   ~FileBytes() override { ::close(fd_); }
   std::size_t read(char* out, std::size_t size) override {
     while (true) {
@@ -44,6 +46,7 @@ class FileBytes : public ByteSource {
  private:
   std::string path_;
   int fd_ = -1;
+  std::size_t size_ = 0;
 };
 
 // Copying from the page cache into one reused buffer is cheaper than mapping a file page by page,
@@ -79,6 +82,8 @@ class TextEventStream : public EventStream {
     }
     return !batch.empty();
   }
+  // ECD lines are at least 18 bytes ("0.000000000 x y p"); 16 leaves room for shorter ones.
+  std::size_t size_hint() const override { return bytes_->size() / 16 + 1; }
 
  private:
   static constexpr std::size_t kBlock = std::size_t{4} << 20;
@@ -118,12 +123,10 @@ void check_sensor_size(const std::filesystem::path& file, int width, int height)
 
 Events collect_events(EventStream& stream) {
   Events all;
+  // Capacity beyond the end is never touched, so a generous hint costs address space only.
+  if (const std::size_t hint = stream.size_hint()) detail::reserve_events(all, hint);
   Events batch;
   while (stream.next(batch)) {
-    if (all.empty()) {
-      std::swap(all, batch);
-      continue;
-    }
     if (all.size() + batch.size() > all.capacity()) detail::reserve_events(all, 2 * (all.size() + batch.size()));
     all.insert(all.end(), batch.begin(), batch.end());
   }
