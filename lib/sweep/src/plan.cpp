@@ -8,6 +8,7 @@
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/text_file.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/yaml.hpp"
 #include "es/sim/config.hpp"
 #include "es/sweep/content_hash.hpp"
@@ -181,7 +182,7 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
     if (grid.source == SequenceSource::sim) {
       sequence.path = choose_twin(entry, catalog.file()).config;
     } else {
-      sequence.path = grid.data_root / name;
+      sequence.path = io::find_sequence(grid.data_root, name);  // a directory, NAME.zip or NAME.bag
     }
     for (const auto& combination : all_combinations) {
       RunSpec run;

@@ -18,6 +18,7 @@ VioInput load_run(const RunSettings& settings, const std::filesystem::path& dir,
   io::ReadOptions options;
   options.width = settings.sensor.width;
   options.height = settings.sensor.height;
+  options.topics = settings.sensor.topics;
   options.load_events = options.require_events = settings.frames == FrameKind::events;
   options.require_images = settings.frames == FrameKind::images;
   options.require_imu = true;
