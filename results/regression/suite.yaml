@@ -1,7 +1,7 @@
-# The regression suite: four short es-sim twins with their Table 2 settings, one per scene type.
+# The regression suite: four 30 s es-sim replay twins (recorded motion; analytic without ../shared) with their Table 2 settings, one per scene type.
 # Kept small so the gate costs a few minutes on 2 cores. scripts/regression.sh runs it against
 # baseline.json.
 sequences: [poster_6dof, boxes_6dof, shapes_6dof, dynamic_6dof]
 source: sim
-sim: {duration_s: 8}
+sim: {duration_s: 30}
 metric: mean_position_error_pct

@@ -127,8 +127,8 @@ class Formats : public ::testing::Test {
     if (fs::exists(shared_ / "done")) return;
     const fs::path mine = root_ / "fixture";
     const sim::SimConfig config =
-        sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs/sim/poster_6dof.yaml", std::nullopt, 0.2);
-    sim::write_sequence(config, sim::simulate(config), mine / "twin");
+        sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs/sim/poster_6dof_analytic.yaml", std::nullopt, 0.2);
+    sim::render_sequence(config, mine / "twin");
     ASSERT_EQ(make_bag(mine / "twin", mine / "twin.bag", ""), 0);
     zip_directory(mine / "twin", mine / "twin.zip", "", true);
     spit(mine / "done", "");

@@ -29,9 +29,9 @@ std::vector<std::string> references(const std::string& html) {
 
 TEST(SweepReport, SectionsFailuresProvenanceAndLinksThatResolve) {
   const std::filesystem::path dir = fresh_dir("report");
-  // A contribution of 0 makes the fake runner fail, with its reason.
+  // A contribution of 0.95 (valid, so it plans) makes the fake runner fail, with its reason.
   std::string grid_text = two_sequence_grid("/nonexistent");
-  grid_text.replace(grid_text.find("[0.2, 0.33]"), 11, "[0.0, 0.2]");
+  grid_text.replace(grid_text.find("[0.2, 0.33]"), 11, "[0.95, 0.2]");
   const std::filesystem::path grid_file = write_text(dir / "grid.yaml", grid_text);
   const Plan plan = make_plan(load_grid(grid_file, catalog()), catalog(), "fake", "test-version");
   write_plan(dir / "sweep", plan);
@@ -52,14 +52,14 @@ TEST(SweepReport, SectionsFailuresProvenanceAndLinksThatResolve) {
   const std::string html = read_text(page);
   for (const char* text : {"<h2>Table 1", "<h2>Table 2", "<h2>Heatmaps", "<h2>Runs", "<h2>Failures", "<h2>Provenance",
                            "poster_6dof", "boxes_6dof", "test-version", "2026-01-02 03:04:05 UTC",
-                           "accumulator.event_contribution: [0.0, 0.2]"}) {
+                           "accumulator.event_contribution: [0.95, 0.2]"}) {
     EXPECT_NE(html.find(text), std::string::npos) << text;
   }
   EXPECT_NE(html.find(sha256_hex(read_text(catalog().file()))), std::string::npos) << "the catalog's hash";
   for (std::size_t i = 0; i < results.records.size(); ++i) {
     if (results.records[i].status == "failed") {
-      // HTML-escaped: the fake's reason reads "event_contribution <= 0".
-      const std::string reason = std::regex_replace(results.records[i].reason, std::regex("<"), "&lt;");
+      // HTML-escaped: the fake's reason reads "event_contribution <= 0 or >= 0.9".
+      const std::string reason = std::regex_replace(std::regex_replace(results.records[i].reason, std::regex("<"), "&lt;"), std::regex(">"), "&gt;");
       EXPECT_NE(html.find(reason), std::string::npos) << reason;
     }
   }

@@ -31,7 +31,7 @@ TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
   const fs::path seq = work / "poster_6dof";
   fs::create_directories(work);
   int status = 0;
-  const std::string sim_out = es::vio::testing::render_twin(bin, "poster_6dof.yaml", seq, 9, status);
+  const std::string sim_out = es::vio::testing::render_twin(bin, "poster_6dof_analytic.yaml", seq, 9, status);
   ASSERT_EQ(status, 0) << sim_out;
 
   const fs::path traj = work / "traj.txt";

@@ -10,7 +10,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "atomic_stream.hpp"
+#include "es/core/atomic_file.hpp"
 #include "events_memory.hpp"
 #include "es/core/error.hpp"
 
@@ -235,14 +235,14 @@ std::unique_ptr<EventStream> open_event_cache(const std::filesystem::path& cache
 }
 
 struct EventCacheWriter::State {
-  detail::AtomicStream out;
+  es::AtomicFile out;
   EventCacheKey key;
   std::uint64_t count = 0;
   std::vector<Event> chunk;
 };
 
 EventCacheWriter::EventCacheWriter(const std::filesystem::path& cache_file, EventCacheKey key)
-    : state_(new State{detail::AtomicStream(cache_file), std::move(key), 0, {}}) {
+    : state_(new State{es::AtomicFile(cache_file), std::move(key), 0, {}}) {
   const Header placeholder = make_header(state_->key, 0);
   state_->out.write(&placeholder, sizeof placeholder);
   state_->out.write(state_->key.source);

@@ -4,7 +4,7 @@
 #include <charconv>
 #include <stdexcept>
 
-#include "atomic_stream.hpp"
+#include "es/core/atomic_file.hpp"
 #include "es/core/atomic_file.hpp"
 #include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
@@ -20,7 +20,7 @@ void append_number(std::string& out, double value) {
 
 }  // namespace
 
-EventsWriter::EventsWriter(const std::filesystem::path& events_txt) : out_(std::make_unique<detail::AtomicStream>(events_txt)) {}
+EventsWriter::EventsWriter(const std::filesystem::path& events_txt) : out_(std::make_unique<es::AtomicFile>(events_txt)) {}
 
 EventsWriter::~EventsWriter() = default;
 

@@ -22,10 +22,11 @@ namespace cv {
 class Mat;
 }
 
-namespace es::io {
-namespace detail {
-class AtomicStream;
+namespace es {
+class AtomicFile;
 }
+
+namespace es::io {
 
 
 struct ImageEntry {
@@ -116,7 +117,7 @@ class EventsWriter {
 
  private:
   void flush();
-  std::unique_ptr<detail::AtomicStream> out_;
+  std::unique_ptr<es::AtomicFile> out_;
   std::string buffer_;
   std::size_t count_ = 0;
 };
