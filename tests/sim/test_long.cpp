@@ -13,7 +13,10 @@ TEST(SimLong, TwinsHaveEcdLikeEventRates) {
     const char* name;
     double min_rate, max_rate;
   };
-  for (const Expect e : {Expect{"shapes_6dof_analytic", 5e4, 1.5e6}, Expect{"poster_6dof_analytic", 3e5, 8e6},
+  // The analytic twins' first 3 s are their slowest (0.25 Hz). The photographic poster with its
+  // 1.5 px lens blur gives 0.19 M events/s there (the old synthetic texture gave over 0.3 M/s);
+  // realism against real windows is es-realism's job, this bound only catches a broken renderer.
+  for (const Expect e : {Expect{"shapes_6dof_analytic", 5e4, 1.5e6}, Expect{"poster_6dof_analytic", 1.5e5, 8e6},
                         Expect{"boxes_6dof_analytic", 2e5, 8e6}}) {
     const auto config = es::sim::load_sim_config(fs::path(ES_TEST_SOURCE_DIR) / "configs" / "sim" / (std::string(e.name) + ".yaml"),
                                                  std::nullopt, 3.0);
