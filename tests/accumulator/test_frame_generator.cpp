@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 
 #include "es/accumulator/frame_generator.hpp"
 #include "event_helpers.hpp"
@@ -294,6 +295,97 @@ TEST(FrameGenerator, SameInputsGiveIdenticalFrames) {
     EXPECT_EQ(cv::countNonZero(fa.image != fb.image), 0);
   }
   EXPECT_FALSE(b.next(fb));
+}
+
+}  // namespace
+}  // namespace es::accumulator
+
+namespace es::accumulator {
+namespace {
+
+// Streamed in small batches, the generator must hold only what later frames show and still give
+// the frames of the whole stream in one batch (itself checked against brute force above).
+void expect_same_frames(FrameGenerator& whole, FrameGenerator& streamed, const std::string& what) {
+  Frame a, b;
+  std::size_t k = 0;
+  while (whole.next(a)) {
+    ASSERT_TRUE(streamed.next(b)) << what << " frame " << k;
+    EXPECT_EQ(a.t, b.t) << what << " frame " << k;
+    EXPECT_EQ(a.content_t, b.content_t) << what << " frame " << k;
+    EXPECT_EQ(a.repeated, b.repeated) << what << " frame " << k;
+    EXPECT_EQ(a.events_in_slice, b.events_in_slice) << what << " frame " << k;
+    EXPECT_EQ(a.events_in_interval, b.events_in_interval) << what << " frame " << k;
+    ASSERT_EQ(cv::countNonZero(a.image != b.image), 0) << what << " frame " << k;
+    ++k;
+  }
+  EXPECT_FALSE(streamed.next(b)) << what;
+  EXPECT_EQ(whole.events_used(), streamed.events_used()) << what;
+  EXPECT_GT(k, 5u) << what;
+}
+
+TEST(FrameGenerator, SmallBatchesGiveTheFramesOfTheWholeStream) {
+  const Events events = random_stream(5, 4000);
+  for (SliceMethod method : {SliceMethod::time_and_number, SliceMethod::time, SliceMethod::number}) {
+    for (DecayFunction decay : {DecayFunction::step, DecayFunction::linear, DecayFunction::exponential}) {
+      AccumulatorSettings s = test::plain_settings(method, 0.25);
+      s.decay_function = decay;
+      s.decay_param = 0.05;
+      s.frame_rate_hz = 40;
+      s.event_window_size = 37;
+      s.no_motion_threshold = 20;
+      for (std::size_t batch : {std::size_t{1}, std::size_t{7}, std::size_t{500}}) {
+        const std::string what = to_string(method) + " decay " + std::to_string(static_cast<int>(decay)) + " batch " +
+                                 std::to_string(batch);
+        FrameGenerator whole(s, events, 12, 8);
+        FrameGenerator streamed(s, io::memory_event_stream(events, batch), 12, 8);
+        expect_same_frames(whole, streamed, what);
+        // An explicit range starting inside the stream (events before t_start still show in
+        // time_and_number frames).
+        const Nanoseconds t_start = events[1500].t + 3, t_end = events[3000].t;
+        FrameGenerator whole_range(s, events, 12, 8, t_start, t_end);
+        FrameGenerator streamed_range(s, io::memory_event_stream(events, batch), 12, 8, t_start, t_end);
+        expect_same_frames(whole_range, streamed_range, what + " range");
+        EXPECT_EQ(streamed.events_read(), events.size()) << what;
+      }
+    }
+  }
+}
+
+TEST(FrameGenerator, HoldsOnlyTheEventsLaterFramesShow) {
+  // 1 M events at 1 M/s, 30 Hz frames of the latest 5000: ~33,000 events per frame interval.
+  Events events;
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 1'000'000; ++i)
+    events.push_back(ev(1'000'000'000 + i * 1000LL, static_cast<int>(rng() % 12), static_cast<int>(rng() % 8), 1));
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.25);
+  s.frame_rate_hz = 30;
+  s.event_window_size = 5000;
+  const std::size_t batch = 4096;
+  FrameGenerator generator(s, io::memory_event_stream(events, batch), 12, 8);
+  Frame frame;
+  std::size_t frames = 0;
+  while (generator.next(frame)) ++frames;
+  EXPECT_EQ(frames, 29u);
+  EXPECT_EQ(generator.events_read(), events.size());
+  // What one frame needs (its interval, the window before it, one batch read past it), at most
+  // twice over, plus the batch being added.
+  const std::size_t per_frame = 1'000'000 / 30 + 1 + 5000;
+  EXPECT_LE(generator.peak_buffered(), 2 * (per_frame + batch) + batch);
+}
+
+TEST(FrameGenerator, RejectsAStreamedEventItCannotPlaceWhenItIsPulled) {
+  const AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.5);
+  Events events;
+  for (int i = 0; i < 100; ++i) events.push_back(ev(i * kMs, 0, 0, 1));
+  events.push_back(ev(50 * kMs, 0, 0, 1));  // older than the one before it
+  FrameGenerator generator(s, io::memory_event_stream(events, 10), 4, 1);
+  Frame f;
+  EXPECT_THROW(
+      {
+        while (generator.next(f)) {
+        }
+      },
+      std::invalid_argument);
 }
 
 }  // namespace

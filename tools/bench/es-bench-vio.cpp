@@ -4,7 +4,11 @@
 //   es-bench-vio SEQ_DIR [--frames events|images] [--vio V.yaml] [--seconds S]
 // Events are accumulated with the catalog's settings for the sequence named by SEQ_DIR's basename
 // (Table 2 for a twin such as .../poster_6dof), frame by frame inside the timed run, as es-vio does;
-// images are decoded before timing so that the figure is the estimator's own.
+// images are decoded before timing so that the figure is the estimator's own. The events stream from
+// the file as the frames need them (their reading is the event_reading stage); the process's peak
+// RSS is printed last.
+#include <sys/resource.h>
+
 #include <iomanip>
 #include <iostream>
 #include <string>
@@ -49,6 +53,9 @@ int main(int argc, char** argv) {
     std::cout << "  tracks lost per frame " << s.tracks_lost_per_frame << ", reinitializations " << s.reinitializations
               << "\n";
     for (const std::string& failure : s.failures) std::cout << "    " << failure << "\n";
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::cout << "  events " << s.events << ", peak RSS " << static_cast<double>(usage.ru_maxrss) / 1024.0 << " MB\n";
     return 0;
   });
 }

@@ -8,41 +8,114 @@
 namespace es::accumulator {
 namespace {
 
-void check_events(const Events& events, int width, int height) {
-  for (std::size_t i = 0; i < events.size(); ++i) {
-    const Event& e = events[i];
+/// Events [begin, begin + count), the first of them the stream's event number `first_index`, after
+/// an event at `previous_t` (numeric_limits::min() for none).
+void check_events(const Event* begin, std::size_t count, std::size_t first_index, Nanoseconds previous_t, int width,
+                  int height) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const Event& e = begin[i];
     if (e.x >= width || e.y >= height || e.polarity > 1) {
-      throw std::invalid_argument("FrameGenerator: event " + std::to_string(i) + " at (" + std::to_string(e.x) + ", " +
-                                  std::to_string(e.y) + ") polarity " + std::to_string(e.polarity) +
-                                  " is outside a " + std::to_string(width) + "x" + std::to_string(height) +
-                                  " sensor or has a polarity other than 0/1");
+      throw std::invalid_argument("FrameGenerator: event " + std::to_string(first_index + i) + " at (" +
+                                  std::to_string(e.x) + ", " + std::to_string(e.y) + ") polarity " +
+                                  std::to_string(e.polarity) + " is outside a " + std::to_string(width) + "x" +
+                                  std::to_string(height) + " sensor or has a polarity other than 0/1");
     }
-    if (i > 0 && e.t < events[i - 1].t) {
-      throw std::invalid_argument("FrameGenerator: event " + std::to_string(i) + " is older than the one before it");
+    if (e.t < (i > 0 ? begin[i - 1].t : previous_t)) {
+      throw std::invalid_argument("FrameGenerator: event " + std::to_string(first_index + i) +
+                                  " is older than the one before it");
     }
   }
 }
 
+std::unique_ptr<io::EventStream> checked_memory_stream(const Events& events, int width, int height) {
+  check_events(events.data(), events.size(), 0, std::numeric_limits<Nanoseconds>::min(), width, height);
+  return io::memory_event_stream(events);
+}
+
 }  // namespace
 
-FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
-                               Nanoseconds t_start, Nanoseconds t_end)
-    : settings_(settings), events_(events), accumulator_(settings, width, height), t_start_(t_start), t_end_(t_end) {
-  check_events(events, width, height);
-  start_index_ = lower_bound_from(0, t_start);
+FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width,
+                               int height, Nanoseconds t_start, Nanoseconds t_end)
+    : settings_(settings), stream_(std::move(stream)), width_(width), height_(height),
+      accumulator_(settings, width, height), t_start_(t_start), t_end_(t_end) {
+  // The first event at or after t_start; of those before it, only the ones the first frame can show
+  // are kept (keep_from() with the next slice starting after everything read so far).
+  while (!stream_done_ && last_t_ < t_start) {
+    interval_begin_ = end_;
+    pull();
+  }
+  start_index_ = lower_bound_from(base_, t_start);
   interval_begin_ = start_index_;
   added_end_ = start_index_;
   used_end_ = start_index_;
 }
 
-FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height)
-    : FrameGenerator(settings, events, width, height, events.empty() ? 0 : events.front().t,
-                     events.empty() ? -1 : events.back().t) {}
+FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width,
+                               int height)
+    : settings_(settings), stream_(std::move(stream)), width_(width), height_(height),
+      accumulator_(settings, width, height) {
+  if (!pull()) {  // no events, no frames
+    t_start_ = 0;
+    t_end_ = -1;
+    return;
+  }
+  t_start_ = buffer_.front().t;
+  t_end_ = std::numeric_limits<Nanoseconds>::max();
+  to_stream_end_ = true;
+}
 
-std::size_t FrameGenerator::lower_bound_from(std::size_t from, Nanoseconds t) const {
-  const auto it = std::lower_bound(events_.begin() + static_cast<std::ptrdiff_t>(from), events_.end(), t,
-                                   [](const Event& e, Nanoseconds value) { return e.t < value; });
-  return static_cast<std::size_t>(it - events_.begin());
+FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+                               Nanoseconds t_start, Nanoseconds t_end)
+    : FrameGenerator(settings, checked_memory_stream(events, width, height), width, height, t_start, t_end) {}
+
+FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height)
+    : FrameGenerator(settings, checked_memory_stream(events, width, height), width, height) {}
+
+std::size_t FrameGenerator::keep_from() const {
+  if (settings_.slice_method != SliceMethod::time_and_number) return interval_begin_;
+  const std::size_t window = static_cast<std::size_t>(settings_.event_window_size);
+  return interval_begin_ >= window ? interval_begin_ - window : 0;
+}
+
+bool FrameGenerator::pull() {
+  while (!stream_done_) {
+    if (!stream_->next(batch_)) {
+      stream_done_ = true;
+      break;
+    }
+    if (batch_.empty()) continue;
+    check_events(batch_.data(), batch_.size(), end_, last_t_, width_, height_);
+    // Drop the events no later frame shows once they are half the buffer: each event is moved
+    // at most once on average, and the buffer holds at most twice what the frames need.
+    const std::size_t dead = keep_from() - base_;
+    if (dead > 0 && dead >= buffer_.size() / 2) {
+      buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(dead));
+      base_ += dead;
+    }
+    buffer_.insert(buffer_.end(), batch_.begin(), batch_.end());
+    end_ += batch_.size();
+    last_t_ = batch_.back().t;
+    peak_buffered_ = std::max(peak_buffered_, buffer_.size());
+    return true;
+  }
+  return false;
+}
+
+void FrameGenerator::pull_until(Nanoseconds t) {
+  while (last_t_ < t && pull()) {
+  }
+}
+
+void FrameGenerator::pull_count(std::size_t count) {
+  while (end_ < count && pull()) {
+  }
+}
+
+std::size_t FrameGenerator::lower_bound_from(std::size_t from, Nanoseconds t) {
+  pull_until(t);
+  const Event* end = buffer_.data() + buffer_.size();
+  const Event* it = std::lower_bound(at(from), end, t, [](const Event& e, Nanoseconds value) { return e.t < value; });
+  return base_ + static_cast<std::size_t>(it - buffer_.data());
 }
 
 Nanoseconds FrameGenerator::frame_time(long long k) const {
@@ -69,12 +142,14 @@ bool FrameGenerator::next(Frame& out) {
   if (settings_.slice_method == SliceMethod::number) {
     slice_begin = start_index_ + static_cast<std::size_t>(k_) * window;
     slice_end = slice_begin + window;
-    if (slice_end > events_.size() || events_[slice_end - 1].t > t_end_) return false;
-    t = events_[slice_end - 1].t;
+    pull_count(slice_end);
+    if (slice_end > end_ || at(slice_end - 1)->t > t_end_) return false;
+    t = at(slice_end - 1)->t;
   } else {
     t = frame_time(k_ + 1);
     if (t > t_end_) return false;
     slice_end = lower_bound_from(interval_begin_, t);
+    if (to_stream_end_ && last_t_ < t) return false;  // past the stream's last event
     if (settings_.slice_method == SliceMethod::time) {
       slice_begin = interval_begin_;
     } else {
@@ -95,13 +170,12 @@ bool FrameGenerator::next(Frame& out) {
     return true;
   }
 
-  const Event* data = events_.data();
   if (settings_.decay_function == DecayFunction::step) {
     accumulator_.reset();
-    accumulator_.accumulate(data + slice_begin, data + slice_end);
+    accumulator_.accumulate(at(slice_begin), at(slice_end));
   } else {
     const std::size_t add_begin = std::max(slice_begin, added_end_);
-    if (add_begin < slice_end) accumulator_.accumulate(data + add_begin, data + slice_end);
+    if (add_begin < slice_end) accumulator_.accumulate(at(add_begin), at(slice_end));
     added_end_ = std::max(added_end_, slice_end);
     accumulator_.decay_to(t);
   }
@@ -110,7 +184,7 @@ bool FrameGenerator::next(Frame& out) {
   used_end_ = std::max(used_end_, slice_end);
 
   out.events_in_slice = slice_end - slice_begin;
-  out.content_t = mean_time(data + slice_begin, data + slice_end, t);
+  out.content_t = mean_time(at(slice_begin), at(slice_end), t);
   previous_content_t_ = out.content_t;
   accumulator_.render(out.image);
   if (settings_.no_motion_threshold > 0) previous_image_ = out.image.clone();  // the caller may draw on its copy

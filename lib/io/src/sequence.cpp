@@ -114,9 +114,13 @@ std::filesystem::path event_cache_dir(const ReadOptions& options) {
 }
 
 Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& options) {
-  const std::unique_ptr<Dataset> dataset = open_dataset(dir, options.topics);
+  return read_sequence(*open_dataset(dir, options.topics), options);
+}
+
+Sequence read_sequence(const Dataset& dataset_ref, const ReadOptions& options) {
+  const Dataset* const dataset = &dataset_ref;
   Sequence seq;
-  seq.dir = dir;
+  seq.dir = dataset->path();
   seq.width = options.width;
   seq.height = options.height;
   // Returns whether the stream is there; a missing one is noted, and is an error when required.

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <string_view>
@@ -131,6 +132,32 @@ Events collect_events(EventStream& stream) {
     all.insert(all.end(), batch.begin(), batch.end());
   }
   return all;
+}
+
+namespace {
+
+class MemoryEventStream : public EventStream {
+ public:
+  MemoryEventStream(const Events& events, std::size_t batch) : events_(events), batch_(std::max<std::size_t>(batch, 1)) {}
+  bool next(Events& batch) override {
+    const std::size_t n = std::min(batch_, events_.size() - next_);
+    batch.assign(events_.begin() + static_cast<std::ptrdiff_t>(next_),
+                 events_.begin() + static_cast<std::ptrdiff_t>(next_ + n));
+    next_ += n;
+    return n > 0;
+  }
+  std::size_t size_hint() const override { return events_.size() - next_; }
+
+ private:
+  const Events& events_;
+  std::size_t batch_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<EventStream> memory_event_stream(const Events& events, std::size_t batch) {
+  return std::make_unique<MemoryEventStream>(events, batch);
 }
 
 Events read_events(const std::filesystem::path& events_txt, const ReadOptions& options) {

@@ -58,10 +58,10 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
                                         : run.sequence.path;
   const vio::VioInput input = vio::load_run(resolve_run(catalog, run), dir, true);
   const io::Sequence& sequence = input.sequence;
-  context.log << "sequence " << dir.string() << ": " << sequence.events.size() << " events, " << sequence.imu.size()
-              << " IMU samples, " << sequence.groundtruth.size() << " ground-truth poses\n";
-  const vio::VioRunResult result = vio::run(input);
-  context.log << "estimator: " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
+  context.log << "sequence " << dir.string() << ": " << sequence.imu.size() << " IMU samples, "
+              << sequence.groundtruth.size() << " ground-truth poses\n";
+  const vio::VioRunResult result = vio::run(input);  // the events stream from the file as frames need them
+  context.log << "estimator: " << result.stats.events << " events, " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
               << "initialized at " << result.stats.initialized_at_s << " s, " << result.stats.reinitializations
               << " reinitializations, real-time factor " << result.stats.realtime_factor << "\n";
   for (const auto& failure : result.stats.failures) context.log << "estimator failure: " << failure << "\n";

@@ -14,28 +14,57 @@
 namespace es::vio {
 
 VioInput load_run(const RunSettings& settings, const std::filesystem::path& dir, bool require_groundtruth) {
-  VioInput out{settings, {}};
   io::ReadOptions options;
   options.width = settings.sensor.width;
   options.height = settings.sensor.height;
   options.topics = settings.sensor.topics;
-  options.load_events = options.require_events = settings.frames == FrameKind::events;
+  options.load_events = false;  // run() streams them
+  options.require_events = settings.frames == FrameKind::events;
   options.require_images = settings.frames == FrameKind::images;
   options.require_imu = true;
   options.require_groundtruth = require_groundtruth;
-  out.sequence = io::read_sequence(dir, options);
+  VioInput out{settings, {}, io::open_dataset(dir, options.topics), io::event_cache_dir(options)};
+  out.sequence = io::read_sequence(*out.dataset, options);
   if (out.sequence.calib) out.settings.vio.camera = *out.sequence.calib;
-  if (settings.frames == FrameKind::events && out.sequence.events.empty())
-    throw InputError((dir / "events.txt").string(), "no events");
   return out;
 }
+
+namespace {
+
+/// The events of `source`, with the thread CPU time spent pulling them added to `cpu_ms`.
+class TimedEventStream : public io::EventStream {
+ public:
+  TimedEventStream(std::unique_ptr<io::EventStream> source, double& cpu_ms) : source_(std::move(source)), cpu_ms_(cpu_ms) {}
+  bool next(Events& batch) override {
+    StageClock clock(cpu_ms_);
+    return source_->next(batch);
+  }
+  std::size_t size_hint() const override { return source_->size_hint(); }
+
+ private:
+  std::unique_ptr<io::EventStream> source_;
+  double& cpu_ms_;
+};
+
+}  // namespace
 
 VioRunResult run(const VioInput& input, const RunOptions& options) {
   const io::Sequence& sequence = input.sequence;
   if (input.settings.frames == FrameKind::events) {
-    accumulator::FrameGenerator generator(input.settings.accumulator, sequence.events, sequence.width, sequence.height);
-    return run_vio(input.settings.vio, first_seconds(event_frame_source(generator), options.max_seconds), sequence.imu,
-                   options);
+    const io::Dataset& dataset = *input.dataset;
+    double reading_ms = 0;
+    auto stream = std::make_unique<TimedEventStream>(
+        dataset.events(sequence.width, sequence.height, input.event_cache_dir), reading_ms);
+    accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height);
+    if (generator.events_read() == 0) throw InputError(dataset.where(dataset.events_name()), "no events");
+    VioRunResult result = run_vio(input.settings.vio, first_seconds(event_frame_source(generator), options.max_seconds),
+                                  sequence.imu, options);
+    result.stats.events = generator.events_read();
+    // Reading is inside frame generation (the generator pulls the events it needs): its own stage.
+    const double n = result.stats.frames > 0 ? static_cast<double>(result.stats.frames) : 1.0;
+    result.stats.stage_ms["event_reading"] = reading_ms / n;
+    result.stats.stage_ms["frame_generation"] -= reading_ms / n;
+    return result;
   }
   if (!options.decode_images_first) {
     return run_vio(input.settings.vio, first_seconds(image_frame_source(sequence.images), options.max_seconds),

@@ -13,15 +13,14 @@
 // Step decay starts each frame from neutral (the frame shows its slice). none, linear and
 // exponential keep the potentials; each frame adds the events of its slice not added before.
 //
-// The estimator pulls frames through its own FrameSource (this library does not depend on es_vio):
-//   FrameGenerator generator(settings, sequence.events, width, height);
-//   es::vio::FrameSource source = [&generator](es::vio::FrameInput& in) {
-//     Frame frame;
-//     if (!generator.next(frame)) return false;
-//     in = {frame.t, frame.image};
-//     return true;
-//   };
+// Events are pulled from an io::EventStream as the frames need them, and only the events a later
+// frame can still show are kept (the time slices since the previous frame, the N latest for
+// time_and_number), so memory is bounded whatever the length of the stream: es-vio and the sweep
+// feed the estimator straight from the file. The estimator pulls frames through its FrameSource
+// (es/vio/frame_sources.hpp: event_frame_source).
 #include <cstddef>
+#include <limits>
+#include <memory>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -29,6 +28,7 @@
 #include "es/accumulator/accumulator.hpp"
 #include "es/accumulator/settings.hpp"
 #include "es/core/types.hpp"
+#include "es/io/event_stream.hpp"
 
 namespace es::accumulator {
 
@@ -46,12 +46,17 @@ struct Frame {
 
 class FrameGenerator {
  public:
-  /// `events` must stay alive and unchanged while the generator is used; they must be in
-  /// non-decreasing time with x < width, y < height and polarity 0 or 1 (std::invalid_argument
-  /// otherwise). t_0 = t_start.
-  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+  /// Frames of the events `stream` hands out; they must be in non-decreasing time with x < width,
+  /// y < height and polarity 0 or 1 (std::invalid_argument, when the event is pulled, otherwise).
+  /// t_0 = t_start; frames up to t_end.
+  FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width, int height,
                  Nanoseconds t_start, Nanoseconds t_end);
   /// The whole stream: t_0 is the first event's time, t_end the last's. No events, no frames.
+  FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width, int height);
+  /// The same over events in memory, which must stay alive and unchanged while the generator is
+  /// used; they are all checked here (std::invalid_argument).
+  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+                 Nanoseconds t_start, Nanoseconds t_end);
   FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height);
 
   /// The next frame; false once there are no more.
@@ -59,15 +64,37 @@ class FrameGenerator {
 
   /// Distinct events that appeared in at least one frame so far.
   std::size_t events_used() const { return events_used_; }
+  /// Events pulled from the stream so far.
+  std::size_t events_read() const { return end_; }
+  /// The most events held in memory at once so far (what bounds the generator's memory).
+  std::size_t peak_buffered() const { return peak_buffered_; }
 
  private:
-  std::size_t lower_bound_from(std::size_t from, Nanoseconds t) const;
+  /// Pulls one batch from the stream (dropping events no later frame needs first); false at its end.
+  bool pull();
+  /// Pulls until every event before `t` is held (or the stream ends).
+  void pull_until(Nanoseconds t);
+  /// Pulls until `count` events have been read (or the stream ends).
+  void pull_count(std::size_t count);
+  /// The index of the first event at or after `t`, at or after index `from` (pulling as needed).
+  std::size_t lower_bound_from(std::size_t from, Nanoseconds t);
+  const Event* at(std::size_t index) const { return buffer_.data() + (index - base_); }
+  /// The first event index a later frame can still show.
+  std::size_t keep_from() const;
   Nanoseconds frame_time(long long k) const;
 
   AccumulatorSettings settings_;
-  const Events& events_;
+  std::unique_ptr<io::EventStream> stream_;
+  int width_, height_;
   Accumulator accumulator_;
-  Nanoseconds t_start_, t_end_;
+  Nanoseconds t_start_ = 0, t_end_ = 0;
+  bool to_stream_end_ = false;      ///< t_end is the last event's time, known once the stream ends
+  Events buffer_;                   ///< events [base_, end_) of the stream
+  Events batch_;
+  std::size_t base_ = 0, end_ = 0;
+  bool stream_done_ = false;
+  Nanoseconds last_t_ = std::numeric_limits<Nanoseconds>::min();  ///< the latest event read
+  std::size_t peak_buffered_ = 0;
   long long k_ = 0;                 ///< frames produced so far
   std::size_t start_index_ = 0;     ///< first event at or after t_start
   std::size_t interval_begin_ = 0;  ///< first event at or after the previous frame time

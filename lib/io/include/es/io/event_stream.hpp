@@ -2,6 +2,7 @@
 // Events flowing from a file in batches: the one interface every reader (events.txt, a zip entry, a
 // bag topic, the binary cache) implements, so that nothing needs a whole sequence in memory.
 #include <cstddef>
+#include <memory>
 
 #include "es/core/types.hpp"
 
@@ -20,7 +21,11 @@ class EventStream {
   virtual std::size_t size_hint() const { return 0; }
 };
 
-/// The events of a stream, in order, all in memory (what read_sequence gives the estimator).
+/// The events of a stream, in order, all in memory (es-accumulate and tests; the estimator streams).
 Events collect_events(EventStream& stream);
+
+/// A stream over events already in memory (which must outlive it), `batch` events at a time
+/// (at least 1): what in-memory callers and tests hand to stream consumers.
+std::unique_ptr<EventStream> memory_event_stream(const Events& events, std::size_t batch = std::size_t{1} << 16);
 
 }  // namespace es::io

@@ -28,6 +28,8 @@ class AtomicFile;
 
 namespace es::io {
 
+class Dataset;
+
 
 struct ImageEntry {
   ImageEntry() = default;
@@ -82,6 +84,8 @@ struct Sequence {
 /// Reads a sequence: an ECD-layout directory, a .zip of one, or a ROS bag (open_dataset). Throws
 /// InputError on bad or missing-but-required input.
 Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& options = {});
+/// The same from a dataset already open (options.topics are the dataset's).
+Sequence read_sequence(const Dataset& dataset, const ReadOptions& options = {});
 
 /// Where the options put the event cache: empty for no cache, else cache_dir or user_cache_dir()/events.
 std::filesystem::path event_cache_dir(const ReadOptions& options);

@@ -7,12 +7,14 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "es/core/types.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/sequence.hpp"
 #include "es/vio/feature_tracker.hpp"
 #include "es/vio/frame_sources.hpp"
@@ -34,6 +36,7 @@ struct VioRunStats {
   double realtime_factor = 0;     ///< sequence_s / wall_s
   double initialized_at_s = -1;   ///< seconds after the first frame; -1 if never
   int reinitializations = 0;
+  std::size_t events = 0;         ///< events read from the sequence (event frames; 0 for images)
   std::vector<std::string> failures;          ///< one line per detected failure (time and reason)
   struct Restart {
     double t_s = 0;  ///< frame stamp of the failure, s
@@ -41,8 +44,10 @@ struct VioRunStats {
   };
   std::vector<Restart> restarts;  ///< the same failures, structured
   double tracks_lost_per_frame = 0;  ///< the front end's tracks lost per frame
-  /// Mean CPU ms per frame by stage: frame_generation, tracking, preintegration, initialization,
-  /// triangulation, optimization, marginalization, and other (the rest of cpu_s); they sum to cpu_s.
+  /// Mean CPU ms per frame by stage: event_reading (event frames: the events pulled from the file
+  /// as the frames need them), frame_generation (the accumulator), tracking, preintegration,
+  /// initialization, triangulation, optimization, marginalization, and other (the rest of cpu_s);
+  /// they sum to cpu_s.
   std::map<std::string, double> stage_ms;
 };
 
@@ -81,18 +86,23 @@ struct RunOptions {
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
                      const RunOptions& options = {});
 
-/// A resolved run with its sequence read.
+/// A resolved run with its sequence read, except for the events: run() streams them from the
+/// dataset as the frames need them, so that memory is bounded whatever the sequence's length.
 struct VioInput {
   RunSettings settings;  ///< vio.camera is the sequence's calib.txt when it has one
-  io::Sequence sequence;
+  io::Sequence sequence;  ///< IMU, images, ground truth and calibration; no events
+  std::shared_ptr<const io::Dataset> dataset;  ///< the sequence's events come from here
+  std::filesystem::path event_cache_dir;       ///< the binary event cache (read_sequence's default)
 };
 
-/// Reads `dir` for `settings`: at the sensor's size, the IMU and what the frame kind needs (events
-/// or images), and the ground truth if asked; the directory's calib.txt over the catalog camera.
+/// Reads `dir` (a directory, .zip or .bag) for `settings`: at the sensor's size, the IMU, the image
+/// stamps for image frames, and the ground truth if asked; the sequence's calib.txt over the
+/// catalog camera. Event frames need the events stream, whose absence is an error here.
 VioInput load_run(const RunSettings& settings, const std::filesystem::path& dir, bool require_groundtruth = false);
 
-/// Runs the estimator on a loaded run: event frames from the accumulator with its settings, or the
-/// sequence's images.
+/// Runs the estimator on a loaded run: event frames from the accumulator with its settings, fed
+/// from the dataset's event stream batch by batch, or the sequence's images. A sequence without
+/// events is an InputError.
 VioRunResult run(const VioInput& input, const RunOptions& options = {});
 
 }  // namespace es::vio
