@@ -1,6 +1,7 @@
 // es-vio: the VINS-Mono-style estimator on a sequence, offline at the frame rate of the frames.
-//   es-vio SEQ_DIR --out TRAJ.txt [--settings S.yaml] [--vio V.yaml] [--frames events|images]
-//          [--output-frame camera|body] [--json]
+//   es-vio SEQ --out TRAJ.txt [--settings S.yaml] [--vio V.yaml] [--frames events|images]
+//          [--sensor NAME] [--output-frame camera|body] [--json]
+// SEQ is a directory, a .zip or a .bag; its events stream from the file as the frames need them.
 // Frames come from the accumulator (the catalog's settings for the sequence named by SEQ_DIR's
 // basename, then --settings) or from the sequence's images. Estimator settings: the catalog's
 // sensor and estimator blocks, then --vio (VINS-Mono names, at the top level or under estimator:).
@@ -26,9 +27,9 @@ int main(int argc, char** argv) {
     CLI::App app{"Runs the visual-inertial estimator on a sequence and writes its trajectory (TUM)"};
     std::string sequence_dir, out_file, settings_file, vio_file, frames_kind = "events", output_frame = "camera";
     std::string catalog_file = es::default_sequences_yaml().string();
-    std::string states_file, plot_out;
+    std::string states_file, plot_out, sensor;
     bool json = false;
-    app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence directory")->required();
+    app.add_option("SEQ_DIR", sequence_dir, "sequence: ECD-layout directory, .zip or .bag")->required();
     app.add_option("--out", out_file, "trajectory file (TUM)")->required();
     app.add_option("--settings", settings_file, "YAML with an accumulator: map over the sequence's defaults");
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names) over the catalog's");
@@ -36,6 +37,8 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"events", "images"}));
     app.add_option("--output-frame", output_frame, "camera (as ECD ground truth) or body (IMU)")
         ->check(CLI::IsMember({"camera", "body"}));
+    app.add_option("--sensor", sensor,
+                   "catalog sensor (size, camera, IMU noise, bag topics), e.g. DAVIS346 (default: the sequence's, else DAVIS240C)");
     es::add_catalog_flag(app, catalog_file);
     app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
     app.add_flag("--json", json, "print a JSON summary on stdout");
@@ -43,9 +46,11 @@ int main(int argc, char** argv) {
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
 
     const es::io::Catalog catalog = es::io::Catalog::load(catalog_file);
-    const es::vio::RunSettings settings = es::vio::resolve(
-        catalog, es::vio::sequence_for_directory(catalog, sequence_dir),
-        es::vio::overrides_from_files(es::vio::parse_frame_kind(frames_kind, "--frames"), settings_file, vio_file));
+    es::vio::RunOverrides overrides =
+        es::vio::overrides_from_files(es::vio::parse_frame_kind(frames_kind, "--frames"), settings_file, vio_file);
+    overrides.sensor = sensor;
+    const es::vio::RunSettings settings =
+        es::vio::resolve(catalog, es::vio::sequence_for_directory(catalog, sequence_dir), overrides);
     const es::vio::VioInput input = es::vio::load_run(settings, sequence_dir, !plot_out.empty());
 
     const bool terminal = isatty(STDERR_FILENO);

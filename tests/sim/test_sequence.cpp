@@ -16,6 +16,8 @@
 #include "es/io/tum.hpp"
 #include "es/sim/simulate.hpp"
 
+#include <opencv2/core.hpp>
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -84,6 +86,25 @@ TEST(SimSequence, WritesTheEcdLayoutThatReadsBack) {
     const std::string command = (fs::path(bin) / "es-info").string() + " " + (dir / "seq").string() + " > " + (dir / "info.txt").string() + " 2>&1";
     EXPECT_EQ(std::system(command.c_str()), 0) << slurp(dir / "info.txt");
   }
+  fs::remove_all(dir);
+}
+
+TEST(SimSequence, ImagePathsAreRelativeToTheSequenceWhenItsDirectoryIsRelative) {
+  // es-sim --out d/twin once wrote "d/twin/images/..." into images.txt, which no reader resolves.
+  const fs::path dir = temp_dir("relative");
+  const auto config = es::sim::load_sim_config(write_config(dir, ""), std::nullopt, 0.05);
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  es::sim::render_sequence(config, fs::path("out") / "seq");
+  fs::current_path(cwd);
+  const std::string listing = slurp(dir / "out" / "seq" / "images.txt");
+  EXPECT_EQ(listing.substr(0, listing.find('\n')), "0.000000000 images/frame_00000000.png");
+  es::io::ReadOptions options;
+  options.use_cache = false;
+  options.require_images = true;
+  cv::Mat gray;
+  es::io::load_image_gray(es::io::read_sequence(dir / "out" / "seq", options).images.front(), gray);
+  EXPECT_EQ(gray.cols, config.camera.width);
   fs::remove_all(dir);
 }
 

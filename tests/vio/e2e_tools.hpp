@@ -1,8 +1,11 @@
 #pragma once
 // Helpers of the end-to-end tests: the built tools (es-sim, es-vio, es-eval) run as shell commands.
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 
 #include "es/core/paths.hpp"
@@ -24,15 +27,25 @@ inline std::string run_capture(const std::string& command, int& status) {
 }
 
 /// The directory of the built tools ($ES_BIN_DIR, set by ctest), or why a test must skip: unset,
-/// or one of es-sim, es-vio, es-eval is not built there.
-inline std::string tools_dir(std::filesystem::path& bin) {
+/// or one of es-sim, es-vio, es-eval (and `more`) is not built there.
+inline std::string tools_dir(std::filesystem::path& bin, std::initializer_list<const char*> more = {}) {
   const char* bin_env = std::getenv("ES_BIN_DIR");
   if (!bin_env) return "ES_BIN_DIR is not set (run through ctest)";
   bin = bin_env;
-  for (const char* tool : {"es-sim", "es-vio", "es-eval"}) {
-    if (!std::filesystem::exists(bin / tool)) return std::string(tool) + " is not built in " + bin.string();
+  for (std::initializer_list<const char*> tools : {std::initializer_list<const char*>{"es-sim", "es-vio", "es-eval"}, more}) {
+    for (const char* tool : tools) {
+      if (!std::filesystem::exists(bin / tool)) return std::string(tool) + " is not built in " + bin.string();
+    }
   }
   return "";
+}
+
+/// A fresh scratch directory for one test process: TMP/es_e2e_NAME_PID.
+inline std::filesystem::path work_dir(const std::string& name) {
+  const std::filesystem::path work =
+      std::filesystem::temp_directory_path() / ("es_e2e_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(work);
+  return work;
 }
 
 /// es-sim renders configs/sim/CONFIG for `seconds` into `seq`; its output (for failure messages).

@@ -26,10 +26,9 @@ TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
   fs::path bin;
   const std::string skip = es::vio::testing::tools_dir(bin);
   if (!skip.empty()) GTEST_SKIP() << skip;
-  const fs::path work = fs::temp_directory_path() / ("es_e2e_vio_" + std::to_string(::getpid()));
+  const fs::path work = es::vio::testing::work_dir("vio");
   // Named after the catalog sequence so es-vio takes its Table 2 accumulator settings.
   const fs::path seq = work / "poster_6dof";
-  fs::create_directories(work);
   int status = 0;
   const std::string sim_out = es::vio::testing::render_twin(bin, "poster_6dof_analytic.yaml", seq, 9, status);
   ASSERT_EQ(status, 0) << sim_out;

@@ -236,7 +236,7 @@ void write_sequence_files(const SimConfig& config, const SimResult& result, cons
     std::snprintf(name, sizeof name, "images/frame_%08zu.png", k);
     const cv::Mat frame(size, CV_8UC1, const_cast<std::uint8_t*>(result.images[k].data()));
     if (!cv::imwrite((dir / name).string(), frame)) throw std::runtime_error("cannot write " + (dir / name).string());
-    entries.push_back({result.image_times[k], dir / name});
+    entries.push_back({result.image_times[k], name});  // relative to the sequence, whatever `dir` is
   }
   io::write_images_txt(dir / "images.txt", entries, dir);
 

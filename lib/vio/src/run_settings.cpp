@@ -37,7 +37,7 @@ RunSettings resolve(const io::Catalog& catalog, const std::string& sequence, con
   RunSettings settings;
   const io::SequenceEntry* entry = sequence.empty() ? nullptr : catalog.find(sequence);
   if (entry) settings.sequence = entry->name;
-  settings.sensor = catalog.sensor(entry ? entry->sensor : kDefaultSensor);
+  settings.sensor = catalog.sensor(!overrides.sensor.empty() ? overrides.sensor : entry ? entry->sensor : kDefaultSensor);
   settings.frames = overrides.frames;
   const accumulator::AccumulatorSettings base = entry ? accumulator::settings_for_sequence(catalog, entry->name)
                                                       : accumulator::settings_for_unknown_sequence(catalog);

@@ -32,6 +32,9 @@ struct RunSettings {
 /// each with the file its errors name.
 struct RunOverrides {
   FrameKind frames = FrameKind::events;
+  /// A catalog sensor over the sequence's (data the catalog does not name, e.g. a DAVIS346 bag);
+  /// empty: the catalog sequence's sensor, else the DAVIS240C.
+  std::string sensor;
   YAML::Node accumulator;
   std::string accumulator_file;
   YAML::Node vio;
