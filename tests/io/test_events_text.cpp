@@ -69,6 +69,34 @@ TEST(EventsText, MatchesReferenceOnVariedFormatting) {
   expect_same(parse(text), reference_parse(text));
 }
 
+TEST(EventsText, WholeSecondsThatChangeValueAndLengthParseExactly) {
+  // The parser reuses the previous line's whole seconds when the bytes match: lines crossing
+  // 9 -> 10 -> 11 and 99 -> 100 s, and 1 -> 12 -> 123 (prefixes of each other), fed in blocks of a
+  // few whole lines so that lines near a block's end take the path without the reuse.
+  std::mt19937_64 rng(11);
+  std::string text;
+  Nanoseconds t = 8'990'000'000;
+  for (int i = 0; i < 4000; ++i) {
+    t += static_cast<Nanoseconds>(rng() % 1'000'000);
+    if (i == 2000) t = 98'990'000'000;
+    text += format_seconds(t) + " " + std::to_string(rng() % 240) + " " + std::to_string(rng() % 180) + " " +
+            std::to_string(rng() % 2) + "\n";
+  }
+  const std::string prefixes = "1.5 1 2 1\n1.6 1 2 1\n12.5 3 4 0\n12.5 3 4 0\n123.5 5 6 1\n1234.000000001 0 0 1\n";
+  expect_same(parse(prefixes), reference_parse(prefixes));
+  const Events expected = reference_parse(text);
+  expect_same(parse(text), expected);
+  EventsTextParser parser("events.txt", 240, 180);
+  Events streamed;
+  for (std::size_t begin = 0; begin < text.size();) {
+    std::size_t end = begin;
+    for (int n = 1 + static_cast<int>(rng() % 3); n > 0 && end < text.size(); --n) end = text.find('\n', end) + 1;
+    parser.parse_lines(text.data() + begin, text.data() + end, streamed);
+    begin = end;
+  }
+  expect_same(streamed, expected);
+}
+
 TEST(EventsText, ExactNanoseconds) {
   const Events events = parse("1468941032.275531768 1 2 1\n1468941032.2755317685 0 0 0\n");
   ASSERT_EQ(events.size(), 2u);

@@ -35,16 +35,55 @@ inline std::int64_t eight_digits(const char* p) {
   return static_cast<std::int64_t>(x);
 }
 
+// The whole seconds of the previous fast line, as the bytes "S." and their value: ECD's whole
+// seconds change once a second, so most lines compare 16 bytes instead of converting the digits.
+struct WholeSeconds {
+  std::uint64_t text[2] = {0, 0};
+  std::uint64_t mask[2] = {0, 0};  ///< the bytes of the digits and the '.'
+  std::int64_t value = 0;
+  std::int64_t digits = 0;
+  bool valid = false;
+};
+
+inline bool same_whole_seconds(const char* p, const char* end, const WholeSeconds& cache) {
+  if (!cache.valid || end - p < 16) return false;
+  std::uint64_t a, b;
+  std::memcpy(&a, p, 8);
+  std::memcpy(&b, p + 8, 8);
+  return ((a ^ cache.text[0]) & cache.mask[0]) == 0 && ((b ^ cache.text[1]) & cache.mask[1]) == 0;
+}
+
+// Remembers the `digits` digits at `p` (followed by '.') as `value`, when 16 bytes are there.
+inline void remember_whole_seconds(const char* p, const char* end, std::int64_t digits, std::int64_t value,
+                                   WholeSeconds& cache) {
+  cache.valid = end - p >= 16;
+  if (!cache.valid) return;
+  std::memcpy(&cache.text[0], p, 8);
+  std::memcpy(&cache.text[1], p + 8, 8);
+  const std::int64_t bytes = digits + 1;  // at most 11 (kMaxFastWholeDigits + '.')
+  cache.mask[0] = bytes >= 8 ? ~0ull : (1ull << (8 * bytes)) - 1;
+  cache.mask[1] = bytes <= 8 ? 0ull : (1ull << (8 * (bytes - 8))) - 1;
+  cache.value = value;
+  cache.digits = digits;
+}
+
 // The common ECD line "S.F X Y P\n" (optionally "\r\n"), with S.F as parse_seconds reads it.
 // Returns the position after the newline, or nullptr when the line needs the strict path. Never
-// reads past the line's '\n' (nor past `end`): every test stops at a character that is not the
-// expected one, and the 8-byte digit load is taken only with room before `end`.
-inline const char* parse_fast_line(const char* p, const char* end, int width, int height, Event& out) {
+// reads past `end`, nor acts on bytes past the line's '\n': every test stops at a character that
+// is not the expected one, and the 8- and 16-byte loads are taken only with room before `end`.
+inline const char* parse_fast_line(const char* p, const char* end, int width, int height, WholeSeconds& seconds,
+                                   Event& out) {
   std::int64_t whole = 0;
   const char* start = p;
-  while (is_digit(*p)) whole = whole * 10 + (*p++ - '0');
-  const auto whole_digits = p - start;
-  if (whole_digits == 0 || whole_digits > kMaxFastWholeDigits || whole > kMaxWholeSeconds || *p != '.') return nullptr;
+  if (same_whole_seconds(p, end, seconds)) {
+    whole = seconds.value;
+    p += seconds.digits;
+  } else {
+    while (is_digit(*p)) whole = whole * 10 + (*p++ - '0');
+    const auto whole_digits = p - start;
+    if (whole_digits == 0 || whole_digits > kMaxFastWholeDigits || whole > kMaxWholeSeconds || *p != '.') return nullptr;
+    remember_whole_seconds(start, end, whole_digits, whole, seconds);
+  }
   ++p;
   std::int64_t fraction = 0;
   std::int64_t fraction_digits = 0;
@@ -118,10 +157,11 @@ void parse_block(const char* p, const char* end, const std::string& file, int wi
                  bool last_without_newline, std::size_t& line_number, Nanoseconds& previous_t, Events& events) {
   const std::size_t before = events.size();
   const bool had_previous = previous_t != std::numeric_limits<Nanoseconds>::min();
+  WholeSeconds seconds;
   while (p < end) {
     ++line_number;
     Event event;
-    const char* next = parse_fast_line(p, end, width, height, event);
+    const char* next = parse_fast_line(p, end, width, height, seconds, event);
     if (next != nullptr && event.t >= previous_t) {
       events.push_back(event);
       previous_t = event.t;
