@@ -13,9 +13,9 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev
   python3 python3-matplotlib python3-numpy python3-pil
-  # Sequences as .zip (libzip) and ROS 1 bags (the bag storage library; its headers reach pluginlib,
+  # Sequences as .zip (libzip; ISA-L's igzip inflates their deflated events.txt) and ROS 1 bags (the bag storage library; its headers reach pluginlib,
   # class_loader and their ROS 2 helpers). Tests write bags with the ROS tooling itself.
-  libzip-dev librosbag-storage-dev libboost-filesystem-dev
+  libzip-dev libisal-dev librosbag-storage-dev libboost-filesystem-dev
   pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   python3-rosbag python3-roslz4 python3-genpy python3-genmsg python3-std-msgs python3-sensor-msgs python3-geometry-msgs
 )

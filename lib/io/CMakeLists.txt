@@ -8,6 +8,8 @@ find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
 find_package(Boost REQUIRED COMPONENTS filesystem)
 # Debian's libzip CMake config wants the zip tools installed too: find the library itself.
 find_library(ZIP_LIBRARY zip REQUIRED)
+# ISA-L's igzip (Debian: libisal-dev) inflates deflated zip entries ~3x faster than zlib.
+find_library(ISAL_LIBRARY isal REQUIRED)
 add_library(es_rosbag_storage INTERFACE)
 target_include_directories(es_rosbag_storage SYSTEM INTERFACE
   /usr/include/pluginlib /usr/include/class_loader /usr/include/rcpputils /usr/include/rcutils /usr/include/ament_index_cpp)
@@ -22,4 +24,4 @@ es_add_library(es_io
           src/convert_bag.cpp
   DEPS es_core yaml-cpp ${OpenCV_LIBS})
 target_include_directories(es_io PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(es_io PRIVATE es_rosbag_storage ${ZIP_LIBRARY})
+target_link_libraries(es_io PRIVATE es_rosbag_storage ${ZIP_LIBRARY} ${ISAL_LIBRARY})

@@ -1,5 +1,8 @@
 // A sequence as a .zip of the ECD text layout, read in place with libzip: events.txt streams out of
-// its entry block by block, the small tables are read whole, images decoded when asked for.
+// its entry block by block, the small tables are read whole, images decoded when asked for. A
+// deflated events.txt is inflated by ISA-L (igzip, ~3x zlib's speed; libzip hands over the raw
+// deflate data), its CRC-32 checked against the entry's at the end.
+#include <isa-l/igzip_lib.h>
 #include <zip.h>
 
 #include <algorithm>
@@ -72,6 +75,86 @@ class EntryBytes : public ByteSource {
   std::size_t size_ = 0;
 };
 
+// A deflated entry's bytes inflated by ISA-L from its raw deflate data, the CRC-32 and the size of
+// the output checked against the entry's at its end (as libzip checks them).
+class IgzipEntryBytes : public ByteSource {
+ public:
+  IgzipEntryBytes(std::shared_ptr<Archive> archive, const std::string& entry, std::uint32_t crc, std::size_t size)
+      : archive_(std::move(archive)), entry_(entry), crc_(crc), size_(size), in_(std::size_t{1} << 20) {
+    std::lock_guard<std::mutex> lock(archive_->mutex);
+    file_ = zip_fopen(archive_->zip, entry.c_str(), ZIP_FL_COMPRESSED);
+    if (file_ == nullptr) {
+      throw InputError(archive_->name_of(entry), std::string("cannot open the zip entry: ") + zip_strerror(archive_->zip));
+    }
+    isal_inflate_init(&state_);
+    state_.crc_flag = ISAL_GZIP_NO_HDR;  // raw deflate; the gzip CRC-32 (the zip one) of the output
+  }
+  ~IgzipEntryBytes() override {
+    std::lock_guard<std::mutex> lock(archive_->mutex);
+    zip_fclose(file_);
+  }
+  std::size_t size() const override { return size_; }
+
+  std::size_t read(char* out, std::size_t size) override {
+    while (!finished_) {
+      if (state_.avail_in == 0 && !input_done_) {
+        std::lock_guard<std::mutex> lock(archive_->mutex);
+        const zip_int64_t n = zip_fread(file_, in_.data(), in_.size());
+        if (n < 0) fail(std::string("cannot read its data: ") + zip_file_strerror(file_));
+        input_done_ = n == 0;
+        state_.next_in = in_.data();
+        state_.avail_in = static_cast<std::uint32_t>(n);
+      }
+      state_.next_out = reinterpret_cast<std::uint8_t*>(out);
+      state_.avail_out = static_cast<std::uint32_t>(std::min<std::size_t>(size, std::uint32_t{1} << 30));
+      const std::uint32_t room = state_.avail_out;
+      const int status = isal_inflate(&state_);
+      if (status != ISAL_DECOMP_OK) fail("inflate error " + std::to_string(status));
+      const std::size_t produced = room - state_.avail_out;
+      total_ += produced;
+      if (state_.block_state == ISAL_BLOCK_FINISH) {
+        finished_ = true;
+        if (state_.crc != crc_) fail("CRC mismatch");
+        if (size_ != 0 && total_ != size_) fail("its size differs from the directory's");
+      } else if (produced == 0 && input_done_ && state_.avail_in == 0) {
+        fail("its deflate data ends early");
+      }
+      if (produced > 0) return produced;
+    }
+    return 0;
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(archive_->name_of(entry_),
+                     "corrupt zip entry: " + what + " (expected the entry's compressed data with a matching CRC)");
+  }
+  std::shared_ptr<Archive> archive_;
+  std::string entry_;
+  std::uint32_t crc_;
+  std::size_t size_;
+  zip_file_t* file_ = nullptr;
+  inflate_state state_{};
+  std::vector<std::uint8_t> in_;
+  bool input_done_ = false, finished_ = false;
+  std::size_t total_ = 0;
+};
+
+// The bytes of an entry: ISA-L for deflated ones (whose CRC the directory gives), libzip otherwise.
+std::unique_ptr<ByteSource> entry_bytes(const std::shared_ptr<Archive>& archive, const std::string& entry) {
+  zip_stat_t st;
+  zip_stat_init(&st);
+  {
+    std::lock_guard<std::mutex> lock(archive->mutex);
+    if (zip_stat(archive->zip, entry.c_str(), 0, &st) != 0) st.valid = 0;
+  }
+  constexpr zip_uint64_t kNeeded = ZIP_STAT_COMP_METHOD | ZIP_STAT_CRC | ZIP_STAT_SIZE | ZIP_STAT_ENCRYPTION_METHOD;
+  if ((st.valid & kNeeded) == kNeeded && st.comp_method == ZIP_CM_DEFLATE && st.encryption_method == ZIP_EM_NONE) {
+    return std::make_unique<IgzipEntryBytes>(archive, entry, st.crc, static_cast<std::size_t>(st.size));
+  }
+  return std::make_unique<EntryBytes>(archive, entry);
+}
+
 std::string read_entry(const std::shared_ptr<Archive>& archive, const std::string& entry) {
   EntryBytes bytes(archive, entry);
   std::string text;
@@ -102,7 +185,7 @@ class ZipDataset : public Dataset {
     if (!has(entry)) throw InputError(archive_->name_of(entry), "missing: the archive has no such entry");
     std::shared_ptr<Archive> archive = archive_;
     auto open_text = [archive, entry, width, height] {
-      return text_event_stream(std::make_unique<EntryBytes>(archive, entry), archive->name_of(entry), width, height);
+      return text_event_stream(entry_bytes(archive, entry), archive->name_of(entry), width, height);
     };
     if (cache_dir.empty()) return open_text();
     return cached_event_stream(cache_dir, event_cache_key(path(), entry, width, height), path(), open_text);
