@@ -275,6 +275,31 @@ TEST_F(Formats, BadZipsAreNamed) {
   for (std::size_t i = at; i < at + 64; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
   spit(root_ / "damaged.zip", bytes);
   expect_error([&] { read_sequence(root_ / "damaged.zip", everything()); }, {"damaged.zip/events.txt", "corrupt zip entry"});
+  // Intact deflate data under a wrong CRC-32 (local header and directory alike): the inflated bytes
+  // are checked against it at the end.
+  std::uint32_t crc = 0;
+  {
+    int error = 0;
+    zip_t* zip = zip_open((shared_ / "twin.zip").c_str(), ZIP_RDONLY, &error);
+    ASSERT_NE(zip, nullptr);
+    zip_stat_t st;
+    ASSERT_EQ(zip_stat(zip, "events.txt", 0, &st), 0);
+    ASSERT_EQ(st.comp_method, ZIP_CM_DEFLATE);
+    crc = st.crc;
+    zip_discard(zip);
+  }
+  bytes = slurp(shared_ / "twin.zip");
+  const std::string old_crc(reinterpret_cast<const char*>(&crc), 4);
+  const std::uint32_t wrong = crc ^ 1u;
+  int patched = 0;
+  for (std::size_t at_crc = bytes.find(old_crc); at_crc != std::string::npos; at_crc = bytes.find(old_crc, at_crc + 4)) {
+    bytes.replace(at_crc, 4, reinterpret_cast<const char*>(&wrong), 4);
+    ++patched;
+  }
+  ASSERT_GE(patched, 2);  // the local header and the central directory
+  spit(root_ / "wrong_crc.zip", bytes);
+  expect_error([&] { read_sequence(root_ / "wrong_crc.zip", everything()); },
+               {"wrong_crc.zip/events.txt", "corrupt zip entry", "CRC mismatch"});
   // A zip without the layout.
   fs::create_directories(root_ / "other");
   spit(root_ / "other" / "readme.md", "hello\n");
