@@ -57,6 +57,7 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
         dataset.events(sequence.width, sequence.height, input.event_cache_dir), reading_ms);
     accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height);
     if (generator.events_read() == 0) throw InputError(dataset.where(dataset.events_name()), "no events");
+    reading_ms = 0;  // the first batch was read before run_vio's clock starts: keep the stages summing to cpu_s
     VioRunResult result = run_vio(input.settings.vio, first_seconds(event_frame_source(generator), options.max_seconds),
                                   sequence.imu, options);
     result.stats.events = generator.events_read();
