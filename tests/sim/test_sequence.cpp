@@ -14,6 +14,7 @@
 #include "es/io/events_text.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
+#include "es/sim/renderer.hpp"
 #include "es/sim/simulate.hpp"
 
 namespace fs = std::filesystem;
@@ -279,4 +280,105 @@ TEST(SimSequence, ApsFramesIntegrateTheirExposure) {
   EXPECT_LT(blurred_sum, 0.9 * sharp_sum);
   EXPECT_THROW(brisk_config(dir, "images: {rate_hz: 24, exposure_s: 0.05}\n", 0.5), es::InputError);  // longer than a frame
   fs::remove_all(dir);
+}
+
+namespace {
+
+// The dynamic scene (a desk with a person walking behind it), seen from the base pose, with the
+// camera moving (`still`: false) or still, over 0.1 s from the time the person is nearest the view's centre.
+es::sim::SimConfig desk_config(const fs::path& dir, bool person, bool still) {
+  const fs::path file = dir / (std::string(person ? "person" : "empty") + (still ? "_still" : "") + ".yaml");
+  std::ofstream(file) << "name: desk\nseed: 11\nduration_s: 0.1\n"
+                      << "scene: {type: desk, distance_m: 1.2, texel_m: 0.004, person: " << (person ? "true" : "false") << "}\n"
+                      << "motion: {type: analytic, profile: 6dof"
+                      << (still ? ", translation_amplitude_m: 0, rotation_amplitude_deg: 0" : "") << "}\n"
+                      << "events: {contrast_on: 0.2, contrast_off: 0.2, noise_rate_hz: 0.05}\n";
+  return es::sim::load_sim_config(file);
+}
+
+// When the person's path is nearest x = 0 in the first 30 s.
+double person_centred_time(const es::sim::MovingBody& body) {
+  double best_t = 0, best_x = 1e9;
+  for (double t = 0; t < 30; t += 0.05) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    body.pose(t, R, p);
+    if (std::abs(p.x()) < best_x) best_x = std::abs(p.x()), best_t = t;
+  }
+  return best_t;
+}
+
+// Pixels whose ray meets one of the person's rectangles at some time of [start, start + 0.1 s]
+// (every 0.5 ms), grown by 2 px.
+std::vector<char> person_pixels(const es::sim::SimConfig& config) {
+  const auto built = es::sim::build_scene(config.scene, es::sim::stream_seed(config.seed, 1));
+  const es::sim::Motion motion = es::sim::make_motion(config, built);
+  const es::sim::Renderer renderer(config.camera, built.scene);
+  const int w = config.camera.width, h = config.camera.height;
+  std::vector<char> hit(static_cast<std::size_t>(w * h), 0);
+  for (double t = 0; t <= config.duration_s + 1e-9; t += 5e-4) {
+    const auto s = motion.state(t);
+    es::sim::Renderer::Frame frame;
+    renderer.prepare(s.R, s.p, frame, t + config.start_s);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        std::uint8_t surface = 0;
+        renderer.shade(frame, renderer.tile_mask(frame, renderer.tile_of(x, y)), x, y, surface);
+        if (surface != es::sim::Renderer::kNoSurface && built.scene.rects[surface].body >= 0) hit[static_cast<std::size_t>(y * w + x)] = 1;
+      }
+    }
+  }
+  std::vector<char> grown(hit.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int u = x + dx, v = y + dy;
+          if (u >= 0 && v >= 0 && u < w && v < h && hit[static_cast<std::size_t>(v * w + u)]) grown[static_cast<std::size_t>(y * w + x)] = 1;
+        }
+  return grown;
+}
+
+es::Events events_where(const es::Events& events, const std::vector<char>& mask, bool inside, int width) {
+  es::Events out;
+  for (const auto& e : events)
+    if ((mask[static_cast<std::size_t>(e.y * width + e.x)] != 0) == inside) out.push_back(e);
+  return out;
+}
+
+}  // namespace
+
+TEST(SimSequence, ThePersonMakesEventsWhereItIsAndLeavesTheRestOfTheSceneAlone) {
+  const fs::path dir = temp_dir("person");
+  for (const bool still : {true, false}) {
+    es::sim::SimConfig with = desk_config(dir, true, still), without = desk_config(dir, false, still);
+    const auto built = es::sim::build_scene(with.scene, es::sim::stream_seed(with.seed, 1));
+    ASSERT_EQ(built.scene.bodies.size(), 1u);
+    with.start_s = without.start_s = person_centred_time(built.scene.bodies[0]);
+    const std::vector<char> person = person_pixels(with);
+    const auto area = std::count(person.begin(), person.end(), 1);
+    EXPECT_GT(area, 240 * 180 / 50) << "the person is in view";
+    EXPECT_LT(area, 240 * 180 / 2);
+    es::Events a, b;
+    es::sim::simulate(with, a);
+    es::sim::simulate(without, b);
+    // Elsewhere, the same events to the bit: the person leaves the static scene, the pixel model
+    // and the noise as they were.
+    const es::Events a_out = events_where(a, person, false, 240), b_out = events_where(b, person, false, 240);
+    ASSERT_EQ(a_out.size(), b_out.size()) << (still ? "still" : "moving") << " camera";
+    for (std::size_t i = 0; i < a_out.size(); ++i) {
+      ASSERT_TRUE(a_out[i].t == b_out[i].t && a_out[i].x == b_out[i].x && a_out[i].y == b_out[i].y &&
+                  a_out[i].polarity == b_out[i].polarity) << i;
+    }
+    const es::Events a_in = events_where(a, person, true, 240), b_in = events_where(b, person, true, 240);
+    if (still) {
+      // A still camera: the static scene makes only noise (0.05 Hz on each of 43,200 pixels and 4
+      // hot pixels at 100 Hz: ~256 events in 0.1 s), and the walking person its own events.
+      EXPECT_LT(b.size(), 400u);
+      EXPECT_GT(a_in.size(), 10 * b.size());
+    } else {
+      EXPECT_NE(a_in.size(), b_in.size());
+      EXPECT_GT(a_in.size(), 500u);
+    }
+  }
 }

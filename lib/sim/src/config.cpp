@@ -77,13 +77,15 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
 
   const YAML::Node scene = root["scene"];
   if (!scene) throw InputError(file, "missing the 'scene' block (scene: {type: shapes|poster|boxes|desk})");
-  io::yaml_check_keys(file, scene, {"type", "hdr", "distance_m", "texel_m", "texture_contrast"}, "scene");
+  io::yaml_check_keys(file, scene, {"type", "hdr", "distance_m", "texel_m", "texture_contrast", "person"}, "scene");
   c.scene.type = io::yaml_get<std::string>(file, scene, "type");
   if (c.scene.type != "shapes" && c.scene.type != "poster" && c.scene.type != "boxes" && c.scene.type != "desk" &&
       c.scene.type != "dot") {
     io::yaml_fail(file, scene["type"], "type", "one of shapes, poster, boxes, desk, dot");
   }
   c.scene.hdr = yaml_get_or<bool>(file, scene, "hdr", false);
+  c.scene.person = yaml_get_or<bool>(file, scene, "person", false);
+  if (c.scene.person && c.scene.type != "desk") io::yaml_fail(file, scene["person"], "person", "false: only the desk scene has a person");
   c.scene.distance_m = positive(file, scene, "distance_m", c.scene.distance_m);
   c.scene.texel_m = positive(file, scene, "texel_m", c.scene.texel_m);
   c.scene.texture_contrast = positive(file, scene, "texture_contrast", c.scene.texture_contrast);

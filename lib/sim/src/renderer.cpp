@@ -53,15 +53,28 @@ void Renderer::tile_rect(int tile, int& x0, int& y0, int& x1, int& y1) const {
   y1 = std::min(height_, y0 + kTile);
 }
 
-void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame) const {
+void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s) const {
   const Eigen::Matrix3d cam_R_world = world_R_cam.transpose();
+  // Each moving body's pose in the camera frame: cam_R_body, cam_p_body.
+  std::vector<Eigen::Matrix3d> body_R(scene_.bodies.size());
+  std::vector<Eigen::Vector3d> body_p(scene_.bodies.size());
+  for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d q;
+    scene_.bodies[b].pose(t_s, R, q);
+    body_R[b] = cam_R_world * R;
+    body_p[b] = cam_R_world * (q - p);
+  }
   frame.rects.clear();
   for (std::size_t id = 0; id < scene_.rects.size(); ++id) {
     const Rect& rect = scene_.rects[id];
-    const Eigen::Vector3d c = cam_R_world * (rect.corner - p);
-    const Eigen::Vector3d n = cam_R_world * rect.normal;
+    const bool moving = rect.body >= 0;
+    const Eigen::Matrix3d& R = moving ? body_R[static_cast<std::size_t>(rect.body)] : cam_R_world;
+    const Eigen::Vector3d c = moving ? Eigen::Vector3d(R * rect.corner + body_p[static_cast<std::size_t>(rect.body)])
+                                     : Eigen::Vector3d(cam_R_world * (rect.corner - p));
+    const Eigen::Vector3d n = R * rect.normal;
     if (!rect.two_sided && n.dot(c) >= 0) continue;  // seen from behind
-    CameraRect r{n, cam_R_world * rect.axis_u, cam_R_world * rect.axis_v, n.dot(c), 0, 0, rect.extent_u, rect.extent_v,
+    CameraRect r{n, R * rect.axis_u, R * rect.axis_v, n.dot(c), 0, 0, rect.extent_u, rect.extent_v,
                  &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id),
                  1e300, -1e300, 1e300, -1e300, false};
     r.corner_u = c.dot(r.axis_u);
@@ -131,9 +144,9 @@ float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std:
   return best->texture->sample(best_u, best_v, footprint);
 }
 
-void Renderer::render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, std::vector<float>& log_image) const {
+void Renderer::render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, std::vector<float>& log_image, double t_s) const {
   Frame frame;
-  prepare(world_R_cam, p, frame);
+  prepare(world_R_cam, p, frame, t_s);
   log_image.resize(rays_.size());
   for (int tile = 0; tile < tile_count(); ++tile) {
     const std::uint64_t mask = tile_mask(frame, tile);
@@ -146,9 +159,9 @@ void Renderer::render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d&
 }
 
 void Renderer::render_tile(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int tile, float* out,
-                           std::uint8_t* surface) const {
+                           std::uint8_t* surface, double t_s) const {
   Frame frame;
-  prepare(world_R_cam, p, frame);
+  prepare(world_R_cam, p, frame, t_s);
   const std::uint64_t mask = tile_mask(frame, tile);
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   tile_rect(tile, x0, y0, x1, y1);

@@ -170,7 +170,7 @@ struct Builder {
 
   // Adds a textured rectangle; `log_texture` covers it, `shade` is a constant log offset.
   void add(const Eigen::Vector3d& corner, const Eigen::Vector3d& axis_u, const Eigen::Vector3d& axis_v, double extent_u,
-           double extent_v, cv::Mat1f log_texture, double texel, double shade, bool two_sided) {
+           double extent_v, cv::Mat1f log_texture, double texel, double shade, bool two_sided, int body = -1) {
     Rect rect;
     rect.corner = corner;
     rect.axis_u = axis_u.normalized();
@@ -179,6 +179,7 @@ struct Builder {
     rect.extent_u = extent_u;
     rect.extent_v = extent_v;
     rect.two_sided = two_sided;
+    rect.body = body;
     log_texture += static_cast<float>(shade);
     if (settings.hdr) {
       // Light falling off from a spot: 1000x brighter at its centre than far away (log 1000 = 6.9).
@@ -239,8 +240,10 @@ struct Builder {
     return to_log(image, settings.texture_contrast);
   }
 
-  // An upright box on the plane z = base_z, rotated by yaw; top and four sides, each textured.
-  void box(const Eigen::Vector3d& base_centre, double sx, double sy, double sz, double yaw, double texel) {
+  // An upright box on the plane z = base_z, rotated by yaw; top and four sides (and the bottom if
+  // `bottom`: seen from below), each textured. `body` >= 0: in that moving body's frame.
+  void box(const Eigen::Vector3d& base_centre, double sx, double sy, double sz, double yaw, double texel, bool bottom = false,
+           int body = -1) {
     const Eigen::Matrix3d R = so3_exp(Eigen::Vector3d::UnitZ() * yaw);
     const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d c = base_centre - ex * (sx / 2) - ey * (sy / 2);  // bottom corner
@@ -250,23 +253,54 @@ struct Builder {
       double eu, ev, shade;
     };
     // Axes chosen so that u x v points out of the box.
-    const Face faces[5] = {
+    const Face faces[6] = {
         {c + ez * sz, ex, ey, sx, sy, shade_top},
+        {c + ey * sy, ex, -ey, sx, sy, -0.35},                              // bottom
         {c + ex * sx + ez * sz, -ex, -ez, sx, sz, shade_side[0]},           // -y side
         {c + ey * sy + ez * sz, ex, -ez, sx, sz, shade_side[1]},            // +y side
         {c + ez * sz, ey, -ez, sy, sz, shade_side[2]},                      // -x side
         {c + ex * sx + ey * sy + ez * sz, -ey, -ez, sy, sz, shade_side[3]},  // +x side
     };
     const double base_grey = uniform(rng, 0.25, 0.8);
-    for (const Face& f : faces) {
+    for (int k = 0; k < 6; ++k) {
+      const Face& f = faces[k];
+      if (k == 1 && !bottom) continue;
       int w = 0, h = 0;
       canvas_size(f.eu, f.ev, texel, w, h);
       // Printed boxes: photographs wrapped around them.
       cv::Mat1b image(h, w, static_cast<unsigned char>(base_grey * 255));
       photo_collage(image, rng, static_cast<int>(kBoxPrintM / texel), std::max(0.03, base_grey - 0.4), std::min(0.97, base_grey + 0.4), false);
       lens_blur(image, settings.distance_m, texel);
-      add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false);
+      add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false, body);
     }
+  }
+
+  // A person seated at the desk's left end, turned towards the monitor, who sways, leans and
+  // turns as people at a desk do (the ECD's dynamic_*: someone moving at an office desk): legs,
+  // a torso, the forearms on the desk and a head, dressed in photographs, on a smooth path drawn
+  // from the seed. Built last, so that the static scene's textures are the same with or without
+  // the person.
+  void person(const Eigen::Vector3d& seat) {
+    const int body = static_cast<int>(built.scene.bodies.size());
+    MovingBody sitter;
+    sitter.rest = seat;
+    sitter.rest_yaw = kPi / 2;  // facing +x, the monitor
+    auto harmonic = [&](double a_lo, double a_hi, double f_lo, double f_hi) {
+      return MovingBody::Harmonic{uniform(rng, a_lo, a_hi), uniform(rng, f_lo, f_hi), uniform(rng, 0, 2 * kPi)};
+    };
+    // Metres and radians: slow leaning to and from the desk and sideways, a quicker shuffle, the
+    // breath, and turning between the monitor and the room.
+    sitter.x = {harmonic(0.08, 0.15, 0.08, 0.2), harmonic(0.03, 0.06, 0.4, 0.8)};
+    sitter.y = {harmonic(0.05, 0.1, 0.08, 0.2), harmonic(0.02, 0.04, 0.4, 0.8)};
+    sitter.z = {harmonic(0.01, 0.02, 0.2, 0.4)};
+    sitter.yaw = {harmonic(0.3, 0.5, 0.05, 0.15), harmonic(0.05, 0.1, 0.3, 0.6)};
+    built.scene.bodies.push_back(sitter);
+    const double texel = settings.texel_m;
+    // In the body frame, facing -y: thighs forward from the seat, torso, forearms on the desk, head.
+    box(Eigen::Vector3d(0, -0.12, 0), 0.36, 0.42, 0.5, 0, texel, false, body);
+    box(Eigen::Vector3d(0, 0.05, 0.5), 0.42, 0.22, 0.6, 0, texel, false, body);
+    box(Eigen::Vector3d(0, -0.26, 0.8), 0.46, 0.34, 0.08, 0, texel, false, body);
+    box(Eigen::Vector3d(0, 0.05, 1.13), 0.17, 0.2, 0.23, 0, texel, true, body);
   }
 
   // Boxes on the plane z = base_z around (0, centre_y), not overlapping.
@@ -361,6 +395,7 @@ struct Builder {
             speckled_texture(w, h, 0.3, 0.8, 120, 150.0 * desk_w * desk_d, 0.01 / texel, 0.04 / texel), texel, 0.1, true);
         box(Eigen::Vector3d(0.0, d + 0.25, top_z), 0.6, 0.06, 0.4, 0.05, texel);  // monitor
         scatter_boxes(6, top_z, d - 0.1, 0.75, 0.25, 0.08, 0.3, 0.03, 0.25, texel);
+        if (settings.person) person(Eigen::Vector3d(-0.5, d - 0.2, 0.0));
       } else {
         scatter_boxes(7, 0.0, d, 0.8, 0.5, 0.2, 0.5, 0.12, 0.5, texel);
       }
@@ -370,7 +405,18 @@ struct Builder {
   }
 };
 
+double harmonic_sum(const std::vector<MovingBody::Harmonic>& terms, double t) {
+  double sum = 0;
+  for (const auto& h : terms) sum += h.amplitude * std::sin(2 * kPi * h.frequency_hz * t + h.phase);
+  return sum;
+}
+
 }  // namespace
+
+void MovingBody::pose(double t_s, Eigen::Matrix3d& R, Eigen::Vector3d& p) const {
+  R = so3_exp(Eigen::Vector3d::UnitZ() * (rest_yaw + harmonic_sum(yaw, t_s)));
+  p = rest + Eigen::Vector3d(harmonic_sum(x, t_s), harmonic_sum(y, t_s), harmonic_sum(z, t_s));
+}
 
 BuiltScene build_scene(const SceneSettings& settings, std::uint64_t seed) {
   Builder builder{settings, Rng(seed), {}, {}, 0.5};

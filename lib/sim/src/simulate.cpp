@@ -14,9 +14,7 @@
 #include "es/sim/renderer.hpp"
 
 namespace es::sim {
-namespace {
 
-// Independent random streams per concern, so that e.g. changing the IMU noise leaves the events alone.
 std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
   std::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), static_cast<std::uint32_t>(stream)};
   std::uint64_t out[1];
@@ -25,6 +23,8 @@ std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
   out[0] = (static_cast<std::uint64_t>(words[0]) << 32) | words[1];
   return out[0];
 }
+
+namespace {
 
 bool in_blackout(const std::vector<Interval>& blackouts, Nanoseconds t) {
   for (const Interval& b : blackouts)
@@ -73,6 +73,9 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
   // pixels sampled at one grid time. Pixels meet at chunk boundaries (max_dt_s), where the chunk's
   // events are sorted and appended.
   const auto state_at = [&](Nanoseconds t) { return motion.state(to_seconds(t)); };
+  // The scene's moving bodies run on the motion's time, so that a span rendered alone (--start)
+  // shows them where the whole render does.
+  const auto body_time = [&](Nanoseconds t) { return to_seconds(t) + config.start_s; };
   const int width = config.camera.width, height = config.camera.height;
   const Nanoseconds grid = std::max<Nanoseconds>(1000, from_seconds(config.min_dt_s));
   const Nanoseconds chunk = std::max<Nanoseconds>(1, from_seconds(config.max_dt_s) / grid) * grid;
@@ -87,7 +90,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
   {
     const CameraState s0 = state_at(0);
     Renderer::Frame frame;
-    renderer.prepare(s0.R, s0.p, frame);
+    renderer.prepare(s0.R, s0.p, frame, body_time(0));
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         PixelClock& c = clocks[static_cast<std::size_t>(y * width + x)];
@@ -126,7 +129,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
             const std::size_t n = static_cast<std::size_t>(next);
             if (!frame_ready[n]) {
               const CameraState s = state_at(slot_time(next));
-              renderer.prepare(s.R, s.p, frames[n]);
+              renderer.prepare(s.R, s.p, frames[n], body_time(slot_time(next)));
               frame_ready[n] = 1;
             }
             if (mask_owner[n] != owner) {
@@ -191,7 +194,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
       const double offset = (j + 0.5) / exposure_samples - 0.5;
       const Nanoseconds t = std::clamp<Nanoseconds>(ti + std::llround(offset * static_cast<double>(exposure)), 0, duration);
       const CameraState s = exposure_samples == 1 ? centre : state_at(t);
-      renderer.render(s.R, s.p, image);
+      renderer.render(s.R, s.p, image, body_time(exposure_samples == 1 ? ti : t));
       for (std::size_t i = 0; i < image.size(); ++i) exposed[i] += std::exp(static_cast<double>(image[i]));
     }
     for (std::size_t i = 0; i < image.size(); ++i) image[i] = static_cast<float>(std::log(exposed[i] / exposure_samples));
@@ -249,7 +252,7 @@ void write_sequence_files(const SimConfig& config, const SimResult& result, cons
   j["start_s"] = config.start_s;
   j["sensor"] = config.sensor;
   j["scene"] = {{"type", config.scene.type},         {"hdr", config.scene.hdr},          {"distance_m", config.scene.distance_m},
-                {"texel_m", config.scene.texel_m}, {"texture_contrast", config.scene.texture_contrast}};
+                {"texel_m", config.scene.texel_m}, {"texture_contrast", config.scene.texture_contrast}, {"person", config.scene.person}};
   if (config.motion_type == "replay") {
     j["motion"] = {{"type", "replay"}, {"file", config.replay_file.string()}, {"knot_spacing_s", config.replay_knot_spacing_s},
                    {"smoothing", config.replay_smoothing}};

@@ -2,7 +2,8 @@
 // An es-sim configuration (configs/sim/*.yaml), read strictly: unknown keys and bad values are
 // InputErrors naming the file and line. Keys (all optional except scene.type):
 //   name, seed, duration_s, sensor (a sensor of sequences.yaml, default DAVIS240C)
-//   scene:    {type: shapes|poster|boxes|desk|dot, hdr, distance_m, texel_m, texture_contrast}
+//   scene:    {type: shapes|poster|boxes|desk|dot, hdr, distance_m, texel_m, texture_contrast,
+//              person (desk: someone seated at the desk, moving)}
 //   motion:   {type: analytic, profile: 6dof|translation, translation_amplitude_m,
 //              rotation_amplitude_deg, f_start_hz, f_end_hz, ramp_s}
 //          or {type: replay, file: PATH, knot_spacing_s, smoothing}; PATH relative to the config,

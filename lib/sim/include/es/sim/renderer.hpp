@@ -16,8 +16,9 @@ class Renderer {
  public:
   Renderer(const PinholeRadtan& camera, const Scene& scene);
 
-  /// Log intensity of every pixel (row-major, width * height) for camera pose world_R_cam, p.
-  void render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, std::vector<float>& log_image) const;
+  /// Log intensity of every pixel (row-major, width * height) for camera pose world_R_cam, p, at
+  /// t_s seconds of the motion's time (where the scene's moving bodies are).
+  void render(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, std::vector<float>& log_image, double t_s = 0) const;
 
   /// Square tiles of kTile x kTile pixels (clipped at the image border), row-major.
   static constexpr int kTile = 8;
@@ -28,7 +29,7 @@ class Renderer {
   /// Renders only one tile, into `out` (row-major over the tile's pixels). `surface`, if given,
   /// receives the index of the rectangle each pixel sees (kNoSurface for the background).
   void render_tile(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, int tile, float* out,
-                   std::uint8_t* surface = nullptr) const;
+                   std::uint8_t* surface = nullptr, double t_s = 0) const;
   static constexpr std::uint8_t kNoSurface = 255;
 
   /// A rectangle moved into the camera frame for one pose; the camera centre is the origin.
@@ -44,7 +45,8 @@ class Renderer {
   struct Frame {
     std::vector<CameraRect> rects;
   };
-  void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame) const;
+  /// The moving bodies are placed at t_s seconds of the motion's time.
+  void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s = 0) const;
   /// Bit k set: frame.rects[k] may cover some pixel of the tile.
   std::uint64_t tile_mask(const Frame& frame, int tile) const;
   /// Log intensity of one pixel, looking only at the rectangles of `mask`.

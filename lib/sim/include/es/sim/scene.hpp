@@ -28,11 +28,28 @@ struct Rect {
   double extent_u = 1, extent_v = 1;
   int texture = 0;
   bool two_sided = true;  ///< false: culled when seen from behind (faces of boxes)
+  int body = -1;          ///< >= 0: given in the frame of Scene::bodies[body], which moves
+};
+
+/// A rigid body moving on its own (the person in the dynamic scenes): a smooth path of sums of
+/// sinusoids about a rest position, drawn from the scene's seed. Its rectangles are given in the
+/// body frame (z up); at time t the body frame sits at rest + (x, y, z)(t), turned by
+/// rest_yaw + yaw(t) about z.
+struct MovingBody {
+  struct Harmonic {
+    double amplitude = 0, frequency_hz = 0, phase = 0;
+  };
+  Eigen::Vector3d rest = Eigen::Vector3d::Zero();
+  double rest_yaw = 0;
+  std::vector<Harmonic> x, y, z, yaw;  ///< metres (x, y, z) and radians (yaw)
+  /// world_R_body and world_p_body at t seconds of the motion's time.
+  void pose(double t_s, Eigen::Matrix3d& R, Eigen::Vector3d& p) const;
 };
 
 struct Scene {
   std::vector<Rect> rects;
   std::vector<Texture> textures;
+  std::vector<MovingBody> bodies;
   float background_log = -1.0f;  ///< log intensity where no rectangle is hit
 };
 
@@ -43,6 +60,7 @@ struct SceneSettings {
   double distance_m = 1.5;      ///< from the base camera to the wall (shapes, poster) or scene centre
   double texel_m = 0.002;
   double texture_contrast = 1.0;  ///< scales the log-intensity variation of the textures
+  bool person = false;            ///< desk: a person seated at the desk, moving
   Eigen::Vector3d dot_position = Eigen::Vector3d(0, 1.5, 0);  ///< "dot": one dark disk on a white wall
   double dot_radius_m = 0.01;
 };

@@ -14,6 +14,10 @@
 
 namespace es::sim {
 
+/// Independent random streams per concern (1: the scene, 2: the pixel model, 3: the IMU), so that
+/// e.g. changing the IMU noise leaves the events alone.
+std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream);
+
 struct SimResult {
   std::size_t event_count = 0, on_count = 0;  ///< events handed to the sink, of which ON
   ImuSamples imu;
