@@ -342,6 +342,53 @@ TEST(FeatureTracker, ABlankImageGivesNoFeaturesAndNoCrash) {
   EXPECT_TRUE(tracker.track(frame_time(3), blank).features.empty()) << "everything is lost on a blank frame";
 }
 
+TEST(RemoveIsolatedPixels, ClearsExactlyTheLitPixelsWithoutALitNeighbour) {
+  // A sparse random image (isolated dots, pairs, short lines, dots on the border) against a
+  // brute-force count of each lit pixel's lit 8-neighbours.
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> value(1, 255), x(0, 239), y(0, 179);
+  cv::Mat image(180, 240, CV_8UC1, cv::Scalar(0));
+  for (int i = 0; i < 1500; ++i) image.at<unsigned char>(y(rng), x(rng)) = static_cast<unsigned char>(value(rng));
+  image.at<unsigned char>(0, 0) = 9;
+  image.at<unsigned char>(179, 239) = 9;
+  cv::line(image, {20, 20}, {60, 25}, cv::Scalar(200));
+  const cv::Mat out = es::vio::remove_isolated_pixels(image);
+  int cleared = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      const unsigned char v = image.at<unsigned char>(r, c);
+      bool neighbour = false;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc)
+          if ((dr || dc) && r + dr >= 0 && r + dr < image.rows && c + dc >= 0 && c + dc < image.cols &&
+              image.at<unsigned char>(r + dr, c + dc) != 0)
+            neighbour = true;
+      const unsigned char expected = v != 0 && !neighbour ? 0 : v;
+      ASSERT_EQ(out.at<unsigned char>(r, c), expected) << "at row " << r << " column " << c;
+      cleared += v != expected;
+    }
+  }
+  EXPECT_GT(cleared, 1000);  // most random dots are alone
+  EXPECT_EQ(out.at<unsigned char>(0, 0), 0);
+  EXPECT_EQ(out.at<unsigned char>(22, 40), image.at<unsigned char>(22, 40)) << "a line keeps its pixels";
+  EXPECT_THROW(es::vio::remove_isolated_pixels(cv::Mat(4, 4, CV_32FC1)), std::invalid_argument);
+}
+
+TEST(FeatureTracker, HotPixelsOfAnEventFrameAreNoFeatures) {
+  // An event frame's hot pixels: lone bright pixels that stay where they are whatever the camera
+  // does. On a blank frame they are the only corners; the front end must not take them.
+  cv::Mat frame(180, 240, CV_8UC1, cv::Scalar(0));
+  const std::vector<cv::Point> hot = {{30, 40}, {120, 90}, {200, 150}, {77, 160}};
+  for (const cv::Point& p : hot) frame.at<unsigned char>(p) = 153;  // 3 events of 0.2, as 8 bits
+  TrackerOptions with_filter;
+  FeatureTracker filtered(test_camera(), with_filter);
+  EXPECT_TRUE(filtered.track(frame_time(0), frame).features.empty());
+  TrackerOptions without_filter;
+  without_filter.remove_isolated_pixels = false;
+  FeatureTracker unfiltered(test_camera(), without_filter);
+  EXPECT_EQ(unfiltered.track(frame_time(0), frame).features.size(), hot.size()) << "the filter is what drops them";
+}
+
 }  // namespace
 
 TEST(FeatureTracker, AGyroscopePredictionCarriesKltThroughAShiftBeyondItsReach) {

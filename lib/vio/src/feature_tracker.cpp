@@ -76,10 +76,24 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
   cv::setNumThreads(1);
 }
 
+cv::Mat remove_isolated_pixels(const cv::Mat& image) {
+  if (image.empty() || image.type() != CV_8UC1)
+    throw std::invalid_argument("remove_isolated_pixels: expected a non-empty CV_8UC1 image");
+  cv::Mat lit = image != 0;  // 255 where lit
+  lit /= 255;
+  // Lit pixels in each 3x3 neighbourhood (outside the image: unlit); a lit pixel alone counts 1.
+  cv::Mat count;
+  cv::boxFilter(lit, count, CV_8U, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  cv::Mat out = image.clone();
+  out.setTo(0, (count == 1) & (lit == 1));
+  return out;
+}
+
 cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
-  if (options_.blur_sigma_px <= 0) return gray.clone();
+  const cv::Mat image = options_.remove_isolated_pixels ? remove_isolated_pixels(gray) : gray.clone();
+  if (options_.blur_sigma_px <= 0) return image;
   cv::Mat blurred;
-  cv::GaussianBlur(gray, blurred, cv::Size(0, 0), options_.blur_sigma_px, options_.blur_sigma_px,
+  cv::GaussianBlur(image, blurred, cv::Size(0, 0), options_.blur_sigma_px, options_.blur_sigma_px,
                    cv::BORDER_REPLICATE);
   return blurred;
 }

@@ -36,7 +36,15 @@ struct TrackerOptions {
   /// Gaussian blur before corners and KLT (0 = off): widens the thin edges of event frames so that
   /// KLT has a gradient to follow over more than a pixel.
   double blur_sigma_px = 0;
+  /// Clears lit pixels none of whose 8 neighbours is lit before anything else (an event frame's
+  /// background activity and hot pixels; a no-op on an APS image, whose pixels are all lit). Real
+  /// DAVIS240C frames of 10,000 events (../shared/ecd_event_samples) have 2-7 % of their active
+  /// pixels so isolated; as corners they are features that do not move with the scene.
+  bool remove_isolated_pixels = true;
 };
+
+/// `image` (CV_8UC1) with every non-zero pixel that has no non-zero 8-neighbour set to 0.
+cv::Mat remove_isolated_pixels(const cv::Mat& image);
 
 class FeatureTracker {
  public:
