@@ -27,13 +27,15 @@ sensors:
     # 2.5 ms behind the events (time_offset_s, t_imu = t_cam + offset: the paper's Kalibr estimate).
     imu_sensor: {rate_hz: 1000, acc_n: 0.0039, gyr_n: 8.7e-5, acc_w: 0.002, gyr_w: 4.0e-5, g_norm: 9.81007,
                  time_offset_s: 0.0025}
-    # Camera-IMU time offset, s (t_imu = t_cam + td), as the estimator assumes it (es-sim's twins
-    # lag the IMU by imu_sensor.time_offset_s instead, which td does not follow). The DAVIS stamps
-    # events, frames and IMU on one clock, so it is 0; event frames reach the estimator at the mean time of their events
-    # (lib/vio/include/es/vio/frame_sources.hpp), which takes out the slice's lag. Estimating td online (the
-    # authors' estimate_td: true, from 0.0025) drifted by 10-30 ms on the twins (boxes_6dof: yaw
-    # error 0.094 against 0.022 deg/m); the option stays for sensors without a common clock.
-    td: 0.0
+    # Camera-IMU time offset, s (t_imu = t_cam + td), as the estimator assumes it: the device's
+    # calibration, as VINS configs carry `td`. The DAVIS stamps events, frames and IMU on one clock,
+    # yet Kalibr finds its IMU samples 2.5 ms behind the events (the paper's estimate, the authors'
+    # VINS configuration's td; imu_sensor.time_offset_s is the same figure for es-sim to draw).
+    # Event frames reach the estimator at the mean time of their events
+    # (lib/vio/include/es/vio/frame_sources.hpp), which takes out the slice's own lag. Estimating td
+    # online (the authors' estimate_td: true) drifted by 10-30 ms on the twins (boxes_6dof: yaw error
+    # 0.094 against 0.022 deg/m); the option stays for sensors without a common clock.
+    td: 0.0025
     estimate_td: false
     groundtruth_rate_hz: 200
     aps_rate_hz: 24
