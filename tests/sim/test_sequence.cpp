@@ -193,9 +193,10 @@ TEST(SimSequence, TheImuDrawsTheDevicesFiguresNotTheEstimators) {
   EXPECT_EQ(config.imu.acc_w, sensor.imu_sensor.acc_w);
   EXPECT_EQ(config.imu.gyr_w, sensor.imu_sensor.gyr_w);
   EXPECT_NE(config.imu.gyr_n, sensor.imu.gyr_n);
-  // The IMU 2.5 ms behind the events is the sensor's default, separate from the estimator's td.
+  // The IMU 2.5 ms behind the events is the sensor's default, a field apart from the estimator's
+  // td (which holds the same Kalibr calibration: es-sim never reads it).
   EXPECT_DOUBLE_EQ(config.imu.time_offset_s, 0.0025);
-  EXPECT_DOUBLE_EQ(sensor.td_s, 0.0);
+  EXPECT_DOUBLE_EQ(sensor.td_s, 0.0025);
   EXPECT_DOUBLE_EQ(brisk_config(dir, "imu: {time_offset_s: 0}\n", 1.0).imu.time_offset_s, 0.0);
   fs::remove_all(dir);
 }
