@@ -1,13 +1,17 @@
 #!/usr/bin/env bash
-# Issue 5's acceptance, measured in one go: renders the 10 sim twins (cached), runs es-vio on event
-# frames (Table 2 settings) and on the rendered images, scores them with es-eval (SE3, 3-8 s; sim3
-# for the scale), checks two runs for bit-identity and runs the event blackout twin. Prints a
-# Markdown table and writes results.csv, results.json and table.md to the output directory.
+# The estimator's acceptance (issues 5 and 12), measured in one go: renders the 10 sim twins at their
+# full length (cached), runs es-vio on event frames (Table 2 settings) and on the rendered images,
+# scores them with es-eval (its defaults: SE3, 3-8 s; sim3 for the scale), checks two runs for
+# bit-identity and runs the event blackout twin. Prints a Markdown table (with the paper's figures
+# and the reinitializations) and writes results.csv, results.json and table.md to the output
+# directory. The targets live at the top of scripts/vio_acceptance.py, the paper's figures in
+# sequences.yaml.
 # It measures: it exits 0 when targets fail (the gate is scripts/regression.sh), 1 on a tool error,
 # 2 on bad arguments.
 #   scripts/vio-acceptance.sh [--out DIR] [--duration S] [--sequences a,b] [--twins DIR] [-j N]
 #     --out DIR         results (default $ES_ACCEPTANCE_OUT or BUILD/acceptance)
-#     --duration S      seconds to render (default 30; the blackout twin at least to 2 s after it)
+#     --duration S      seconds to render (default: each twin's own duration_s, its full length;
+#                       the blackout twin to 2 s after its blackout, or S if that is longer)
 #     --sequences a,b   some twins only (catalog names; default all 10 of sequences.yaml)
 #     --twins DIR       take the twins from DIR/<name> (e.g. /tmp/t30r) instead of rendering them
 #     --no-blackout     skip the blackout twin
@@ -22,7 +26,7 @@ cd "$(dirname "$0")/.."
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 die() { echo "vio-acceptance.sh: $*" >&2; exit 2; }
 
-duration=30 sequences="" twins_dir="" jobs=1 blackout=1
+duration="" sequences="" twins_dir="" jobs=1 blackout=1
 build=${ES_BUILD_DIR:-build}
 out=${ES_ACCEPTANCE_OUT:-${build}/acceptance}
 while (($#)); do
@@ -39,7 +43,7 @@ while (($#)); do
   esac
 done
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || die "-j: expected a positive integer, got '$jobs'"
-[[ $duration =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--duration: expected seconds, got '$duration'"
+[[ -z $duration || $duration =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--duration: expected seconds, got '$duration'"
 [[ -z $twins_dir || -d $twins_dir ]] || die "--twins: '$twins_dir' is not a directory"
 
 py=/usr/bin/python3
@@ -59,11 +63,13 @@ IFS=, read -r -a requested <<<"${sequences}"
 mapfile -t twin_lines < <("${py}" "${helper}" twins "${catalog}" "${requested[@]}")
 ((${#twin_lines[@]})) || die "no twins"
 names=()
-declare -A config_of seq_dir
+declare -A config_of seconds_of seq_dir
 for line in "${twin_lines[@]}"; do
-  names+=("${line%% *}")
-  config_of[${line%% *}]=${line#* }
-  echo "vio-acceptance: twin ${line%% *} from $(basename "${line#* }") ($(grep -q 'type: replay' "${line#* }" && echo replayed || echo analytic) motion)" >&2
+  read -r name config own_seconds <<<"${line}"
+  names+=("${name}")
+  config_of[${name}]=${config}
+  seconds_of[${name}]=${duration:-${own_seconds}}
+  echo "vio-acceptance: twin ${name} from $(basename "${config}") ($(grep -q 'type: replay' "${config}" && echo replayed || echo analytic) motion, ${seconds_of[${name}]} s)" >&2
 done
 
 # A cached render of CONFIG for SECONDS as directory NAME (so es-vio takes NAME's Table 2
@@ -124,21 +130,23 @@ measure() {
 # The revision measured (the tools are those of ${build}, built from it unless rebuilt since).
 revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 git diff --quiet HEAD 2>/dev/null || revision="${revision}+changes"
-echo "vio-acceptance: ${#names[@]} twins, ${twins_dir:-${duration} s renders in ${cache}}, -j ${jobs} -> ${out}" >&2
+length=${duration:+${duration} s}
+length=${length:-full-length}
+echo "vio-acceptance: ${#names[@]} twins, ${twins_dir:-${length} renders in ${cache}}, -j ${jobs} -> ${out}" >&2
 for name in "${names[@]}"; do
   if [[ -n ${twins_dir} ]]; then
     seq_dir[${name}]=${twins_dir}/${name}
     [[ -f ${twins_dir}/${name}/groundtruth.txt ]] || die "--twins: no ${twins_dir}/${name}/groundtruth.txt"
   else
     echo "vio-acceptance: render ${name}" >&2
-    seq_dir[${name}]=$(render "${config_of[${name}]}" "${name}" "${duration}") || exit 1
+    seq_dir[${name}]=$(render "${config_of[${name}]}" "${name}" "${seconds_of[${name}]}") || exit 1
   fi
 done
 blackout_config=configs/sim/poster_6dof_blackout.yaml
 if ((blackout)); then
   read -r blackout_start blackout_end < <("${py}" "${helper}" blackout "${blackout_config}")
   # Long enough for the blackout and 2 s after it, whatever --duration says.
-  blackout_seconds=$("${py}" -c "print('%g' % max(float('${duration}'), float('${blackout_end}') + 2.0))")
+  blackout_seconds=$("${py}" -c "print('%g' % max(float('${duration:-0}'), float('${blackout_end}') + 2.0))")
   echo "vio-acceptance: render the blackout twin (${blackout_seconds} s)" >&2
   blackout_dir=$(render "${blackout_config}" poster_6dof "${blackout_seconds}") || exit 1
 fi
@@ -177,8 +185,8 @@ printf '{"sequence": "%s", "identical": %s, "difference": "%s"}\n' "${determinis
 
 twins_json=$(printf '"%s",' "${names[@]}")
 printf '{"revision": "%s", "duration": "%s", "jobs": %d, "twins": [%s]}\n' "${revision}" \
-  "${twins_dir:-${duration} s}" "${jobs}" "${twins_json%,}" >"${out}/meta.json"
-"${py}" "${helper}" report "${out}"
+  "${twins_dir:-${length}}" "${jobs}" "${twins_json%,}" >"${out}/meta.json"
+"${py}" "${helper}" report "${catalog}" "${out}"
 if ((tool_errors)); then
   echo "vio-acceptance: ${tool_errors} tool error(s); see ${runs}/*.log" >&2
   exit 1

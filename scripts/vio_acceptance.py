@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """The Python half of scripts/vio-acceptance.sh (bash runs the tools; this knows the catalog, the
-render cache keys, the targets of issue 5 and the report). Subcommands:
-  twins SEQUENCES_YAML [NAME...]        'name config' per twin (all of the catalog's, or NAME...)
+render cache keys, the targets of issues 5 and 12 and the report). Subcommands:
+  twins SEQUENCES_YAML [NAME...]        'name config seconds' per twin (all of the catalog's, or
+                                        NAME...; seconds: the twin's own duration_s)
   key SEQUENCES_YAML CONFIG DURATION ES_SIM   the render cache key of one twin
   blackout CONFIG                       'start end' (s) of the config's first blackout
-  report OUT_DIR                        results.csv, results.json, table.md from OUT_DIR/runs/
+  report SEQUENCES_YAML OUT_DIR         results.csv, results.json, table.md from OUT_DIR/runs/
 Needs /usr/bin/python3 with PyYAML (Debian's python3-yaml)."""
 import csv
 import hashlib
@@ -15,17 +16,16 @@ import sys
 
 import yaml
 
-# Issue 5's acceptance. Event frames with the Table 2 settings of the twin: position (% of length)
-# and yaw (deg/m) bounds; the same twins with the rendered images: a position bound. No accuracy
-# target for the dynamic and hdr twins (initialization and speed still apply).
-EVENT_TARGETS = {
-    "poster_6dof": (0.5, 0.1), "poster_translation": (0.5, 0.1),
-    "boxes_6dof": (0.5, 0.1), "boxes_translation": (0.5, 0.1),
-    "shapes_6dof": (1.0, None), "shapes_translation": (1.0, None),
-}
-IMAGE_POSITION_TARGET = 0.3
+# The targets, all of them here. Issue 12, on the full-length replay twins, Table 2 settings,
+# es-eval defaults: event frames at most MAX_REINITIALIZATIONS restarts, position at or below the
+# paper's proposed column for the sequence (sequences.yaml's table1, read by paper_figures), yaw at
+# or below the larger of the paper's figure and YAW_FLOOR_DEG_PER_M; the rendered images at least
+# as good as the event frames (position and yaw) and within the restart bound too. Issue 5's
+# initialization time and issue 12's speed (one core: measure with -j 1) on event frames.
+MAX_REINITIALIZATIONS = 1
+YAW_FLOOR_DEG_PER_M = 0.05
 INITIALIZED_BEFORE_S = 3.0  # every twin, both kinds of frames
-REALTIME_AT_LEAST = 3.0     # event frames (30 Hz), one core
+REALTIME_AT_LEAST = 5.0     # event frames (30 Hz), one core
 STAGES = ("tracking", "preintegration", "optimization", "marginalization")
 
 
@@ -60,7 +60,8 @@ def twins(catalog_file, names):
         if not have_shared and entry.get("sim_twin_fallback"):
             config = entry["sim_twin_fallback"]
             print(f"{name}: the shared data is absent; analytic twin {config}", file=sys.stderr)
-        print(name, os.path.join(root, config))
+        path = os.path.join(root, config)
+        print(name, path, f"{float(load_yaml(path).get('duration_s', 60)):g}")
 
 
 def sha256_file(path):
@@ -88,6 +89,17 @@ def blackout(config):
     print(intervals[0]["start_s"], intervals[0]["end_s"])
 
 
+def paper_figures(catalog_file):
+    """{sequence: (position %, yaw deg/m)}: the paper's proposed column, as sequences.yaml has it."""
+    sequences = load_yaml(catalog_file).get("sequences") or {}
+    figures = {}
+    for name, entry in sequences.items():
+        proposed = ((entry or {}).get("table1") or {}).get("proposed") or {}
+        if "position_pct" in proposed and "yaw_deg_per_m" in proposed:
+            figures[name] = (float(proposed["position_pct"]), float(proposed["yaw_deg_per_m"]))
+    return figures
+
+
 def read_json(path):
     try:
         with open(path) as f:
@@ -110,7 +122,7 @@ def fmt(value, digits):
     return "—" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
 
 
-def run_row(runs, name, frames):
+def run_row(runs, name, frames, paper, events=None):
     base = os.path.join(runs, f"{name}.{frames}")
     vio = read_json(base + ".json")
     if vio is None:
@@ -131,6 +143,8 @@ def run_row(runs, name, frames):
         "failures": len(vio.get("failures", [])),
         "poses": vio.get("poses"),
         "realtime_factor": vio.get("realtime_factor"),
+        # By CPU time: the wall clock of a loaded machine says little about one core's speed.
+        "realtime_factor_cpu": (vio["sequence_s"] / vio["cpu_s"]) if vio.get("cpu_s") and vio.get("sequence_s") else None,
         **{f"ms_{s}": stage[s] for s in STAGES},
         "ms_other": ms_per_frame - sum(stage.values()),
         "ms_per_frame": ms_per_frame,
@@ -140,18 +154,27 @@ def run_row(runs, name, frames):
     if not se3 and os.path.exists(eval_error):
         message = open(eval_error).read().strip().splitlines()
         row["note"] = message[-1].removeprefix("es-eval: ") if message else "es-eval gave no result"
-    # The checks of issue 5 that apply to this run.
+    # The checks that apply to this run (the targets at the top of this file). Images are held to
+    # the events' figures of the same twin (`events`, that run's row) where those exist.
     checks = []
-    position_target, yaw_target = (EVENT_TARGETS.get(name, (None, None)) if frames == "events" else
-                                   ((IMAGE_POSITION_TARGET, None) if name in EVENT_TARGETS else (None, None)))
+    paper_position, paper_yaw = paper.get(name, (None, None))
+    row["paper_position_pct"], row["paper_yaw_deg_per_m"] = paper_position, paper_yaw
+    if frames == "events":
+        position_target = paper_position
+        yaw_target = None if paper_yaw is None else max(paper_yaw, YAW_FLOOR_DEG_PER_M)
+    else:
+        position_target = (events or {}).get("position_pct")
+        yaw_target = (events or {}).get("yaw_deg_per_m")
     if position_target is not None:
-        checks.append((f"pos<={position_target}", row["position_pct"] is not None and row["position_pct"] <= position_target))
+        checks.append((f"pos<={position_target:.3g}", row["position_pct"] is not None and row["position_pct"] <= position_target))
     if yaw_target is not None:
-        checks.append((f"yaw<={yaw_target}", row["yaw_deg_per_m"] is not None and row["yaw_deg_per_m"] <= yaw_target))
+        checks.append((f"yaw<={yaw_target:.3g}", row["yaw_deg_per_m"] is not None and row["yaw_deg_per_m"] <= yaw_target))
+    reinit = row["reinitializations"]
+    checks.append((f"reinit<={MAX_REINITIALIZATIONS}", reinit is not None and reinit <= MAX_REINITIALIZATIONS))
     init = row["initialized_at_s"]
     checks.append((f"init<{INITIALIZED_BEFORE_S:g}s", init is not None and 0 <= init < INITIALIZED_BEFORE_S))
     if frames == "events":
-        checks.append((f"rt>={REALTIME_AT_LEAST:g}", (row["realtime_factor"] or 0) >= REALTIME_AT_LEAST))
+        checks.append((f"rt>={REALTIME_AT_LEAST:g}", (row["realtime_factor_cpu"] or 0) >= REALTIME_AT_LEAST))
     row["position_target_pct"], row["yaw_target_deg_per_m"] = position_target, yaw_target
     row["checks"] = len(checks)
     row["failed_checks"] = " ".join(c for c, ok in checks if not ok)
@@ -194,27 +217,32 @@ def blackout_result(runs):
     return r
 
 
-def report(out):
+def report(catalog_file, out):
     runs = os.path.join(out, "runs")
     meta = read_json(os.path.join(out, "meta.json")) or {}
-    rows = [run_row(runs, name, frames) for name in meta.get("twins", []) for frames in ("events", "images")]
+    paper = paper_figures(catalog_file)
+    rows = []
+    for name in meta.get("twins", []):
+        events = run_row(runs, name, "events", paper)
+        rows += [events, run_row(runs, name, "images", paper, events if events["verdict"] != "ERROR" else None)]
     determinism = read_json(os.path.join(runs, "determinism.json"))
     black = blackout_result(runs)
 
-    lines = [f"# Issue 5 acceptance ({meta.get('revision', '?')}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
-             "", "| twin | frames | pos % | yaw deg/m | sim3 s | init s | reinit | poses | RT x | ms/frame: track pre opt marg other | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [f"# VIO acceptance, issues 5 and 12 ({meta.get('revision', '?')}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
+             "", "| twin | frames | pos % | yaw deg/m | paper pos / yaw | reinit | sim3 s | init s | poses | RT x CPU (wall) | ms/frame: track pre opt marg other | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["verdict"] == "ERROR":
-            lines.append(f"| {r['sequence']} | {r['frames']} |" + " |" * 8 + f" ERROR: {r['note']} |")
+            lines.append(f"| {r['sequence']} | {r['frames']} |" + " |" * 9 + f" ERROR: {r['note']} |")
             continue
         ms = " ".join(fmt(r[f"ms_{s}"], 1) for s in (*STAGES, "other"))
         verdict = r["verdict"] + (f" ({r['failed_checks']})" if r["failed_checks"] else "")
         if r["note"]:
             verdict += f"; es-eval: {r['note']}"
+        paper_cell = f"{fmt(r['paper_position_pct'], 2)} / {fmt(r['paper_yaw_deg_per_m'], 2)}"
         lines.append(f"| {r['sequence']} | {r['frames']} | {fmt(r['position_pct'], 3)} | {fmt(r['yaw_deg_per_m'], 3)} | "
-                     f"{fmt(r['sim3_scale'], 2)} | {fmt(r['initialized_at_s'], 2)} | {r['reinitializations']} | {r['poses']} | "
-                     f"{fmt(r['realtime_factor'], 2)} | {ms} | {verdict} |")
+                     f"{paper_cell} | {r['reinitializations']} | {fmt(r['sim3_scale'], 2)} | {fmt(r['initialized_at_s'], 2)} | {r['poses']} | "
+                     f"{fmt(r['realtime_factor_cpu'], 2)} ({fmt(r['realtime_factor'], 2)}) | {ms} | {verdict} |")
     lines.append("")
     checks = sum(r["checks"] for r in rows)
     passed = sum(r["checks"] - len(r["failed_checks"].split()) for r in rows)
@@ -239,8 +267,9 @@ def report(out):
     lines.append(f"Checks passed: {passed} of {checks}")
     table = "\n".join(lines) + "\n"
 
-    columns = ["sequence", "frames", "position_pct", "yaw_deg_per_m", "sim3_scale", "initialized_at_s",
-               "reinitializations", "failures", "poses", "realtime_factor", *[f"ms_{s}" for s in STAGES], "ms_other",
+    columns = ["sequence", "frames", "position_pct", "yaw_deg_per_m", "paper_position_pct", "paper_yaw_deg_per_m",
+               "sim3_scale", "initialized_at_s",
+               "reinitializations", "failures", "poses", "realtime_factor", "realtime_factor_cpu", *[f"ms_{s}" for s in STAGES], "ms_other",
                "ms_per_frame", "position_target_pct", "yaw_target_deg_per_m", "verdict", "failed_checks", "note"]
     write_atomic(os.path.join(out, "results.csv"), lambda f: write_csv(f, columns, rows))
     summary = {"meta": meta, "runs": rows, "determinism": determinism, "blackout": black,
@@ -273,8 +302,8 @@ def main(argv):
         key(*args)
     elif command == "blackout" and len(args) == 1:
         blackout(args[0])
-    elif command == "report" and len(args) == 1:
-        report(args[0])
+    elif command == "report" and len(args) == 2:
+        report(args[0], args[1])
     else:
         fail(__doc__)
 
