@@ -71,7 +71,11 @@ SceneOptions poster_like(double pixel_noise_px) {
 
 VioConfig catalog_config() {
   const io::Catalog catalog = io::Catalog::load_default();
-  return make_vio_config(catalog, "DAVIS240C", YAML::Node(), "");
+  VioConfig config = make_vio_config(catalog, "DAVIS240C", YAML::Node(), "");
+  // The catalog's td is the real DAVIS240C's calibration; these scenes are their own sensor, whose
+  // calibration is SceneOptions::td_s (0 unless a test says otherwise).
+  config.td = 0.0;
+  return config;
 }
 
 TEST(EstimatorAccuracy, MeetsThePapersScaleOnNoisyTracks) {
