@@ -128,176 +128,229 @@ bool Marginalizer::add_prior(std::shared_ptr<const MarginalizationPrior> prior,
   return !drop.empty();
 }
 
-std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<const double*, double*>& rename) const {
-  // Every block once, in the order the factors name them; ids[e][k] is entry e's k-th block.
-  struct Block {
-    double* data;
-    int size;
-    std::vector<int> entries;  // the factors that touch it
-    bool dropped = false, leaf = false;
-    int offset = -1;  // in the dense matrix of the second step; -1 for leaves
-  };
+namespace {
+
+// The steps of Marginalizer::marginalize, in order.
+
+/// A parameter block as the marginalizer sees it.
+struct Block {
+  double* data;
+  int size;
+  std::vector<int> entries;  // the factors that touch it
+  bool dropped = false, leaf = false;
+  int offset = -1;  // in the dense matrix of the second step; -1 for leaves
+};
+
+/// Every block once, in the order the factors name them; ids[e][k] is entry e's k-th block.
+/// m and n: the tangent sizes of the dense dropped blocks and of the kept ones.
+struct Layout {
   std::vector<Block> blocks;
+  std::vector<std::vector<int>> ids;
+  std::vector<int> dropped;
+  int m = 0, n = 0;
+};
+
+Layout index_blocks(const std::vector<Marginalizer::Entry>& entries, const std::vector<double*>& dropped) {
+  Layout layout;
+  std::vector<Block>& blocks = layout.blocks;
   std::unordered_map<const double*, int> id_of;
-  std::vector<std::vector<int>> ids(entries_.size());
-  for (std::size_t e = 0; e < entries_.size(); ++e) {
-    for (std::size_t k = 0; k < entries_[e].blocks.size(); ++k) {
-      double* data = entries_[e].blocks[k];
+  layout.ids.resize(entries.size());
+  for (std::size_t e = 0; e < entries.size(); ++e) {
+    for (std::size_t k = 0; k < entries[e].blocks.size(); ++k) {
+      double* data = entries[e].blocks[k];
       const auto [it, added] = id_of.emplace(data, static_cast<int>(blocks.size()));
-      if (added) blocks.push_back({data, entries_[e].factor->parameter_block_sizes()[k], {}});
+      if (added) blocks.push_back({data, entries[e].factor->parameter_block_sizes()[k], {}});
       blocks[it->second].entries.push_back(static_cast<int>(e));
-      ids[e].push_back(it->second);
+      layout.ids[e].push_back(it->second);
     }
   }
-  std::vector<int> dropped;
-  for (const double* data : dropped_) {
-    dropped.push_back(id_of.at(data));
-    blocks[dropped.back()].dropped = true;
+  for (const double* data : dropped) {
+    layout.dropped.push_back(id_of.at(data));
+    blocks[layout.dropped.back()].dropped = true;
   }
-  if (static_cast<std::size_t>(dropped.size()) == blocks.size()) return nullptr;
+  return layout;
+}
 
-  // Two steps of elimination. Leaves are dropped blocks that share no factor with one another (a
-  // landmark's inverse depth): their Hessian is block diagonal, so each is eliminated on its own,
-  // touching only the few blocks its factors name. The other dropped blocks (the oldest frame's
-  // states) are then eliminated on a matrix of their own size plus the kept blocks', never on one
-  // that also holds every landmark. Greedy by how few factors touch a block, so that the many
-  // landmarks, not the one pose they all share, become the leaves.
-  std::vector<int> by_degree = dropped;
+/// Two steps of elimination. Leaves are dropped blocks that share no factor with one another (a
+/// landmark's inverse depth): their Hessian is block diagonal, so each is eliminated on its own,
+/// touching only the few blocks its factors name. The other dropped blocks (the oldest frame's
+/// states) are then eliminated on a matrix of their own size plus the kept blocks', never on one
+/// that also holds every landmark. Greedy by how few factors touch a block, so that the many
+/// landmarks, not the one pose they all share, become the leaves.
+void choose_leaves(Layout& layout) {
+  std::vector<Block>& blocks = layout.blocks;
+  std::vector<int> by_degree = layout.dropped;
   std::stable_sort(by_degree.begin(), by_degree.end(),
                    [&](int a, int b) { return blocks[a].entries.size() < blocks[b].entries.size(); });
   for (const int id : by_degree) {
     bool shares_with_leaf = false;
     for (const int e : blocks[id].entries)
-      for (const int other : ids[e]) shares_with_leaf = shares_with_leaf || (other != id && blocks[other].leaf);
+      for (const int other : layout.ids[e]) shares_with_leaf = shares_with_leaf || (other != id && blocks[other].leaf);
     blocks[id].leaf = !shares_with_leaf;
   }
-  // Dense order of the second step: the non-leaf dropped blocks, then the kept ones.
+}
+
+/// Dense order of the second step: the non-leaf dropped blocks, then the kept ones.
+void assign_offsets(Layout& layout) {
   int total = 0;
-  for (const int id : dropped) {
-    if (blocks[id].leaf) continue;
-    blocks[id].offset = total;
-    total += tangent_size_of(blocks[id].size);
+  for (const int id : layout.dropped) {
+    Block& block = layout.blocks[id];
+    if (block.leaf) continue;
+    block.offset = total;
+    total += tangent_size_of(block.size);
   }
-  const int m = total;
-  for (Block& block : blocks) {
+  layout.m = total;
+  for (Block& block : layout.blocks) {
     if (block.dropped) continue;
     block.offset = total;
     total += tangent_size_of(block.size);
   }
-  const int n = total - m;
+  layout.n = total - layout.m;
+}
 
-  // Normal equations at the current values, in the tangent spaces: H and g over the dense blocks;
-  // for each leaf its own diagonal block, gradient and couplings to the dense blocks.
-  struct Leaf {
-    Eigen::MatrixXd H;  // leaf x leaf
-    Eigen::VectorXd g;
-    std::vector<int> offsets;               // the dense blocks it couples to, as first met
-    std::vector<Eigen::MatrixXd> coupling;  // leaf x each of those blocks
-    Eigen::MatrixXd& coupling_to(int offset, int rows, int cols) {
-      for (std::size_t i = 0; i < offsets.size(); ++i)
-        if (offsets[i] == offset) return coupling[i];
-      offsets.push_back(offset);
-      coupling.push_back(Eigen::MatrixXd::Zero(rows, cols));
-      return coupling.back();
-    }
-  };
-  std::vector<Leaf> leaves(blocks.size());  // used at the leaves' ids
-  Eigen::MatrixXd H = Eigen::MatrixXd::Zero(total, total);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(total);
-  // Adds one entry's normal-equation blocks, H_ab(a, b) = J_a^T J_b and g_a(a) = J_a^T r over its
-  // blocks' tangents, into the leaves' blocks or the dense H and g.
-  auto accumulate = [&](std::size_t ei, const auto& H_ab, const auto& g_a) {
-    const std::vector<int>& id = ids[ei];
-    for (std::size_t a = 0; a < id.size(); ++a) {
-      const Block& block_a = blocks[id[a]];
-      const int ta = tangent_size_of(block_a.size);
-      if (block_a.leaf) {
-        Leaf& leaf = leaves[id[a]];
-        if (leaf.H.size() == 0) {
-          leaf.H = Eigen::MatrixXd::Zero(ta, ta);
-          leaf.g = Eigen::VectorXd::Zero(ta);
-        }
-        leaf.H.noalias() += H_ab(a, a);
-        leaf.g.noalias() += g_a(a);
-        for (std::size_t b = 0; b < id.size(); ++b) {
-          if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
-          const Block& block_b = blocks[id[b]];
-          leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
-        }
-        continue;
+/// A leaf's own diagonal block, gradient and couplings to the dense blocks.
+struct Leaf {
+  Eigen::MatrixXd H;  // leaf x leaf
+  Eigen::VectorXd g;
+  std::vector<int> offsets;               // the dense blocks it couples to, as first met
+  std::vector<Eigen::MatrixXd> coupling;  // leaf x each of those blocks
+  Eigen::MatrixXd& coupling_to(int offset, int rows, int cols) {
+    for (std::size_t i = 0; i < offsets.size(); ++i)
+      if (offsets[i] == offset) return coupling[i];
+    offsets.push_back(offset);
+    coupling.push_back(Eigen::MatrixXd::Zero(rows, cols));
+    return coupling.back();
+  }
+};
+
+/// Normal equations at the current values, in the tangent spaces: H and g over the dense blocks;
+/// the leaves' own blocks at the leaves' ids.
+struct NormalEquations {
+  explicit NormalEquations(const Layout& layout)
+      : leaves(layout.blocks.size()),
+        H(Eigen::MatrixXd::Zero(layout.m + layout.n, layout.m + layout.n)),
+        g(Eigen::VectorXd::Zero(layout.m + layout.n)) {}
+  std::vector<Leaf> leaves;
+  Eigen::MatrixXd H;
+  Eigen::VectorXd g;
+};
+
+/// Adds one entry's normal-equation blocks, H_ab(a, b) = J_a^T J_b and g_a(a) = J_a^T r over its
+/// blocks' tangents, into the leaves' blocks or the dense H and g.
+template <class HBlocks, class GBlocks>
+void accumulate(const Layout& layout, std::size_t ei, const HBlocks& H_ab, const GBlocks& g_a, NormalEquations& eq) {
+  const std::vector<Block>& blocks = layout.blocks;
+  const std::vector<int>& id = layout.ids[ei];
+  for (std::size_t a = 0; a < id.size(); ++a) {
+    const Block& block_a = blocks[id[a]];
+    const int ta = tangent_size_of(block_a.size);
+    if (block_a.leaf) {
+      Leaf& leaf = eq.leaves[id[a]];
+      if (leaf.H.size() == 0) {
+        leaf.H = Eigen::MatrixXd::Zero(ta, ta);
+        leaf.g = Eigen::VectorXd::Zero(ta);
       }
-      const int oa = block_a.offset;
-      g.segment(oa, ta).noalias() += g_a(a);
+      leaf.H.noalias() += H_ab(a, a);
+      leaf.g.noalias() += g_a(a);
       for (std::size_t b = 0; b < id.size(); ++b) {
+        if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
         const Block& block_b = blocks[id[b]];
-        if (block_b.leaf) continue;
-        H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+        leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
       }
+      continue;
     }
-  };
-  // A factor's Jacobians and residual, reused from one factor to the next.
+    const int oa = block_a.offset;
+    eq.g.segment(oa, ta).noalias() += g_a(a);
+    for (std::size_t b = 0; b < id.size(); ++b) {
+      const Block& block_b = blocks[id[b]];
+      if (block_b.leaf) continue;
+      eq.H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+    }
+  }
+}
+
+/// An earlier prior, from its normal equations: J = J0 D and r = r0 + J0 dx give
+/// J^T J = D^T H0 D and J^T r = D^T (g0 + H0 dx), D the identity but for each pose's
+/// rotation, where it is Jr^-1 (as in PriorFactor::Evaluate).
+void add_prior_entry(const Layout& layout, std::size_t ei, const Marginalizer::Entry& e, NormalEquations& eq) {
+  const MarginalizationPrior& p = *e.prior;
+  std::vector<int> offset(p.blocks.size()), tangent(p.blocks.size());
+  Eigen::VectorXd dx(p.tangent_size());
+  for (std::size_t b = 0, o = 0; b < p.blocks.size(); ++b) {
+    offset[b] = static_cast<int>(o);
+    tangent[b] = tangent_size_of(p.sizes[b]);
+    dx.segment(o, tangent[b]) = block_minus(e.blocks[b], p.x0[b].data(), p.sizes[b]);
+    o += tangent[b];
+  }
+  Eigen::MatrixXd Hp = p.H0;
+  Eigen::VectorXd gp = p.g0 + p.H0 * dx;
+  for (std::size_t b = 0; b < p.blocks.size(); ++b) {
+    if (p.sizes[b] != kPoseSize) continue;
+    const int o = offset[b] + 3;
+    const Eigen::Matrix3d Jinv = so3_right_jacobian(dx.segment<3>(o)).inverse();
+    Hp.middleCols(o, 3) = Hp.middleCols(o, 3) * Jinv;
+    Hp.middleRows(o, 3) = Jinv.transpose() * Hp.middleRows(o, 3);
+    gp.segment<3>(o) = Jinv.transpose() * gp.segment<3>(o);
+  }
+  accumulate(
+      layout, ei, [&](std::size_t a, std::size_t b) { return Hp.block(offset[a], offset[b], tangent[a], tangent[b]); },
+      [&](std::size_t a) { return gp.segment(offset[a], tangent[a]); }, eq);
+}
+
+/// A factor's Jacobians and residual, reused from one factor to the next.
+struct FactorScratch {
   std::vector<RowMajorMatrix> J;
   std::vector<double*> J_ptr;
   std::vector<Eigen::MatrixXd> Jt;
   Eigen::VectorXd r;
-  for (std::size_t ei = 0; ei < entries_.size(); ++ei) {
-    const Entry& e = entries_[ei];
-    if (e.prior && e.prior->H0.size() > 0) {
-      // An earlier prior, from its normal equations: J = J0 D and r = r0 + J0 dx give
-      // J^T J = D^T H0 D and J^T r = D^T (g0 + H0 dx), D the identity but for each pose's
-      // rotation, where it is Jr^-1 (as in PriorFactor::Evaluate).
-      const MarginalizationPrior& p = *e.prior;
-      std::vector<int> offset(p.blocks.size()), tangent(p.blocks.size());
-      Eigen::VectorXd dx(p.tangent_size());
-      for (std::size_t b = 0, o = 0; b < p.blocks.size(); ++b) {
-        offset[b] = static_cast<int>(o);
-        tangent[b] = tangent_size_of(p.sizes[b]);
-        dx.segment(o, tangent[b]) = block_minus(e.blocks[b], p.x0[b].data(), p.sizes[b]);
-        o += tangent[b];
-      }
-      Eigen::MatrixXd Hp = p.H0;
-      Eigen::VectorXd gp = p.g0 + p.H0 * dx;
-      for (std::size_t b = 0; b < p.blocks.size(); ++b) {
-        if (p.sizes[b] != kPoseSize) continue;
-        const int o = offset[b] + 3;
-        const Eigen::Matrix3d Jinv = so3_right_jacobian(dx.segment<3>(o)).inverse();
-        Hp.middleCols(o, 3) = Hp.middleCols(o, 3) * Jinv;
-        Hp.middleRows(o, 3) = Jinv.transpose() * Hp.middleRows(o, 3);
-        gp.segment<3>(o) = Jinv.transpose() * gp.segment<3>(o);
-      }
-      accumulate(
-          ei, [&](std::size_t a, std::size_t b) { return Hp.block(offset[a], offset[b], tangent[a], tangent[b]); },
-          [&](std::size_t a) { return gp.segment(offset[a], tangent[a]); });
-      continue;
-    }
-    const int rows = e.factor->num_residuals();
-    const std::vector<int32_t>& sizes = e.factor->parameter_block_sizes();
-    J.resize(sizes.size());
-    J_ptr.resize(sizes.size());
-    Jt.resize(sizes.size());
-    for (std::size_t k = 0; k < sizes.size(); ++k) {
-      J[k].resize(rows, sizes[k]);
-      J_ptr[k] = J[k].data();
-    }
-    r.resize(rows);
-    e.factor->Evaluate(e.blocks.data(), r.data(), J_ptr.data());
-    double weight = 1.0;
-    if (e.loss) {
-      // Iteratively reweighted least squares: the robust loss as a weight sqrt(rho'(|r|^2)).
-      double rho[3];
-      e.loss->Evaluate(r.squaredNorm(), rho);
-      weight = std::sqrt(std::max(rho[1], 0.0));
-    }
-    r *= weight;
-    for (std::size_t k = 0; k < sizes.size(); ++k) Jt[k] = weight * J[k].leftCols(tangent_size_of(sizes[k]));
-    accumulate(
-        ei, [&](std::size_t a, std::size_t b) { return Jt[a].transpose() * Jt[b]; },
-        [&](std::size_t a) { return Jt[a].transpose() * r; });
-  }
+};
 
-  // Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl,
-  // with C the leaf's couplings side by side: one product, then scattered into H.
-  for (const Leaf& leaf : leaves) {
+/// A factor, evaluated at the current values (a robust loss as its IRLS weight).
+void add_factor_entry(const Layout& layout, std::size_t ei, const Marginalizer::Entry& e, FactorScratch& s,
+                      NormalEquations& eq) {
+  const int rows = e.factor->num_residuals();
+  const std::vector<int32_t>& sizes = e.factor->parameter_block_sizes();
+  s.J.resize(sizes.size());
+  s.J_ptr.resize(sizes.size());
+  s.Jt.resize(sizes.size());
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    s.J[k].resize(rows, sizes[k]);
+    s.J_ptr[k] = s.J[k].data();
+  }
+  s.r.resize(rows);
+  e.factor->Evaluate(e.blocks.data(), s.r.data(), s.J_ptr.data());
+  double weight = 1.0;
+  if (e.loss) {
+    // Iteratively reweighted least squares: the robust loss as a weight sqrt(rho'(|r|^2)).
+    double rho[3];
+    e.loss->Evaluate(s.r.squaredNorm(), rho);
+    weight = std::sqrt(std::max(rho[1], 0.0));
+  }
+  s.r *= weight;
+  for (std::size_t k = 0; k < sizes.size(); ++k) s.Jt[k] = weight * s.J[k].leftCols(tangent_size_of(sizes[k]));
+  accumulate(
+      layout, ei, [&](std::size_t a, std::size_t b) { return s.Jt[a].transpose() * s.Jt[b]; },
+      [&](std::size_t a) { return s.Jt[a].transpose() * s.r; }, eq);
+}
+
+NormalEquations linearize(const std::vector<Marginalizer::Entry>& entries, const Layout& layout) {
+  NormalEquations eq(layout);
+  FactorScratch scratch;
+  for (std::size_t ei = 0; ei < entries.size(); ++ei) {
+    const Marginalizer::Entry& e = entries[ei];
+    if (e.prior && e.prior->H0.size() > 0) {
+      add_prior_entry(layout, ei, e, eq);
+    } else {
+      add_factor_entry(layout, ei, e, scratch, eq);
+    }
+  }
+  return eq;
+}
+
+/// Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl,
+/// with C the leaf's couplings side by side: one product, then scattered into H.
+void eliminate_leaves(NormalEquations& eq) {
+  for (const Leaf& leaf : eq.leaves) {
     if (leaf.H.size() == 0) continue;
     const int t = static_cast<int>(leaf.H.rows());
     Eigen::MatrixXd H_inv;
@@ -325,29 +378,36 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
     const Eigen::VectorXd g_update = CT_Hinv * leaf.g;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       const int wi = static_cast<int>(leaf.coupling[i].cols());
-      g.segment(leaf.offsets[i], wi) -= g_update.segment(column[i], wi);
+      eq.g.segment(leaf.offsets[i], wi) -= g_update.segment(column[i], wi);
       for (std::size_t j = 0; j < leaf.offsets.size(); ++j) {
         const int wj = static_cast<int>(leaf.coupling[j].cols());
-        H.block(leaf.offsets[i], leaf.offsets[j], wi, wj) -= update.block(column[i], column[j], wi, wj);
+        eq.H.block(leaf.offsets[i], leaf.offsets[j], wi, wj) -= update.block(column[i], column[j], wi, wj);
       }
     }
   }
+}
 
-  // Step 2: the Schur complement of the remaining dropped blocks onto the kept ones.
-  Eigen::MatrixXd A = H.bottomRightCorner(n, n);
-  Eigen::VectorXd b = g.tail(n);
+/// Step 2: the Schur complement of the remaining (dense) dropped blocks onto the kept ones, A x = b.
+void schur_complement(const NormalEquations& eq, int m, int n, Eigen::MatrixXd& A, Eigen::VectorXd& b) {
+  A = eq.H.bottomRightCorner(n, n);
+  b = eq.g.tail(n);
   if (m > 0) {
-    const Eigen::MatrixXd Hmm_inv = symmetric_pseudo_inverse(H.topLeftCorner(m, m), 1e-8);
-    const Eigen::MatrixXd Hrm_Hmm_inv = H.bottomLeftCorner(n, m) * Hmm_inv;
-    A -= Hrm_Hmm_inv * H.topRightCorner(m, n);
-    b -= Hrm_Hmm_inv * g.head(m);
+    const Eigen::MatrixXd Hmm_inv = symmetric_pseudo_inverse(eq.H.topLeftCorner(m, m), 1e-8);
+    const Eigen::MatrixXd Hrm_Hmm_inv = eq.H.bottomLeftCorner(n, m) * Hmm_inv;
+    A -= Hrm_Hmm_inv * eq.H.topRightCorner(m, n);
+    b -= Hrm_Hmm_inv * eq.g.head(m);
   }
+}
 
+/// The prior over the kept blocks, renamed, at their current values.
+std::shared_ptr<MarginalizationPrior> make_prior(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                                 const Layout& layout,
+                                                 const std::map<const double*, double*>& rename) {
   auto prior = std::make_shared<MarginalizationPrior>();
   prior->H0 = 0.5 * (A + A.transpose());
   prior->g0 = b;
   factor_prior(prior->H0, prior->g0, 1e-8, prior->J0, prior->r0);
-  for (const Block& block : blocks) {
+  for (const Block& block : layout.blocks) {
     if (block.dropped) continue;
     const auto renamed = rename.find(block.data);
     prior->blocks.push_back(renamed == rename.end() ? block.data : renamed->second);
@@ -355,6 +415,21 @@ std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<c
     prior->x0.emplace_back(block.data, block.data + block.size);
   }
   return prior;
+}
+
+}  // namespace
+
+std::shared_ptr<MarginalizationPrior> Marginalizer::marginalize(const std::map<const double*, double*>& rename) const {
+  Layout layout = index_blocks(entries_, dropped_);
+  if (layout.dropped.size() == layout.blocks.size()) return nullptr;
+  choose_leaves(layout);
+  assign_offsets(layout);
+  NormalEquations eq = linearize(entries_, layout);
+  eliminate_leaves(eq);
+  Eigen::MatrixXd A;
+  Eigen::VectorXd b;
+  schur_complement(eq, layout.m, layout.n, A, b);
+  return make_prior(A, b, layout, rename);
 }
 
 }  // namespace es::vio

@@ -64,13 +64,15 @@ class Marginalizer {
   /// Returns null when nothing is kept.
   std::shared_ptr<MarginalizationPrior> marginalize(const std::map<const double*, double*>& rename = {}) const;
 
- private:
+  /// One factor or earlier prior held for marginalize() (whose steps, in marginalization.cpp, read it).
   struct Entry {
     std::unique_ptr<ceres::CostFunction> factor;
     std::unique_ptr<ceres::LossFunction> loss;
     std::vector<double*> blocks;
     std::shared_ptr<const MarginalizationPrior> prior;  ///< set by add_prior
   };
+
+ private:
   std::vector<Entry> entries_;
   std::vector<double*> dropped_;
 };
