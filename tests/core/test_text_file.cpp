@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <type_traits>
 
 #include "es/core/error.hpp"
 #include "es/core/text_file.hpp"
@@ -53,6 +54,12 @@ TEST(FieldLine, NamesFileLineTextAndExpectation) {
   }
   EXPECT_THROW(es::FieldLine(file, 1, "1 2 3", 4, "'t a b c'"), es::InputError);
 }
+
+// FieldLine keeps the file name by reference, so a temporary name (path.string()) must not compile.
+static_assert(!std::is_constructible_v<es::FieldLine, std::string, std::size_t, std::string_view, std::size_t,
+                                       std::string_view>);
+static_assert(std::is_constructible_v<es::FieldLine, const std::string&, std::size_t, std::string_view, std::size_t,
+                                      std::string_view>);
 
 TEST(ParseNumbers, AreStrict) {
   double d = 0;

@@ -88,7 +88,8 @@ Better compare_to_paper(double ours, double paper) {
 }
 
 std::vector<SequenceScore> read_scores_csv(const std::filesystem::path& path, const io::Catalog& catalog) {
-  TextFile file(path.string());
+  const std::string file_name = path.string();  // outlives every FieldLine, which keeps a reference
+  TextFile file(file_name);
   std::string_view line;
   std::size_t line_number = 0;
   if (!file.next(line, line_number)) {
@@ -110,7 +111,7 @@ std::vector<SequenceScore> read_scores_csv(const std::filesystem::path& path, co
   std::vector<SequenceScore> scores;
   std::set<std::string> seen;
   while (file.next(line, line_number)) {
-    const FieldLine fields(path.string(), line_number, line, header.size(), "the header's columns");
+    const FieldLine fields(file_name, line_number, line, header.size(), "the header's columns");
     SequenceScore s;
     s.sequence = std::string(fields.field(sequence_col));
     if (catalog.find(s.sequence) == nullptr) fields.fail(sequence_col, "a sequence of " + catalog.file().string());

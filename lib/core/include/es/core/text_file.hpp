@@ -41,6 +41,10 @@ class FieldLine {
  public:
   FieldLine(const std::string& file, std::size_t line_number, std::string_view line, std::size_t expected_fields,
             std::string_view format);
+  /// The file name is kept by reference: a temporary would dangle (an ASan use-after-free in
+  /// read_scores_csv, which passed path.string()).
+  FieldLine(std::string&& file, std::size_t line_number, std::string_view line, std::size_t expected_fields,
+            std::string_view format) = delete;
 
   std::size_t size() const { return fields_.size(); }
   std::string_view field(std::size_t i) const { return fields_[i]; }
