@@ -42,7 +42,8 @@ inline std::int64_t eight_digits(const char* p) {
 inline const char* parse_fast_line(const char* p, const char* end, int width, int height, Event& out) {
   std::int64_t whole = 0;
   const char* start = p;
-  while (is_digit(*p)) whole = whole * 10 + (*p++ - '0');
+  // At most one digit more than the fast path takes, so that a long number cannot overflow (UBSan).
+  while (is_digit(*p) && p - start <= kMaxFastWholeDigits) whole = whole * 10 + (*p++ - '0');
   const auto whole_digits = p - start;
   if (whole_digits == 0 || whole_digits > kMaxFastWholeDigits || whole > kMaxWholeSeconds || *p != '.') return nullptr;
   ++p;
@@ -57,7 +58,7 @@ inline const char* parse_fast_line(const char* p, const char* end, int width, in
     p += 9;
   } else {
     start = p;
-    while (is_digit(*p)) fraction = fraction * 10 + (*p++ - '0');
+    while (is_digit(*p) && p - start <= 9) fraction = fraction * 10 + (*p++ - '0');
     fraction_digits = p - start;
   }
   if (fraction_digits == 0 || fraction_digits > 9 || *p != ' ') return nullptr;
