@@ -187,7 +187,8 @@ es::sim::SimConfig brisk_config(const fs::path& dir, const std::string& extra, d
 TEST(SimSequence, TheImuDrawsTheDevicesFiguresNotTheEstimators) {
   const fs::path dir = temp_dir("imu_sensor");
   const auto config = brisk_config(dir, "", 1.0);
-  const auto& sensor = es::io::Catalog::load_default().sensor("DAVIS240C");
+  const es::io::Catalog catalog = es::io::Catalog::load_default();  // outlives the reference below
+  const auto& sensor = catalog.sensor("DAVIS240C");
   EXPECT_EQ(config.imu.acc_n, sensor.imu_sensor.acc_n);
   EXPECT_EQ(config.imu.gyr_n, sensor.imu_sensor.gyr_n);
   EXPECT_EQ(config.imu.acc_w, sensor.imu_sensor.acc_w);
