@@ -318,6 +318,10 @@ void Estimator::optimize() {
 
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  // The one loss shared by all reprojection factors outlives the problem, which does not own it: a
+  // window without a solvable track adds none, and a loss the problem was to own leaked (LSan).
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::HuberLoss huber(1.0);
   // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
   // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
   problem_options.disable_all_safety_checks = true;
@@ -341,8 +345,7 @@ void Estimator::optimize() {
     problem.AddResidualBlock(new ImuFactor(p, g_world_), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
                              pose_[k].data(), speed_bias_[k].data());
   }
-  ceres::LossFunction* loss = new ceres::HuberLoss(1.0);
-  // The problem owns the one loss shared by all reprojection factors.
+  ceres::LossFunction* loss = &huber;
   // The depths are solved in one contiguous buffer, in track order: Ceres orders the blocks of an
   // elimination group by address, so only a buffer makes that order the same on every run.
   const std::vector<Track*> solved_tracks = features_.solvable();
