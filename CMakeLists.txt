@@ -21,10 +21,12 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # ES_SANITIZE=ON: everything (libraries, tools, tests) with AddressSanitizer and
 # UndefinedBehaviorSanitizer; any report aborts the process, so a test that triggers one fails.
-# CI builds it in build-asan/ and runs the unit and e2e labels and the fuzz targets under it.
+# CI builds it in build-asan/ and runs the unit and e2e labels and the fuzz targets under it
+# (scripts/sanitize.sh).
 option(ES_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ES_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 (after the build type's -O3, so it wins): the sanitizers' usual level, faster to compile.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
