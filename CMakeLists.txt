@@ -28,6 +28,11 @@ if(ES_SANITIZE)
   # -O1 (after the build type's -O3, so it wins): the sanitizers' usual level, faster to compile.
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under ASan and pads its heap blocks itself; the
+  # uninstrumented libceres.a does not, and the linker keeps one copy of each Eigen template for
+  # both (SimplicialLDLT's AMD ordering: freed by the other scheme, an ASan heap-buffer-overflow in
+  # sim::fit_smoothing_spline). glibc's and ASan's malloc do align to 16: one scheme everywhere.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
