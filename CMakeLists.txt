@@ -21,11 +21,18 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # ES_SANITIZE=ON: everything (libraries, tools, tests) with AddressSanitizer and
 # UndefinedBehaviorSanitizer; any report aborts the process, so a test that triggers one fails.
-# CI builds it in build-asan/ and runs the unit and e2e labels and the fuzz targets under it.
+# CI builds it in build-asan/ and runs the unit and e2e labels and the fuzz targets under it
+# (scripts/sanitize.sh).
 option(ES_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(ES_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # -O1 (after the build type's -O3, so it wins): the sanitizers' usual level, faster to compile.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -O1)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen stops trusting malloc's 16-byte alignment under ASan and pads its heap blocks itself; the
+  # uninstrumented libceres.a does not, and the linker keeps one copy of each Eigen template for
+  # both (SimplicialLDLT's AMD ordering: freed by the other scheme, an ASan heap-buffer-overflow in
+  # sim::fit_smoothing_spline). glibc's and ASan's malloc do align to 16: one scheme everywhere.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
