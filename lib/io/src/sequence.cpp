@@ -6,7 +6,6 @@
 #include "es/core/paths.hpp"
 #include "es/io/dataset.hpp"
 #include "es/io/tum.hpp"
-#include "event_readers.hpp"
 
 namespace es::io {
 namespace {
@@ -117,35 +116,33 @@ Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& opti
   return read_sequence(*open_dataset(dir, options.topics), options);
 }
 
-Sequence read_sequence(const Dataset& dataset_ref, const ReadOptions& options) {
-  const Dataset* const dataset = &dataset_ref;
+Sequence read_sequence(const Dataset& dataset, const ReadOptions& options) {
   Sequence seq;
-  seq.dir = dataset->path();
+  seq.dir = dataset.path();
   seq.width = options.width;
   seq.height = options.height;
   // Returns whether the stream is there; a missing one is noted, and is an error when required.
   auto present = [&](bool has, const std::string& name, bool required) {
     if (has) return true;
-    if (required) throw InputError(dataset->where(name), "missing, and it is required here");
+    if (required) throw InputError(dataset.where(name), "missing, and it is required here");
     seq.missing_files.push_back(name);
     return false;
   };
-  seq.has_events = present(dataset->has_events(), dataset->events_name(), options.require_events);
+  seq.has_events = present(dataset.has_events(), dataset.events_name(), options.require_events);
   if (seq.has_events && options.load_events) {
-    detail::check_sensor_size(dataset->where(dataset->events_name()), options.width, options.height);
-    seq.events = collect_events(*dataset->events(options.width, options.height, event_cache_dir(options)));
+    seq.events = collect_events(*dataset.events(options.width, options.height, event_cache_dir(options)));
   }
-  seq.has_imu = present(dataset->has_imu(), dataset->imu_name(), options.require_imu);
-  if (seq.has_imu) seq.imu = dataset->imu();
-  seq.has_groundtruth = present(dataset->has_groundtruth(), dataset->groundtruth_name(), options.require_groundtruth);
+  seq.has_imu = present(dataset.has_imu(), dataset.imu_name(), options.require_imu);
+  if (seq.has_imu) seq.imu = dataset.imu();
+  seq.has_groundtruth = present(dataset.has_groundtruth(), dataset.groundtruth_name(), options.require_groundtruth);
   if (seq.has_groundtruth) {
-    seq.groundtruth = dataset->groundtruth();
-    if (seq.groundtruth.empty()) throw InputError(dataset->where(dataset->groundtruth_name()), "no data lines (the file is empty)");
+    seq.groundtruth = dataset.groundtruth();
+    if (seq.groundtruth.empty()) throw InputError(dataset.where(dataset.groundtruth_name()), "no data lines (the file is empty)");
   }
-  seq.has_images = present(dataset->has_images(), dataset->images_name(), options.require_images);
-  if (seq.has_images) seq.images = dataset->images();
-  if (present(dataset->has_calib(), dataset->calib_name(), options.require_calib)) {
-    seq.calib = dataset->calib(options.width, options.height);
+  seq.has_images = present(dataset.has_images(), dataset.images_name(), options.require_images);
+  if (seq.has_images) seq.images = dataset.images();
+  if (present(dataset.has_calib(), dataset.calib_name(), options.require_calib)) {
+    seq.calib = dataset.calib(options.width, options.height);
   }
   return seq;
 }
