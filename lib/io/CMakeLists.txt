@@ -18,10 +18,11 @@ target_link_libraries(es_rosbag_storage INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${RO
 
 es_add_library(es_io
   SOURCES src/yaml.cpp src/catalog.cpp src/tum.cpp
-          src/events_text.cpp src/event_cache.cpp src/sequence.cpp src/sequence_events.cpp
+          src/events_text.cpp src/byte_blocks.cpp src/event_cache.cpp src/sequence.cpp src/sequence_events.cpp
           src/sequence_writers.cpp src/events_memory.cpp src/sequence_sensor.cpp src/sequence_info.cpp
           src/dataset.cpp src/dataset_zip.cpp src/dataset_bag.cpp src/ros_messages.cpp src/convert_text.cpp
           src/convert_bag.cpp
   DEPS es_core yaml-cpp ${OpenCV_LIBS})
 target_include_directories(es_io PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(es_io PRIVATE es_rosbag_storage ${ZIP_LIBRARY} ${ISAL_LIBRARY})
+find_package(Threads REQUIRED)
+target_link_libraries(es_io PRIVATE es_rosbag_storage ${ZIP_LIBRARY} ${ISAL_LIBRARY} Threads::Threads)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -55,6 +56,33 @@ void zip_directory(const fs::path& dir, const fs::path& zip_file, const std::str
     zip_set_file_compression(zip, static_cast<zip_uint64_t>(index), deflate ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 0);
   }
   ASSERT_EQ(zip_close(zip), 0);
+}
+
+// The bytes of `zip` with the CRC-32 of its deflated `entry` changed in the local header and the
+// central directory alike, its deflate data intact.
+std::string with_wrong_crc(const fs::path& zip_file, const std::string& entry) {
+  std::uint32_t crc = 0;
+  {
+    int error = 0;
+    zip_t* zip = zip_open(zip_file.c_str(), ZIP_RDONLY, &error);
+    EXPECT_NE(zip, nullptr);
+    if (zip == nullptr) return {};
+    zip_stat_t st;
+    EXPECT_EQ(zip_stat(zip, entry.c_str(), 0, &st), 0);
+    EXPECT_EQ(st.comp_method, ZIP_CM_DEFLATE);
+    crc = st.crc;
+    zip_discard(zip);
+  }
+  std::string bytes = slurp(zip_file);
+  const std::string old_crc(reinterpret_cast<const char*>(&crc), 4);
+  const std::uint32_t wrong = crc ^ 1u;
+  int patched = 0;
+  for (std::size_t at = bytes.find(old_crc); at != std::string::npos; at = bytes.find(old_crc, at + 4)) {
+    bytes.replace(at, 4, reinterpret_cast<const char*>(&wrong), 4);
+    ++patched;
+  }
+  EXPECT_GE(patched, 2);  // the local header and the central directory
+  return bytes;
 }
 
 ReadOptions everything() {
@@ -277,26 +305,7 @@ TEST_F(Formats, BadZipsAreNamed) {
   expect_error([&] { read_sequence(root_ / "damaged.zip", everything()); }, {"damaged.zip/events.txt", "corrupt zip entry"});
   // Intact deflate data under a wrong CRC-32 (local header and directory alike): the inflated bytes
   // are checked against it at the end.
-  std::uint32_t crc = 0;
-  {
-    int error = 0;
-    zip_t* zip = zip_open((shared_ / "twin.zip").c_str(), ZIP_RDONLY, &error);
-    ASSERT_NE(zip, nullptr);
-    zip_stat_t st;
-    ASSERT_EQ(zip_stat(zip, "events.txt", 0, &st), 0);
-    ASSERT_EQ(st.comp_method, ZIP_CM_DEFLATE);
-    crc = st.crc;
-    zip_discard(zip);
-  }
-  bytes = slurp(shared_ / "twin.zip");
-  const std::string old_crc(reinterpret_cast<const char*>(&crc), 4);
-  const std::uint32_t wrong = crc ^ 1u;
-  int patched = 0;
-  for (std::size_t at_crc = bytes.find(old_crc); at_crc != std::string::npos; at_crc = bytes.find(old_crc, at_crc + 4)) {
-    bytes.replace(at_crc, 4, reinterpret_cast<const char*>(&wrong), 4);
-    ++patched;
-  }
-  ASSERT_GE(patched, 2);  // the local header and the central directory
+  bytes = with_wrong_crc(shared_ / "twin.zip", "events.txt");
   spit(root_ / "wrong_crc.zip", bytes);
   expect_error([&] { read_sequence(root_ / "wrong_crc.zip", everything()); },
                {"wrong_crc.zip/events.txt", "corrupt zip entry", "CRC mismatch"});
@@ -352,6 +361,135 @@ TEST_F(Formats, ToolsExitTwoOnBadInput) {
     const std::string bad = convert + " " + (root_ / "tool_truncated.bag").string() + " " + (root_ / "x").string() + " > /dev/null 2>&1";
     EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);
   }
+}
+
+// A deflated events.txt of many blocks, inflated in a reader thread or by the caller.
+class ReaderThreads : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("es_io_reader_threads_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_ / "seq");
+    // ~11 MB of text: 22 blocks of 512 kB, more than the ring holds (4), lines cut by every block end.
+    Events events(400000);
+    std::mt19937_64 rng(7);
+    Nanoseconds t = 1468941032275531768;
+    for (Event& e : events) {
+      t += static_cast<Nanoseconds>(rng() % 2000);
+      e = {t, static_cast<std::uint16_t>(rng() % 240), static_cast<std::uint16_t>(rng() % 180),
+           static_cast<std::uint8_t>(rng() % 2)};
+    }
+    write_events(root_ / "seq" / "events.txt", events);
+    zip_directory(root_ / "seq", root_ / "seq.zip", "", true);
+    spit(root_ / "wrong_crc.zip", with_wrong_crc(root_ / "seq.zip", "events.txt"));
+    // Damage deep inside the deflate data: the first blocks inflate, then inflating fails.
+    std::string bytes = slurp(root_ / "seq.zip");
+    for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 64; ++i) bytes[i] = static_cast<char>(bytes[i] ^ 0x5a);
+    spit(root_ / "damaged.zip", bytes);
+    // Random bytes there instead: deflate data that no longer inflates (invalid Huffman codes).
+    bytes = slurp(root_ / "seq.zip");
+    std::mt19937_64 noise(1);
+    for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 4096; ++i) bytes[i] = static_cast<char>(noise());
+    spit(root_ / "garbled.zip", bytes);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  // The batches of the zip's event stream until its end or an InputError (its message in `error`).
+  static std::vector<Events> batches(const fs::path& zip, ReaderThread thread, std::string& error) {
+    std::vector<Events> out;
+    try {
+      const std::unique_ptr<Dataset> dataset = open_dataset(zip, {}, thread);
+      const std::unique_ptr<EventStream> stream = dataset->events(240, 180, {});
+      Events batch;
+      while (stream->next(batch)) out.push_back(batch);
+    } catch (const InputError& e) {
+      error = e.what();
+    }
+    return out;
+  }
+  // Field by field: an Event's padding bytes are not its value.
+  static bool same_events(const Events& a, const Events& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const Event& x, const Event& y) {
+      return x.t == y.t && x.x == y.x && x.y == y.y && x.polarity == y.polarity;
+    });
+  }
+  static void expect_same(const std::vector<Events>& a, const std::vector<Events>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].size(), b[i].size()) << "batch " << i;
+      ASSERT_TRUE(same_events(a[i], b[i])) << "batch " << i;
+    }
+  }
+  static fs::path root_;
+};
+
+fs::path ReaderThreads::root_;
+
+TEST_F(ReaderThreads, GiveTheSameBatchesAsTheCaller) {
+  std::string error_off, error_on;
+  const std::vector<Events> off = batches(root_ / "seq.zip", ReaderThread::off, error_off);
+  const std::vector<Events> on = batches(root_ / "seq.zip", ReaderThread::on, error_on);
+  EXPECT_EQ(error_off, "");
+  EXPECT_EQ(error_on, "");
+  EXPECT_GE(off.size(), 20u);
+  expect_same(off, on);
+  std::size_t n = 0;
+  for (const Events& batch : on) n += batch.size();
+  EXPECT_EQ(n, 400000u);
+  // The default (automatic) threads the deflated entry; the text file alike with and without.
+  std::string error;
+  expect_same(off, batches(root_ / "seq.zip", ReaderThread::automatic, error));
+  ReadOptions options = everything();
+  options.reader_thread = ReaderThread::off;
+  const Events text_off = read_sequence(root_ / "seq", options).events;
+  options.reader_thread = ReaderThread::on;
+  const Events text_on = read_sequence(root_ / "seq", options).events;
+  ASSERT_EQ(text_off.size(), 400000u);
+  EXPECT_TRUE(same_events(text_on, text_off));
+}
+
+TEST_F(ReaderThreads, RaiseTheReadersErrorsInTheCaller) {
+  for (const char* name : {"wrong_crc.zip", "damaged.zip", "garbled.zip"}) {
+    std::string error_off, error_on;
+    const std::vector<Events> off = batches(root_ / name, ReaderThread::off, error_off);
+    const std::vector<Events> on = batches(root_ / name, ReaderThread::on, error_on);
+    // The same text, after the same batches (those before the failure).
+    EXPECT_EQ(error_on, error_off) << name;
+    EXPECT_NE(error_on.find(std::string(name) + "/events.txt"), std::string::npos) << error_on;
+    expect_same(off, on);
+  }
+  // The CRC is found wrong at the entry's end, by the reader thread; damaged deflate data inflates
+  // to bad text (the parser's error, with its line) or fails to inflate (the reader's).
+  std::string error;
+  batches(root_ / "wrong_crc.zip", ReaderThread::on, error);
+  EXPECT_NE(error.find("corrupt zip entry: CRC mismatch"), std::string::npos) << error;
+  EXPECT_GE(batches(root_ / "damaged.zip", ReaderThread::on, error).size(), 2u);  // blocks before the damage
+  EXPECT_GE(batches(root_ / "garbled.zip", ReaderThread::on, error).size(), 2u);
+  EXPECT_NE(error.find("corrupt zip entry: inflate error"), std::string::npos) << error;
+}
+
+TEST_F(ReaderThreads, StopWhenTheCallerStopsEarly) {
+  const std::unique_ptr<Dataset> dataset = open_dataset(root_ / "seq.zip", {}, ReaderThread::on);
+  // Destroyed unread (the reader fills the ring and waits), after one batch, and while unwinding.
+  dataset->events(240, 180, {}).reset();
+  {
+    const std::unique_ptr<EventStream> stream = dataset->events(240, 180, {});
+    Events batch;
+    ASSERT_TRUE(stream->next(batch));
+  }
+  try {
+    const std::unique_ptr<EventStream> stream = dataset->events(240, 180, {});
+    Events batch;
+    while (stream->next(batch)) {
+      if (batch.back().x < 240) throw std::runtime_error("the caller fails");
+    }
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "the caller fails");
+  }
+  // And the archive is still usable after all three.
+  std::string error;
+  EXPECT_EQ(batches(root_ / "seq.zip", ReaderThread::on, error).size(), batches(root_ / "seq.zip", ReaderThread::off, error).size());
+  EXPECT_EQ(error, "");
 }
 
 }  // namespace

@@ -3,9 +3,16 @@
 // (uncompressed and lz4; bz2 with --bz2), and the binary cache. Generates a synthetic ECD-like
 // events.txt (absolute timestamps with 9 decimals, DAVIS240C coordinates, ~1 M events/s), writes
 // the other forms from it, then times each reader through its event stream (batches counted, never
-// collected), best of N, on one core. Prints figures; asserts nothing.
+// collected), best of N. Prints figures; asserts nothing.
+//
+// Each line gives two figures: wall (elapsed time) and cpu (user + system time of every thread of
+// the process, i.e. what the read costs in cores). The parse always runs in the calling thread; a
+// deflated zip entry is inflated by default in a reader thread ("thread" column), which costs no
+// less CPU but overlaps inflating with parsing: on an idle 2-core machine its wall figure is the
+// one that shows the gain, on a loaded one wall time only measures the wait for a core.
 #include <zip.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -46,15 +53,20 @@ es::Events synthetic_events(std::size_t count, std::uint64_t seed) {
 using es::bench::best_of;
 using es::bench::Timing;
 
-void print(const char* what, const Timing& timing, double million_events, double megabytes) {
-  std::printf("%-44s wall %7.3f s %7.1f M events/s %8.1f MB/s | cpu %7.3f s %7.1f M events/s %8.1f MB/s\n", what,
-              timing.wall_s, million_events / timing.wall_s, megabytes / timing.wall_s, timing.cpu_s,
+// `thread`: "yes" or "no" for a reader thread, "-" where there is none to have.
+void print(const char* what, const char* thread, const Timing& timing, double million_events, double megabytes) {
+  std::printf("%-44s %-6s wall %7.3f s %7.1f M events/s %8.1f MB/s | cpu %7.3f s %7.1f M events/s %8.1f MB/s\n",
+              what, thread, timing.wall_s, million_events / timing.wall_s, megabytes / timing.wall_s, timing.cpu_s,
               million_events / timing.cpu_s, megabytes / timing.cpu_s);
+}
+void print(const char* what, const Timing& timing, double million_events, double megabytes) {
+  print(what, "-", timing, million_events, megabytes);
 }
 
 // Events through a dataset's stream: counted batch by batch, as es-info reads them.
-std::size_t stream_count(const std::filesystem::path& path, const std::filesystem::path& cache_dir = {}) {
-  const std::unique_ptr<es::io::Dataset> dataset = es::io::open_dataset(path);
+std::size_t stream_count(const std::filesystem::path& path, const std::filesystem::path& cache_dir = {},
+                         es::io::ReaderThread thread = es::io::ReaderThread::automatic) {
+  const std::unique_ptr<es::io::Dataset> dataset = es::io::open_dataset(path, {}, thread);
   const std::unique_ptr<es::io::EventStream> stream = dataset->events(240, 180, cache_dir);
   es::Events batch;
   std::size_t n = 0;
@@ -87,88 +99,116 @@ int main(int argc, char** argv) {
     app.add_option("--work-dir", work, "scratch directory (removed afterwards)")->capture_default_str();
     bool bz2 = false;
     app.add_flag("--bz2", bz2, "also a bz2 bag (slow to write and to read: bzip2 runs at ~10-30 MB/s)");
+    std::vector<std::string> forms = {"text", "zip", "bag", "cache"};
+    app.add_option("--forms", forms, "forms to time: text, zip, bag, cache")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"text", "zip", "bag", "cache"}))
+        ->capture_default_str();
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
+    auto timed = [&](const char* form) { return std::find(forms.begin(), forms.end(), form) != forms.end(); };
 
     std::filesystem::create_directories(work / "text");
     const auto events_txt = work / "text" / "events.txt";
     const es::Events events = synthetic_events(count, 1);
+    const double million = static_cast<double>(count) / 1e6;
     std::string formatted;
-    const Timing format = best_of(repeats, [&] {
-      formatted.clear();
-      es::io::append_events_text(formatted, events.data(), events.size());
-    });
+    Timing format;
+    if (timed("text")) {
+      format = best_of(repeats, [&] {
+        formatted.clear();
+        es::io::append_events_text(formatted, events.data(), events.size());
+      });
+    }
     std::string().swap(formatted);
     const Timing write = best_of(1, [&] { es::io::write_events(events_txt, events); });
     const double text_mb = static_cast<double>(std::filesystem::file_size(events_txt)) / 1e6;
-    const double million = static_cast<double>(count) / 1e6;
     std::printf("events.txt: %zu events, %.1f MB; best of %d; MB/s of the file each reader reads\n", count, text_mb,
                 repeats);
-    print("format events (in memory)", format, million, text_mb);
-    print("write_events (format, write, fsync)", write, million, text_mb);
-
-    es::io::ReadOptions text_only;
-    text_only.use_cache = false;
-    std::size_t parsed = 0;
-    const std::string name = events_txt.string();
-    std::string text;
-    {
-      std::ifstream in(events_txt, std::ios::binary);
-      text.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    // The parser alone, on text already in memory.
-    const Timing parse_memory = best_of(repeats, [&] { parsed = es::io::parse_events_text(text, name, 240, 180).size(); });
-    std::string().swap(text);
-    print("text parse (in memory)", parse_memory, million, text_mb);
-    const Timing parse_file = best_of(repeats, [&] { parsed = es::io::read_events(events_txt, text_only).size(); });
-    print("text parse (read_events, file, no cache)", parse_file, million, text_mb);
-
-    const Timing stream_text = best_of(repeats, [&] { parsed = stream_count(work / "text"); });
-    print("directory: events.txt stream", stream_text, million, text_mb);
-    const bool all_text = parsed == count;
-
-    // The other forms, written from the text.
-    zip_events_txt(events_txt, work / "deflated.zip", true);
-    zip_events_txt(events_txt, work / "stored.zip", false);
-    std::size_t read_zip_deflated = 0, read_zip_stored = 0;
-    const Timing zip_deflated = best_of(repeats, [&] { read_zip_deflated = stream_count(work / "deflated.zip"); });
-    print("zip (deflated): events.txt entry stream", zip_deflated, million, megabytes(work / "deflated.zip"));
-    const Timing zip_stored = best_of(repeats, [&] { read_zip_stored = stream_count(work / "stored.zip"); });
-    print("zip (stored): events.txt entry stream", zip_stored, million, megabytes(work / "stored.zip"));
-    std::filesystem::remove(work / "deflated.zip");
-    std::filesystem::remove(work / "stored.zip");
-
-    bool all_bags = true;
-    std::vector<std::string> codecs = {"none", "lz4"};
-    if (bz2) codecs.push_back("bz2");
-    for (const std::string& codec : codecs) {
-      es::io::BagWriteOptions options;
-      options.compression = codec;
-      const auto bag = work / ("events_" + codec + ".bag");
-      const Timing write_bag = best_of(1, [&] { es::io::write_bag(*es::io::open_dataset(work / "text"), 240, 180, bag, options); });
-      print(("bag write (" + codec + ", 10 ms EventArrays)").c_str(), write_bag, million, megabytes(bag));
-      std::size_t n = 0;
-      const Timing read_bag = best_of(repeats, [&] { n = stream_count(bag); });
-      print(("bag (" + codec + "): /dvs/events stream").c_str(), read_bag, million, megabytes(bag));
-      all_bags = all_bags && n == count;
-      std::filesystem::remove(bag);
+    std::printf("wall: elapsed time; cpu: user + system time of all the process's threads (cores used); thread: the\n"
+                "bytes made in a reader thread (yes), by the caller (no), or no reader thread to have (-)\n");
+    bool all = true;
+    using es::io::ReaderThread;
+    if (timed("text")) {
+      print("format events (in memory)", format, million, text_mb);
+      print("write_events (format, write, fsync)", write, million, text_mb);
+      es::io::ReadOptions text_only;
+      text_only.use_cache = false;
+      text_only.reader_thread = ReaderThread::off;
+      std::size_t parsed = 0;
+      const std::string name = events_txt.string();
+      std::string text;
+      {
+        std::ifstream in(events_txt, std::ios::binary);
+        text.assign(std::istreambuf_iterator<char>(in), {});
+      }
+      // The parser alone, on text already in memory.
+      const Timing parse_memory =
+          best_of(repeats, [&] { parsed = es::io::parse_events_text(text, name, 240, 180).size(); });
+      std::string().swap(text);
+      print("text parse (in memory)", parse_memory, million, text_mb);
+      const Timing parse_file = best_of(repeats, [&] { parsed = es::io::read_events(events_txt, text_only).size(); });
+      print("text parse (read_events, file, no cache)", "no", parse_file, million, text_mb);
+      all = all && parsed == count;
+      for (const ReaderThread thread : {ReaderThread::off, ReaderThread::on}) {
+        const Timing stream_text = best_of(repeats, [&] { parsed = stream_count(work / "text", {}, thread); });
+        print("directory: events.txt stream", thread == ReaderThread::on ? "yes" : "no", stream_text, million, text_mb);
+        all = all && parsed == count;
+      }
     }
 
-    es::io::ReadOptions cached;
-    cached.cache_dir = work / "cache";
-    const auto key = es::io::event_cache_key(events_txt, cached.width, cached.height);
-    const auto cache_file = es::io::event_cache_file(cached.cache_dir, key);
-    const Timing cache_write = best_of(1, [&] { es::io::write_event_cache(cache_file, key, events); });
-    const double cache_mb = static_cast<double>(std::filesystem::file_size(cache_file)) / 1e6;
-    print("cache write", cache_write, million, cache_mb);
-    std::size_t loaded = 0;
-    const Timing load = best_of(repeats, [&] { loaded = es::io::read_events(events_txt, cached).size(); });
-    print("cache load (read_events, cache hit)", load, million, cache_mb);
-    std::size_t streamed = 0;
-    const Timing cache_stream = best_of(repeats, [&] { streamed = stream_count(work / "text", cached.cache_dir); });
-    print("cache stream (directory, cache hit)", cache_stream, million, cache_mb);
+    if (timed("zip")) {
+      // The default (ReaderThread::automatic) is a thread for the deflated entry, none for the stored.
+      for (const bool deflate : {true, false}) {
+        const auto zip = work / (deflate ? "deflated.zip" : "stored.zip");
+        zip_events_txt(events_txt, zip, deflate);
+        for (const ReaderThread thread : {ReaderThread::off, ReaderThread::on}) {
+          std::size_t n = 0;
+          const Timing timing = best_of(repeats, [&] { n = stream_count(zip, {}, thread); });
+          const bool is_default = (thread == ReaderThread::on) == deflate;
+          const std::string what = std::string(deflate ? "zip (deflated)" : "zip (stored)") + ": events.txt entry" +
+                                   (is_default ? " (default)" : "");
+          print(what.c_str(), thread == ReaderThread::on ? "yes" : "no", timing, million, megabytes(zip));
+          all = all && n == count;
+        }
+        std::filesystem::remove(zip);
+      }
+    }
+
+    if (timed("bag")) {
+      std::vector<std::string> codecs = {"none", "lz4"};
+      if (bz2) codecs.push_back("bz2");
+      for (const std::string& codec : codecs) {
+        es::io::BagWriteOptions options;
+        options.compression = codec;
+        const auto bag = work / ("events_" + codec + ".bag");
+        const Timing write_bag =
+            best_of(1, [&] { es::io::write_bag(*es::io::open_dataset(work / "text"), 240, 180, bag, options); });
+        print(("bag write (" + codec + ", 10 ms EventArrays)").c_str(), write_bag, million, megabytes(bag));
+        std::size_t n = 0;
+        const Timing read_bag = best_of(repeats, [&] { n = stream_count(bag); });
+        print(("bag (" + codec + "): /dvs/events stream").c_str(), read_bag, million, megabytes(bag));
+        all = all && n == count;
+        std::filesystem::remove(bag);
+      }
+    }
+
+    if (timed("cache")) {
+      es::io::ReadOptions cached;
+      cached.cache_dir = work / "cache";
+      const auto key = es::io::event_cache_key(events_txt, cached.width, cached.height);
+      const auto cache_file = es::io::event_cache_file(cached.cache_dir, key);
+      const Timing cache_write = best_of(1, [&] { es::io::write_event_cache(cache_file, key, events); });
+      const double cache_mb = static_cast<double>(std::filesystem::file_size(cache_file)) / 1e6;
+      print("cache write", cache_write, million, cache_mb);
+      std::size_t loaded = 0;
+      const Timing load = best_of(repeats, [&] { loaded = es::io::read_events(events_txt, cached).size(); });
+      print("cache load (read_events, cache hit)", load, million, cache_mb);
+      std::size_t streamed = 0;
+      const Timing cache_stream = best_of(repeats, [&] { streamed = stream_count(work / "text", cached.cache_dir); });
+      print("cache stream (directory, cache hit)", cache_stream, million, cache_mb);
+      all = all && loaded == count && streamed == count;
+    }
     std::filesystem::remove_all(work);
-    const bool all = all_text && loaded == count && streamed == count && read_zip_deflated == count &&
-                     read_zip_stored == count && all_bags;
     return all ? 0 : es::kExitFailure;
   });
 }

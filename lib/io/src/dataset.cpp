@@ -14,7 +14,8 @@ namespace {
 
 class DirectoryDataset : public Dataset {
  public:
-  explicit DirectoryDataset(std::filesystem::path dir) : Dataset(std::move(dir)) {}
+  DirectoryDataset(std::filesystem::path dir, ReaderThread reader_thread)
+      : Dataset(std::move(dir)), reader_thread_(reader_thread) {}
   DatasetFormat format() const override { return DatasetFormat::directory; }
   std::string events_name() const override { return "events.txt"; }
   std::string imu_name() const override { return "imu.txt"; }
@@ -28,7 +29,7 @@ class DirectoryDataset : public Dataset {
   bool has_calib() const override { return exists("calib.txt"); }
 
   std::unique_ptr<EventStream> events(int width, int height, const std::filesystem::path& cache_dir) const override {
-    return detail::events_txt_stream(path() / "events.txt", width, height, cache_dir);
+    return detail::events_txt_stream(path() / "events.txt", width, height, cache_dir, reader_thread_);
   }
   ImuSamples imu() const override { return read_imu(path() / "imu.txt"); }
   Trajectory groundtruth(bool normalized = true) const override {
@@ -39,6 +40,7 @@ class DirectoryDataset : public Dataset {
 
  private:
   bool exists(const char* name) const { return std::filesystem::exists(path() / name); }
+  ReaderThread reader_thread_;
 };
 
 bool ends_with(const std::string& text, const std::string& suffix) {
@@ -69,10 +71,11 @@ DatasetFormat dataset_format(const std::filesystem::path& path) {
   throw InputError(path.string(), "not a sequence: expected a directory of the ECD layout, a .zip of one, or a ROS .bag");
 }
 
-std::unique_ptr<Dataset> open_dataset(const std::filesystem::path& path, const BagTopics& topics) {
+std::unique_ptr<Dataset> open_dataset(const std::filesystem::path& path, const BagTopics& topics,
+                                      ReaderThread reader_thread) {
   switch (dataset_format(path)) {
-    case DatasetFormat::directory: return std::make_unique<DirectoryDataset>(path);
-    case DatasetFormat::zip: return detail::open_zip_dataset(path);
+    case DatasetFormat::directory: return std::make_unique<DirectoryDataset>(path, reader_thread);
+    case DatasetFormat::zip: return detail::open_zip_dataset(path, reader_thread);
     case DatasetFormat::bag: return detail::open_bag_dataset(path, topics);
   }
   return nullptr;

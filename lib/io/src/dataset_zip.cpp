@@ -1,7 +1,8 @@
 // A sequence as a .zip of the ECD text layout, read in place with libzip: events.txt streams out of
 // its entry block by block, the small tables are read whole, images decoded when asked for. A
 // deflated events.txt is inflated by ISA-L (igzip, ~3x zlib's speed; libzip hands over the raw
-// deflate data), its CRC-32 checked against the entry's at the end.
+// deflate data), by default in a reader thread (byte_blocks.cpp), its CRC-32 checked against the
+// entry's at the end.
 #include <isa-l/igzip_lib.h>
 #include <zip.h>
 
@@ -75,8 +76,10 @@ class EntryBytes : public ByteSource {
   std::size_t size_ = 0;
 };
 
-// A deflated entry's bytes inflated by ISA-L from its raw deflate data, the CRC-32 and the size of
-// the output checked against the entry's at its end (as libzip checks them).
+// A deflated entry's bytes inflated by ISA-L from its raw deflate data (libzip's ZIP_FL_COMPRESSED:
+// libzip checks nothing then), the CRC-32 (which ISA-L computes as it inflates) and the size of
+// the output checked against the directory's at its end, as libzip checks them. Stored entries
+// stay with libzip: it computes their CRC whatever the flags (zlib's crc32, ~8 % of a stored read).
 class IgzipEntryBytes : public ByteSource {
  public:
   IgzipEntryBytes(std::shared_ptr<Archive> archive, const std::string& entry, std::uint32_t crc, std::size_t size)
@@ -94,6 +97,7 @@ class IgzipEntryBytes : public ByteSource {
     zip_fclose(file_);
   }
   std::size_t size() const override { return size_; }
+  bool costly() const override { return true; }
 
   std::size_t read(char* out, std::size_t size) override {
     while (!finished_) {
@@ -115,7 +119,7 @@ class IgzipEntryBytes : public ByteSource {
       if (state_.block_state == ISAL_BLOCK_FINISH) {
         finished_ = true;
         if (state_.crc != crc_) fail("CRC mismatch");
-        if (size_ != 0 && total_ != size_) fail("its size differs from the directory's");
+        if (total_ != size_) fail("its size differs from the directory's");
       } else if (produced == 0 && input_done_ && state_.avail_in == 0) {
         fail("its deflate data ends early");
       }
@@ -165,8 +169,10 @@ std::string read_entry(const std::shared_ptr<Archive>& archive, const std::strin
 
 class ZipDataset : public Dataset {
  public:
-  ZipDataset(std::filesystem::path path, std::shared_ptr<Archive> archive, std::string prefix)
-      : Dataset(std::move(path)), archive_(std::move(archive)), prefix_(std::move(prefix)) {}
+  ZipDataset(std::filesystem::path path, std::shared_ptr<Archive> archive, std::string prefix,
+             ReaderThread reader_thread)
+      : Dataset(std::move(path)), archive_(std::move(archive)), prefix_(std::move(prefix)),
+        reader_thread_(reader_thread) {}
   DatasetFormat format() const override { return DatasetFormat::zip; }
   std::string events_name() const override { return prefix_ + "events.txt"; }
   std::string imu_name() const override { return prefix_ + "imu.txt"; }
@@ -184,8 +190,10 @@ class ZipDataset : public Dataset {
     check_sensor_size(archive_->name_of(entry), width, height);
     if (!has(entry)) throw InputError(archive_->name_of(entry), "missing: the archive has no such entry");
     std::shared_ptr<Archive> archive = archive_;
-    auto open_text = [archive, entry, width, height] {
-      return text_event_stream(entry_bytes(archive, entry), archive->name_of(entry), width, height);
+    auto open_text = [archive, entry, width, height, thread = reader_thread_] {
+      std::unique_ptr<ByteSource> bytes = entry_bytes(archive, entry);
+      const bool threaded = use_reader_thread(thread, *bytes);
+      return text_event_stream(byte_blocks(std::move(bytes), threaded), archive->name_of(entry), width, height);
     };
     if (cache_dir.empty()) return open_text();
     return cached_event_stream(cache_dir, event_cache_key(path(), entry, width, height), path(), open_text);
@@ -219,11 +227,12 @@ class ZipDataset : public Dataset {
   }
   std::shared_ptr<Archive> archive_;
   std::string prefix_;
+  ReaderThread reader_thread_;
 };
 
 }  // namespace
 
-std::unique_ptr<Dataset> open_zip_dataset(const std::filesystem::path& path) {
+std::unique_ptr<Dataset> open_zip_dataset(const std::filesystem::path& path, ReaderThread reader_thread) {
   auto archive = std::make_shared<Archive>();
   archive->path = path;
   int code = 0;
@@ -255,7 +264,7 @@ std::unique_ptr<Dataset> open_zip_dataset(const std::filesystem::path& path) {
     throw InputError(path.string(), "no sequence in the zip archive: expected events.txt, imu.txt, groundtruth.txt, "
                                     "images.txt or calib.txt at its top level or in one folder");
   }
-  return std::make_unique<ZipDataset>(path, std::move(archive), std::move(prefix));
+  return std::make_unique<ZipDataset>(path, std::move(archive), std::move(prefix), reader_thread);
 }
 
 }  // namespace es::io::detail

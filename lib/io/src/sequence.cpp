@@ -113,7 +113,7 @@ std::filesystem::path event_cache_dir(const ReadOptions& options) {
 }
 
 Sequence read_sequence(const std::filesystem::path& dir, const ReadOptions& options) {
-  return read_sequence(*open_dataset(dir, options.topics), options);
+  return read_sequence(*open_dataset(dir, options.topics, options.reader_thread), options);
 }
 
 Sequence read_sequence(const Dataset& dataset, const ReadOptions& options) {

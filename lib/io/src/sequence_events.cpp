@@ -50,48 +50,53 @@ class FileBytes : public ByteSource {
   std::size_t size_ = 0;
 };
 
-// Copying from the page cache into one reused buffer is cheaper than mapping a file page by page,
-// and the buffer's memory is touched only once. Each batch is the whole lines of one block.
+// Each batch is the lines that end in one block, parsed where the block lies (no copy between the
+// reader and the parser); a line cut by the block's end is carried to the next.
 class TextEventStream : public EventStream {
  public:
-  TextEventStream(std::unique_ptr<ByteSource> bytes, std::string name, int width, int height)
-      : bytes_(std::move(bytes)), parser_(std::move(name), width, height), buffer_(kBlock) {}
+  TextEventStream(std::unique_ptr<ByteBlocks> blocks, std::string name, int width, int height)
+      : blocks_(std::move(blocks)), parser_(std::move(name), width, height) {}
 
   bool next(Events& batch) override {
     batch.clear();
     while (batch.empty() && !done_) {
-      if (carried_ == buffer_.size()) buffer_.resize(buffer_.size() * 2);  // a line longer than the buffer
-      const std::size_t n = bytes_->read(buffer_.data() + carried_, buffer_.size() - carried_);
-      if (n == 0) {
+      const std::string_view block = blocks_->next();
+      if (block.empty()) {
         done_ = true;
-        if (carried_ > 0) parser_.parse_last_line(std::string_view(buffer_.data(), carried_), batch);
+        if (!carried_.empty()) parser_.parse_last_line(carried_, batch);
         parser_.finish();
         break;
       }
-      const std::size_t filled = carried_ + n;
-      const char* last_newline = static_cast<const char*>(::memrchr(buffer_.data(), '\n', filled));
-      if (last_newline == nullptr) {
-        carried_ = filled;
-        continue;
+      const char* p = block.data();
+      const char* const end = p + block.size();
+      if (!carried_.empty()) {
+        const char* newline = static_cast<const char*>(std::memchr(p, '\n', block.size()));
+        if (newline == nullptr) {
+          carried_.append(p, block.size());
+          continue;
+        }
+        carried_.append(p, static_cast<std::size_t>(newline + 1 - p));
+        parser_.parse_lines(carried_.data(), carried_.data() + carried_.size(), batch);
+        carried_.clear();
+        p = newline + 1;
       }
-      const std::size_t lines_end = static_cast<std::size_t>(last_newline - buffer_.data()) + 1;
       // ECD lines are at least 18 bytes: one event per 16 bytes rarely regrows the batch.
-      batch.reserve(lines_end / 16 + 1);
-      parser_.parse_lines(buffer_.data(), buffer_.data() + lines_end, batch);
-      carried_ = filled - lines_end;
-      std::memmove(buffer_.data(), buffer_.data() + lines_end, carried_);
+      batch.reserve(batch.size() + static_cast<std::size_t>(end - p) / 16 + 1);
+      if (const auto* last_newline = static_cast<const char*>(::memrchr(p, '\n', static_cast<std::size_t>(end - p)))) {
+        parser_.parse_lines(p, last_newline + 1, batch);
+        p = last_newline + 1;
+      }
+      carried_.assign(p, end);
     }
     return !batch.empty();
   }
   // ECD lines are at least 18 bytes ("0.000000000 x y p"); 16 leaves room for shorter ones.
-  std::size_t size_hint() const override { return bytes_->size() / 16 + 1; }
+  std::size_t size_hint() const override { return blocks_->size() / 16 + 1; }
 
  private:
-  static constexpr std::size_t kBlock = std::size_t{4} << 20;
-  std::unique_ptr<ByteSource> bytes_;
+  std::unique_ptr<ByteBlocks> blocks_;
   EventsTextParser parser_;
-  std::vector<char> buffer_;
-  std::size_t carried_ = 0;  // bytes of an unfinished line at the start of the buffer
+  std::string carried_;  // an unfinished line from the end of the previous block
   bool done_ = false;
 };
 
@@ -99,15 +104,19 @@ class TextEventStream : public EventStream {
 
 std::unique_ptr<ByteSource> file_bytes(const std::filesystem::path& path) { return std::make_unique<FileBytes>(path); }
 
-std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteSource> bytes, std::string name, int width,
+std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteBlocks> blocks, std::string name, int width,
                                                int height) {
-  return std::make_unique<TextEventStream>(std::move(bytes), std::move(name), width, height);
+  return std::make_unique<TextEventStream>(std::move(blocks), std::move(name), width, height);
 }
 
 std::unique_ptr<EventStream> events_txt_stream(const std::filesystem::path& file, int width, int height,
-                                               const std::filesystem::path& cache_dir) {
+                                               const std::filesystem::path& cache_dir, ReaderThread thread) {
   check_sensor_size(file, width, height);
-  auto open_text = [=] { return text_event_stream(file_bytes(file), file.string(), width, height); };
+  auto open_text = [=] {
+    std::unique_ptr<ByteSource> bytes = file_bytes(file);
+    const bool threaded = use_reader_thread(thread, *bytes);
+    return text_event_stream(byte_blocks(std::move(bytes), threaded), file.string(), width, height);
+  };
   if (cache_dir.empty()) return open_text();
   if (!std::filesystem::exists(file)) throw InputError(file.string(), "cannot open file (missing or unreadable)");
   return cached_event_stream(cache_dir, event_cache_key(file, width, height), file, open_text);
@@ -161,7 +170,8 @@ std::unique_ptr<EventStream> memory_event_stream(const Events& events, std::size
 }
 
 Events read_events(const std::filesystem::path& events_txt, const ReadOptions& options) {
-  return collect_events(*detail::events_txt_stream(events_txt, options.width, options.height, event_cache_dir(options)));
+  return collect_events(*detail::events_txt_stream(events_txt, options.width, options.height, event_cache_dir(options),
+                                                   options.reader_thread));
 }
 
 }  // namespace es::io

@@ -89,7 +89,7 @@ SequenceInfo summarize_sequence_streaming(const std::filesystem::path& path, con
   sequence = read_sequence(path, rest);
   EventRateMeter meter(peak_window);
   if (sequence.has_events && options.load_events) {
-    const std::unique_ptr<Dataset> dataset = open_dataset(path, options.topics);
+    const std::unique_ptr<Dataset> dataset = open_dataset(path, options.topics, options.reader_thread);
     const std::unique_ptr<EventStream> stream =
         dataset->events(options.width, options.height, event_cache_dir(options));
     Events batch;

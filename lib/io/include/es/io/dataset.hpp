@@ -80,6 +80,8 @@ Trajectory read_trajectory(const std::filesystem::path& path, const BagTopics& t
 
 /// Opens a sequence in any of the three forms. Throws InputError when it is none of them, or when
 /// the archive or bag is unreadable (corrupt zip, truncated bag, unsupported chunk codec).
-std::unique_ptr<Dataset> open_dataset(const std::filesystem::path& path, const BagTopics& topics = {});
+/// `reader_thread` applies to the text forms' event streams (events.txt, a zip's entry).
+std::unique_ptr<Dataset> open_dataset(const std::filesystem::path& path, const BagTopics& topics = {},
+                                      ReaderThread reader_thread = ReaderThread::automatic);
 
 }  // namespace es::io

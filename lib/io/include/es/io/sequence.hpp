@@ -54,6 +54,15 @@ struct BagTopics {
   std::string pose = "/optitrack/davis";
 };
 
+/// Whether events.txt's bytes are made (read, inflated) in a reader thread, a few blocks ahead of
+/// the caller, who parses them: I/O only, the parse and all numerics stay in the caller's thread,
+/// and the events, their batches and every error are the same either way.
+enum class ReaderThread {
+  automatic,  ///< only where making the bytes costs more than parsing them: a deflated zip entry
+  off,
+  on,  ///< every text source (a file, a stored entry too)
+};
+
 struct ReadOptions {
   int width = 240;   ///< sensor size; events outside it are errors
   int height = 180;
@@ -66,6 +75,7 @@ struct ReadOptions {
   bool require_images = false;
   bool require_calib = false;
   BagTopics topics;  ///< of a bag (the sensor's in sequences.yaml)
+  ReaderThread reader_thread = ReaderThread::automatic;
 };
 
 struct Sequence {
