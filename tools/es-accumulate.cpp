@@ -1,4 +1,5 @@
-// es-accumulate: an ECD sequence's events as accumulated frames, to look at.
+// es-accumulate: an ECD sequence's events as accumulated frames, to look at. The events stream from
+// the sequence (directory, zip or bag) in bounded memory, whatever its length.
 //   es-accumulate SEQ_DIR --out DIR [--settings S.yaml] [--start S] [--end S] [--width W --height H]
 //   es-accumulate SEQ_DIR --out DIR --compare compare.yaml --at 1.0,2.5 [--settings S.yaml]
 // Settings: the catalog's for the sequence named by SEQ_DIR's basename (else accumulator_defaults
@@ -22,6 +23,7 @@
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/sequence_sensor.hpp"
 
@@ -75,12 +77,17 @@ int main(int argc, char** argv) {
     options.height = size.height;
     options.topics = size.topics;
     options.require_events = true;
-    const es::io::Sequence sequence = es::io::read_sequence(sequence_dir, options);
-    if (sequence.events.empty()) throw es::InputError((dir / "events.txt").string(), "no events");
+    options.load_events = false;
+    const std::unique_ptr<es::io::Dataset> dataset =
+        es::io::open_dataset(dir, options.topics, options.reader_thread);
+    (void)es::io::read_sequence(*dataset, options);  // the other streams' errors, as before
+    // The events stream from the file (bounded memory): a pass for their span and count, then one
+    // per output (the second pass reads the binary cache the first one wrote).
+    auto open_events = [&] { return dataset->events(options.width, options.height, es::io::event_cache_dir(options)); };
 
     if (!compare_file.empty()) {
       const auto rows = es::accumulator::load_compare_file(compare_file, settings);
-      const cv::Mat picture = es::accumulator::compare_picture(rows, sequence.events, options.width, options.height,
+      const cv::Mat picture = es::accumulator::compare_picture(rows, open_events, options.width, options.height,
                                                                seconds_list_flag("--at", at_text));
       std::vector<std::uint8_t> png;
       cv::imencode(".png", picture, png);
@@ -91,14 +98,25 @@ int main(int argc, char** argv) {
       return 0;
     }
 
-    es::accumulator::FrameRange range{sequence.events.front().t, sequence.events.back().t};
+    std::size_t count = 0;
+    es::accumulator::FrameRange range{0, 0};
+    {
+      const std::unique_ptr<es::io::EventStream> stream = open_events();
+      es::Events batch;
+      while (stream->next(batch)) {
+        if (count == 0) range.t_start = batch.front().t;
+        range.t_end = batch.back().t;
+        count += batch.size();
+      }
+    }
+    if (count == 0) throw es::InputError(dataset->where(dataset->events_name()), "no events");
     if (!start_text.empty()) range.t_start = seconds_flag("--start", start_text);
     if (!end_text.empty()) range.t_end = seconds_flag("--end", end_text);
     if (range.t_end < range.t_start) throw es::InputError("--end", "expected an end time after the start time, got " + end_text);
-    const auto stats = es::accumulator::write_frame_directory(settings, sequence.events, options.width,
-                                                              options.height, range, out_dir);
+    const auto stats = es::accumulator::write_frame_directory(settings, open_events(), options.width, options.height,
+                                                              range, out_dir);
     std::cout << out_dir << ": " << stats.frames << " frames (" << stats.repeated_frames << " repeated), "
-              << stats.events_used << " of " << sequence.events.size() << " events used, events per frame "
+              << stats.events_used << " of " << count << " events used, events per frame "
               << stats.events_per_frame_min << "/" << stats.events_per_frame_median << "/"
               << stats.events_per_frame_max << " (min/median/max)\n";
     return 0;

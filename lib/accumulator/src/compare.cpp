@@ -31,13 +31,11 @@ std::string seconds_label(Nanoseconds t) {
 }
 
 // The frames of one setting at the requested times, in the order of `times`.
-std::vector<cv::Mat> frames_at(const AccumulatorSettings& settings, const Events& events, int width, int height,
-                               const std::vector<Nanoseconds>& times) {
+std::vector<cv::Mat> frames_at(FrameGenerator& generator, int width, int height, const std::vector<Nanoseconds>& times) {
   std::vector<std::size_t> order(times.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
   std::vector<cv::Mat> tiles(times.size());
-  FrameGenerator generator(settings, events, width, height);
   Frame frame, latest;
   bool have_latest = false, pending = generator.next(frame);
   for (std::size_t i : order) {
@@ -77,8 +75,12 @@ std::vector<LabelledSettings> load_compare_file(const std::filesystem::path& pat
   return rows;
 }
 
-cv::Mat compare_picture(const std::vector<LabelledSettings>& rows, const Events& events, int width, int height,
-                        const std::vector<Nanoseconds>& times, int scale) {
+namespace {
+
+// The picture, each row's tiles from `tiles_of(settings)`.
+template <typename Tiles>
+cv::Mat picture_of(const std::vector<LabelledSettings>& rows, int width, int height,
+                   const std::vector<Nanoseconds>& times, int scale, Tiles&& tiles_of) {
   const int tile_w = width * scale, tile_h = height * scale;
   int label_w = 0;
   for (const auto& row : rows) label_w = std::max(label_w, text_width(row.label));
@@ -94,13 +96,32 @@ cv::Mat compare_picture(const std::vector<LabelledSettings>& rows, const Events&
   for (int r = 0; r < nrows; ++r) {
     const int y = header_h + r * (tile_h + kMargin);
     put_label(picture, rows[static_cast<std::size_t>(r)].label, kMargin, y + tile_h / 2);
-    const std::vector<cv::Mat> tiles = frames_at(rows[static_cast<std::size_t>(r)].settings, events, width, height, times);
+    const std::vector<cv::Mat> tiles = tiles_of(rows[static_cast<std::size_t>(r)].settings);
     for (int c = 0; c < cols; ++c) {
       cv::Mat target = picture(cv::Rect(label_w + c * (tile_w + kMargin), y, tile_w, tile_h));
       cv::resize(tiles[static_cast<std::size_t>(c)], target, target.size(), 0, 0, cv::INTER_NEAREST);
     }
   }
   return picture;
+}
+
+}  // namespace
+
+cv::Mat compare_picture(const std::vector<LabelledSettings>& rows, const Events& events, int width, int height,
+                        const std::vector<Nanoseconds>& times, int scale) {
+  return picture_of(rows, width, height, times, scale, [&](const AccumulatorSettings& settings) {
+    FrameGenerator generator(settings, events, width, height);
+    return frames_at(generator, width, height, times);
+  });
+}
+
+cv::Mat compare_picture(const std::vector<LabelledSettings>& rows,
+                        const std::function<std::unique_ptr<io::EventStream>()>& open_events, int width, int height,
+                        const std::vector<Nanoseconds>& times, int scale) {
+  return picture_of(rows, width, height, times, scale, [&](const AccumulatorSettings& settings) {
+    FrameGenerator generator(settings, open_events(), width, height);
+    return frames_at(generator, width, height, times);
+  });
 }
 
 }  // namespace es::accumulator

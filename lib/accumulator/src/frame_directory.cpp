@@ -12,11 +12,12 @@
 
 namespace es::accumulator {
 
-FrameStatistics write_frame_directory(const AccumulatorSettings& settings, const Events& events, int width,
-                                      int height, const FrameRange& range, const std::filesystem::path& out_dir) {
+namespace {
+
+FrameStatistics write_frames(const AccumulatorSettings& settings, FrameGenerator& generator, const FrameRange& range,
+                             const std::filesystem::path& out_dir) {
   const std::filesystem::path frames_dir = out_dir / "frames";
   std::filesystem::create_directories(frames_dir);
-  FrameGenerator generator(settings, events, width, height, range.t_start, range.t_end);
   std::vector<bool> repeated;
   std::vector<std::size_t> events_in_slice;
   std::string listing = "# t path [repeated]: frames of es-accumulate, times in seconds\n";
@@ -37,6 +38,21 @@ FrameStatistics write_frame_directory(const AccumulatorSettings& settings, const
   write_file_atomic(out_dir / "frames.txt", listing);
   write_file_atomic(out_dir / "stats.json", stats_json(stats, settings, range));
   return stats;
+}
+
+}  // namespace
+
+FrameStatistics write_frame_directory(const AccumulatorSettings& settings, const Events& events, int width,
+                                      int height, const FrameRange& range, const std::filesystem::path& out_dir) {
+  FrameGenerator generator(settings, events, width, height, range.t_start, range.t_end);
+  return write_frames(settings, generator, range, out_dir);
+}
+
+FrameStatistics write_frame_directory(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> events,
+                                      int width, int height, const FrameRange& range,
+                                      const std::filesystem::path& out_dir) {
+  FrameGenerator generator(settings, std::move(events), width, height, range.t_start, range.t_end);
+  return write_frames(settings, generator, range, out_dir);
 }
 
 std::string stats_json(const FrameStatistics& stats, const AccumulatorSettings& settings, const FrameRange& range) {
