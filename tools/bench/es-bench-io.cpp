@@ -63,6 +63,13 @@ void print(const char* what, const Timing& timing, double million_events, double
   print(what, "-", timing, million_events, megabytes);
 }
 
+// CPU time of the calling thread alone (the process's is every thread's).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 // Events through a dataset's stream: counted batch by batch, as es-info reads them.
 std::size_t stream_count(const std::filesystem::path& path, const std::filesystem::path& cache_dir = {},
                          es::io::ReaderThread thread = es::io::ReaderThread::automatic) {
@@ -95,6 +102,11 @@ int main(int argc, char** argv) {
     int repeats = 3;
     std::filesystem::path work = std::filesystem::temp_directory_path() / "es-bench-io";
     app.add_option("--events", count, "number of synthetic events")->capture_default_str();
+    std::filesystem::path from;
+    app.add_option("--from", from,
+                   "time the events of this events.txt (e.g. a twin's; DAVIS240C) instead of synthetic ones: "
+                   "every form is written from them")
+        ->check(CLI::ExistingFile);
     app.add_option("--repeats", repeats, "runs per figure; the best is printed")->capture_default_str();
     app.add_option("--work-dir", work, "scratch directory (removed afterwards)")->capture_default_str();
     bool bz2 = false;
@@ -109,7 +121,10 @@ int main(int argc, char** argv) {
 
     std::filesystem::create_directories(work / "text");
     const auto events_txt = work / "text" / "events.txt";
-    const es::Events events = synthetic_events(count, 1);
+    es::io::ReadOptions source;
+    source.use_cache = false;
+    const es::Events events = from.empty() ? synthetic_events(count, 1) : es::io::read_events(from, source);
+    count = events.size();
     const double million = static_cast<double>(count) / 1e6;
     std::string formatted;
     Timing format;
@@ -122,8 +137,8 @@ int main(int argc, char** argv) {
     std::string().swap(formatted);
     const Timing write = best_of(1, [&] { es::io::write_events(events_txt, events); });
     const double text_mb = static_cast<double>(std::filesystem::file_size(events_txt)) / 1e6;
-    std::printf("events.txt: %zu events, %.1f MB; best of %d; MB/s of the file each reader reads\n", count, text_mb,
-                repeats);
+    std::printf("events.txt: %zu events (%s), %.1f MB; best of %d; MB/s of the file each reader reads\n", count,
+                from.empty() ? "synthetic" : from.c_str(), text_mb, repeats);
     std::printf("wall: elapsed time; cpu: user + system time of all the process's threads (cores used); thread: the\n"
                 "bytes made in a reader thread (yes), by the caller (no), or no reader thread to have (-)\n");
     bool all = true;
@@ -163,11 +178,22 @@ int main(int argc, char** argv) {
         zip_events_txt(events_txt, zip, deflate);
         for (const ReaderThread thread : {ReaderThread::off, ReaderThread::on}) {
           std::size_t n = 0;
-          const Timing timing = best_of(repeats, [&] { n = stream_count(zip, {}, thread); });
+          double caller_cpu_s = 1e300;
+          const Timing timing = best_of(repeats, [&] {
+            const double begin = thread_cpu_seconds();
+            n = stream_count(zip, {}, thread);
+            caller_cpu_s = std::min(caller_cpu_s, thread_cpu_seconds() - begin);
+          });
           const bool is_default = (thread == ReaderThread::on) == deflate;
           const std::string what = std::string(deflate ? "zip (deflated)" : "zip (stored)") + ": events.txt entry" +
                                    (is_default ? " (default)" : "");
           print(what.c_str(), thread == ReaderThread::on ? "yes" : "no", timing, million, megabytes(zip));
+          if (thread == ReaderThread::on) {
+            // The two threads' shares of the CPU: on two idle cores the wall time approaches the larger.
+            const double reader_cpu_s = std::max(timing.cpu_s - caller_cpu_s, 0.0);
+            std::printf("%-51s caller (parse) cpu %.3f s, reader (bytes) cpu %.3f s: on 2 idle cores ~%.1f M events/s\n",
+                        "", caller_cpu_s, reader_cpu_s, million / std::max(caller_cpu_s, reader_cpu_s));
+          }
           all = all && n == count;
         }
         std::filesystem::remove(zip);
