@@ -33,7 +33,9 @@ class DirectBlocks : public ByteBlocks {
     if (done_) return {};
     const std::size_t n = fill(*source_, buffer_.data(), buffer_.size());
     done_ = n < buffer_.size();
-    return {buffer_.data(), n};
+    const std::string_view block(buffer_.data(), n);
+    source_->check(block);
+    return block;
   }
   std::size_t size() const override { return source_->size(); }
 
@@ -73,9 +75,14 @@ class ThreadedBlocks : public ByteBlocks {
     if (produced_ > released_) {
       holding_ = true;
       const std::size_t slot = released_ % slots_.size();
-      return {slots_[slot].data(), filled_[slot]};
+      const std::string_view block(slots_[slot].data(), filled_[slot]);
+      lock.unlock();
+      source_->check(block);  // touches only what the reader never does
+      return block;
     }
     if (error_) std::rethrow_exception(error_);
+    lock.unlock();
+    source_->check({});  // the end, as the caller's reads see it: an empty block
     return {};
   }
   std::size_t size() const override { return size_; }

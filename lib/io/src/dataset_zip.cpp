@@ -3,6 +3,7 @@
 // deflated events.txt is inflated by ISA-L (igzip, ~3x zlib's speed; libzip hands over the raw
 // deflate data), by default in a reader thread (byte_blocks.cpp), its CRC-32 checked against the
 // entry's at the end.
+#include <isa-l/crc.h>
 #include <isa-l/igzip_lib.h>
 #include <zip.h>
 
@@ -77,8 +78,9 @@ class EntryBytes : public ByteSource {
 };
 
 // A deflated entry's bytes inflated by ISA-L from its raw deflate data (libzip's ZIP_FL_COMPRESSED:
-// libzip checks nothing then), the CRC-32 (which ISA-L computes as it inflates) and the size of
-// the output checked against the directory's at its end, as libzip checks them. Stored entries
+// libzip checks nothing then), the size and the CRC-32 of the output checked against the
+// directory's, as libzip checks them. The CRC is ISA-L's too, computed in check(), i.e. by the
+// caller as it takes each block, which keeps the reader thread (the slower of the two) lighter. Stored entries
 // stay with libzip: it computes their CRC whatever the flags (zlib's crc32, ~8 % of a stored read).
 class IgzipEntryBytes : public ByteSource {
  public:
@@ -90,7 +92,7 @@ class IgzipEntryBytes : public ByteSource {
       throw InputError(archive_->name_of(entry), std::string("cannot open the zip entry: ") + zip_strerror(archive_->zip));
     }
     isal_inflate_init(&state_);
-    state_.crc_flag = ISAL_GZIP_NO_HDR;  // raw deflate; the gzip CRC-32 (the zip one) of the output
+    state_.crc_flag = ISAL_DEFLATE;  // raw deflate, no checksum: check() computes the CRC
   }
   ~IgzipEntryBytes() override {
     std::lock_guard<std::mutex> lock(archive_->mutex);
@@ -118,7 +120,6 @@ class IgzipEntryBytes : public ByteSource {
       total_ += produced;
       if (state_.block_state == ISAL_BLOCK_FINISH) {
         finished_ = true;
-        if (state_.crc != crc_) fail("CRC mismatch");
         if (total_ != size_) fail("its size differs from the directory's");
       } else if (produced == 0 && input_done_ && state_.avail_in == 0) {
         fail("its deflate data ends early");
@@ -126,6 +127,14 @@ class IgzipEntryBytes : public ByteSource {
       if (produced > 0) return produced;
     }
     return 0;
+  }
+
+  // The bytes come here in order, all of them (read() makes exactly size_ or fails); the CRC of
+  // the whole is compared once the last byte has passed.
+  void check(std::string_view block) override {
+    checked_crc_ = crc32_gzip_refl(checked_crc_, reinterpret_cast<const unsigned char*>(block.data()), block.size());
+    checked_ += block.size();
+    if (checked_ == size_ && checked_crc_ != crc_) fail("CRC mismatch");
   }
 
  private:
@@ -141,7 +150,9 @@ class IgzipEntryBytes : public ByteSource {
   inflate_state state_{};
   std::vector<std::uint8_t> in_;
   bool input_done_ = false, finished_ = false;
-  std::size_t total_ = 0;
+  std::size_t total_ = 0;             // made by read() (the reader thread's)
+  std::size_t checked_ = 0;           // seen by check() (the caller's)
+  std::uint32_t checked_crc_ = 0;
 };
 
 // The bytes of an entry: ISA-L for deflated ones (whose CRC the directory gives), libzip otherwise.

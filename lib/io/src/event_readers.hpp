@@ -23,6 +23,10 @@ class ByteSource {
   /// Whether making the bytes costs more than parsing them (inflating), so that ReaderThread::automatic
   /// makes them in a reader thread.
   virtual bool costly() const { return false; }
+  /// Called with every block of bytes read, in order, in the caller's thread before the block is
+  /// parsed: a check of the bytes (a deflated entry's CRC-32) done there rather than by a busier
+  /// reader thread. Throws InputError when the bytes are found wrong.
+  virtual void check(std::string_view /*block*/) {}
 };
 
 /// Bytes parsed into events go in blocks of this size: a block and the batch of events parsed from
