@@ -161,20 +161,24 @@ void parse_block(const char* p, const char* end, const std::string& file, int wi
   WholeSeconds seconds;
   while (p < end) {
     ++line_number;
-    Event event;
-    const char* next = parse_fast_line(p, end, width, height, seconds, event);
-    if (next != nullptr && event.t >= previous_t) {
-      events.push_back(event);
-      previous_t = event.t;
+    // The fast path writes its event in place (taken back if the line is not for it): an event
+    // built on the stack field by field and pushed as 16 bytes stalled on a failed store
+    // forwarding every time (~1/3 of the parse's time by perf).
+    Event& fast = events.emplace_back();
+    const char* next = parse_fast_line(p, end, width, height, seconds, fast);
+    if (next != nullptr && fast.t >= previous_t) {
+      previous_t = fast.t;
       p = next;
       continue;
     }
+    events.pop_back();
     const char* newline = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const std::string_view line(p, static_cast<std::size_t>(newline - p));
+    Event strict;
     if (parse_strict_line(line, file, line_number, width, height, last_without_newline, previous_t,
-                          had_previous || events.size() > before, event)) {
-      events.push_back(event);
-      previous_t = event.t;
+                          had_previous || events.size() > before, strict)) {
+      events.push_back(strict);
+      previous_t = strict.t;
     }
     p = newline + 1;
   }
