@@ -79,13 +79,24 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
 cv::Mat remove_isolated_pixels(const cv::Mat& image) {
   if (image.empty() || image.type() != CV_8UC1)
     throw std::invalid_argument("remove_isolated_pixels: expected a non-empty CV_8UC1 image");
-  cv::Mat lit = image != 0;  // 255 where lit
-  lit /= 255;
-  // Lit pixels in each 3x3 neighbourhood (outside the image: unlit); a lit pixel alone counts 1.
-  cv::Mat count;
-  cv::boxFilter(lit, count, CV_8U, cv::Size(3, 3), cv::Point(-1, -1), false, cv::BORDER_CONSTANT);
+  // One pass: a lit pixel stays if any pixel of its 3x3 neighbourhood but itself is lit (outside
+  // the image: unlit). Most pixels of an event frame are unlit and cost one compare.
   cv::Mat out = image.clone();
-  out.setTo(0, (count == 1) & (lit == 1));
+  const int rows = image.rows, cols = image.cols;
+  for (int y = 0; y < rows; ++y) {
+    const unsigned char* above = y > 0 ? image.ptr<unsigned char>(y - 1) : nullptr;
+    const unsigned char* row = image.ptr<unsigned char>(y);
+    const unsigned char* below = y + 1 < rows ? image.ptr<unsigned char>(y + 1) : nullptr;
+    unsigned char* out_row = out.ptr<unsigned char>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (row[x] == 0) continue;
+      const int x0 = x > 0 ? x - 1 : x, x1 = x + 1 < cols ? x + 1 : x;
+      bool neighbour = (x0 < x && row[x0] != 0) || (x1 > x && row[x1] != 0);
+      for (int u = x0; u <= x1 && !neighbour; ++u)
+        neighbour = (above && above[u] != 0) || (below && below[u] != 0);
+      if (!neighbour) out_row[x] = 0;
+    }
+  }
   return out;
 }
 
@@ -114,13 +125,37 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   const cv::Size window(options_.window_px, options_.window_px);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
 
+  // Pyramidal KLT of the points whose `status` is set, from `from` towards `to` (the initial guess
+  // with OPTFLOW_USE_INITIAL_FLOW); clears the status of those lost. KLT treats every point on its
+  // own, so the points already lost are left out: the others' results are the same.
+  const auto track_points = [&](const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
+                                const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>& to,
+                                std::vector<unsigned char>& status, int levels, int flags) {
+    std::vector<std::size_t> live;
+    for (std::size_t i = 0; i < status.size(); ++i)
+      if (status[i]) live.push_back(i);
+    if (live.empty()) return;
+    std::vector<cv::Point2f> live_from(live.size()), live_to(live.size());
+    for (std::size_t j = 0; j < live.size(); ++j) {
+      live_from[j] = from[live[j]];
+      live_to[j] = to[live[j]];
+    }
+    std::vector<unsigned char> live_status;
+    std::vector<float> error;
+    cv::calcOpticalFlowPyrLK(from_pyramid, to_pyramid, live_from, live_to, live_status, error, window, levels,
+                             criteria, flags);
+    for (std::size_t j = 0; j < live.size(); ++j) {
+      to[live[j]] = live_to[j];
+      status[live[j]] = live_status[j];
+    }
+  };
+
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
   const std::size_t previous_tracks = s.has_previous ? s.ids.size() : 0;
   if (s.has_previous && !s.pixels.empty()) {
     std::vector<cv::Point2f> tracked = s.pixels;
     std::vector<unsigned char> status;
-    std::vector<float> error;
     int flags = 0;
     // Features the turn takes out of the image are lost: searched for from their old place, KLT
     // would only find some other corner.
@@ -142,18 +177,16 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
       }
       flags = cv::OPTFLOW_USE_INITIAL_FLOW;
     }
-    cv::calcOpticalFlowPyrLK(s.previous_pyramid, pyramid, s.pixels, tracked, status, error, window,
-                             options_.pyramid_levels, criteria, flags);
-    for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && predicted_inside[i];
+    // Those the turn takes out are not tracked; the backward check runs on those found forward.
+    status = predicted_inside;
+    track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags);
     if (options_.flow_back) {
       // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
       std::vector<cv::Point2f> back = s.pixels;
-      std::vector<unsigned char> back_status;
-      cv::calcOpticalFlowPyrLK(pyramid, s.previous_pyramid, tracked, back, back_status, error, window,
-                               std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), criteria,
-                               cv::OPTFLOW_USE_INITIAL_FLOW);
+      track_points(pyramid, s.previous_pyramid, tracked, back, status,
+                   std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), cv::OPTFLOW_USE_INITIAL_FLOW);
       for (std::size_t i = 0; i < status.size(); ++i)
-        status[i] = status[i] && back_status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
+        status[i] = status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
     }
     for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && in_border(tracked[i], image.size(), 1.0f);
     s.pixels = tracked;
