@@ -1,5 +1,7 @@
 // Pre-integration against the analytic trajectory (dense truth) and its bias Jacobians against
 // re-integration at perturbed biases (central differences).
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -124,6 +126,59 @@ TEST(ImuPreintegration, CovarianceIsSymmetricPositiveAndGrowsWithTime) {
   Eigen::SelfAdjointEigenSolver<Matrix15d> eig(long_pre.covariance);
   EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
   EXPECT_GT(long_pre.covariance.trace(), short_pre.covariance.trace());
+}
+
+TEST(ImuPreintegration, JacobianAndCovarianceMatchTheDenseFirstOrderPropagation) {
+  // The library forms F X block by block; here F and V are the dense 15x15 and 15x18 matrices of
+  // VINS-Mono's midpoint propagation, multiplied out in full, over 40 readings with biases.
+  const AnalyticImuTrajectory traj;
+  const Eigen::Vector3d ba(0.05, -0.02, 0.03), bg(0.004, 0.002, -0.003);
+  const ImuNoiseParams noise{0.02, 0.002, 0.002, 4e-5};
+  const double t0 = 1.3, dt = 1e-3;
+  ImuPreintegration pre(traj.accel(t0), traj.gyro(t0), ba, bg, noise);
+  Eigen::Matrix<double, 18, 18> N = Eigen::Matrix<double, 18, 18>::Zero();
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  for (int b = 0; b < 4; ++b) N.block<3, 3>(3 * b, 3 * b) = 2.0 * std::pow(b % 2 == 0 ? noise.acc_n : noise.gyr_n, 2) * I;
+  N.block<3, 3>(12, 12) = noise.acc_w * noise.acc_w * I;
+  N.block<3, 3>(15, 15) = noise.gyr_w * noise.gyr_w * I;
+  Matrix15d J = Matrix15d::Identity(), P = Matrix15d::Zero();
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d acc0 = traj.accel(t0), gyr0 = traj.gyro(t0);
+  for (int k = 1; k <= 40; ++k) {
+    const Eigen::Vector3d acc1 = traj.accel(t0 + k * dt), gyr1 = traj.gyro(t0 + k * dt);
+    pre.push_back(dt, acc1, gyr1);
+    const Eigen::Vector3d a0 = acc0 - ba, a1 = acc1 - ba, w = 0.5 * (gyr0 + gyr1) - bg;
+    const Eigen::Matrix3d R0 = q.toRotationMatrix();
+    q = (q * quat_exp(w * dt)).normalized();
+    const Eigen::Matrix3d R1 = q.toRotationMatrix(), Ww = skew(w), A0 = skew(a0), A1 = skew(a1);
+    const Eigen::Matrix3d IW = I - Ww * dt;
+    Matrix15d F = Matrix15d::Identity();
+    F.block<3, 3>(0, 3) = -0.25 * R0 * A0 * dt * dt - 0.25 * R1 * A1 * IW * dt * dt;
+    F.block<3, 3>(0, 6) = I * dt;
+    F.block<3, 3>(0, 9) = -0.25 * (R0 + R1) * dt * dt;
+    F.block<3, 3>(0, 12) = 0.25 * R1 * A1 * dt * dt * dt;
+    F.block<3, 3>(3, 3) = IW;
+    F.block<3, 3>(3, 12) = -I * dt;
+    F.block<3, 3>(6, 3) = -0.5 * R0 * A0 * dt - 0.5 * R1 * A1 * IW * dt;
+    F.block<3, 3>(6, 9) = -0.5 * (R0 + R1) * dt;
+    F.block<3, 3>(6, 12) = 0.5 * R1 * A1 * dt * dt;
+    Eigen::Matrix<double, 15, 18> V = Eigen::Matrix<double, 15, 18>::Zero();
+    V.block<3, 3>(0, 0) = 0.25 * R0 * dt * dt;
+    V.block<3, 3>(0, 3) = V.block<3, 3>(0, 9) = -0.125 * R1 * A1 * dt * dt * dt;
+    V.block<3, 3>(0, 6) = 0.25 * R1 * dt * dt;
+    V.block<3, 3>(3, 3) = V.block<3, 3>(3, 9) = 0.5 * I * dt;
+    V.block<3, 3>(6, 0) = 0.5 * R0 * dt;
+    V.block<3, 3>(6, 3) = V.block<3, 3>(6, 9) = -0.25 * R1 * A1 * dt * dt;
+    V.block<3, 3>(6, 6) = 0.5 * R1 * dt;
+    V.block<3, 3>(9, 12) = V.block<3, 3>(12, 15) = I * dt;
+    J = F * J;
+    P = F * P * F.transpose() + V * (N / dt) * V.transpose();
+    acc0 = acc1;
+    gyr0 = gyr1;
+  }
+  EXPECT_LT((pre.jacobian - J).norm(), 1e-13 * J.norm());
+  EXPECT_LT((pre.covariance - P).norm(), 1e-13 * P.norm());
+  EXPECT_GT(P.norm(), 0.0);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include "es/core/so3.hpp"
 
+#include <array>
+
 namespace es::vio {
 
 namespace {
@@ -56,40 +58,67 @@ void ImuPreintegration::integrate(double dt, const Eigen::Vector3d& acc1, const 
   const Eigen::Matrix3d R1 = q1.toRotationMatrix();
   const Eigen::Vector3d acc_mid = 0.5 * (R0 * a0 + R1 * a1);
 
-  // Error-state transition F and noise input V of this step (first order, as in VINS-Mono).
+  // Error-state transition F and noise input V of this step (first order, as in VINS-Mono):
+  //   F = [I  F_PR  I dt  F_PBa  F_PBg;  0 F_RR 0 0 -I dt;  0 F_VR I F_VBa F_VBg;  0 0 0 I 0;  0 0 0 0 I]
+  // in 3x3 blocks of (P, R, V, Ba, Bg). Most of F is zero or identity, so F X is formed block-row by
+  // block-row (five 3x3 products instead of a dense 15x15 one); F_dense() in the tests is the dense F.
   const Eigen::Matrix3d W = skew(w), A0 = skew(a0), A1 = skew(a1);
   const Eigen::Matrix3d I_minus_W = kI3 - W * dt;
   const double dt2 = dt * dt;
-  Matrix15d F = Matrix15d::Identity();
-  F.block<3, 3>(kP, kR) = -0.25 * R0 * A0 * dt2 - 0.25 * R1 * A1 * I_minus_W * dt2;
-  F.block<3, 3>(kP, kV) = kI3 * dt;
-  F.block<3, 3>(kP, kBa) = -0.25 * (R0 + R1) * dt2;
-  F.block<3, 3>(kP, kBg) = 0.25 * R1 * A1 * dt2 * dt;
-  F.block<3, 3>(kR, kR) = I_minus_W;
-  F.block<3, 3>(kR, kBg) = -kI3 * dt;
-  F.block<3, 3>(kV, kR) = -0.5 * R0 * A0 * dt - 0.5 * R1 * A1 * I_minus_W * dt;
-  F.block<3, 3>(kV, kBa) = -0.5 * (R0 + R1) * dt;
-  F.block<3, 3>(kV, kBg) = 0.5 * R1 * A1 * dt * dt;
-
-  Eigen::Matrix<double, 15, 18> V = Eigen::Matrix<double, 15, 18>::Zero();
-  V.block<3, 3>(kP, 0) = 0.25 * R0 * dt2;
-  V.block<3, 3>(kP, 3) = -0.125 * R1 * A1 * dt2 * dt;
-  V.block<3, 3>(kP, 6) = 0.25 * R1 * dt2;
-  V.block<3, 3>(kP, 9) = V.block<3, 3>(kP, 3);
-  V.block<3, 3>(kR, 3) = 0.5 * kI3 * dt;
-  V.block<3, 3>(kR, 9) = 0.5 * kI3 * dt;
-  V.block<3, 3>(kV, 0) = 0.5 * R0 * dt;
-  V.block<3, 3>(kV, 3) = -0.25 * R1 * A1 * dt2;
-  V.block<3, 3>(kV, 6) = 0.5 * R1 * dt;
-  V.block<3, 3>(kV, 9) = V.block<3, 3>(kV, 3);
-  V.block<3, 3>(kBa, 12) = kI3 * dt;
-  V.block<3, 3>(kBg, 15) = kI3 * dt;
-
-  jacobian = F * jacobian;
+  const Eigen::Matrix3d R1_A1 = R1 * A1;
+  const Eigen::Matrix3d F_PR = -0.25 * R0 * A0 * dt2 - 0.25 * R1_A1 * I_minus_W * dt2;
+  const Eigen::Matrix3d F_PBa = -0.25 * (R0 + R1) * dt2;
+  const Eigen::Matrix3d F_PBg = 0.25 * R1_A1 * dt2 * dt;
+  const Eigen::Matrix3d& F_RR = I_minus_W;
+  const Eigen::Matrix3d F_VR = -0.5 * R0 * A0 * dt - 0.5 * R1_A1 * I_minus_W * dt;
+  const Eigen::Matrix3d F_VBa = -0.5 * (R0 + R1) * dt;
+  const Eigen::Matrix3d F_VBg = 0.5 * R1_A1 * dt * dt;
+  // F X for any 15x15 X.
+  const auto apply_F = [&](const Matrix15d& X) {
+    Matrix15d out;
+    const auto rows = [&X](int block) { return X.middleRows<3>(block); };
+    out.middleRows<3>(kP) = rows(kP) + F_PR * rows(kR) + dt * rows(kV) + F_PBa * rows(kBa) + F_PBg * rows(kBg);
+    out.middleRows<3>(kR) = F_RR * rows(kR) - dt * rows(kBg);
+    out.middleRows<3>(kV) = F_VR * rows(kR) + rows(kV) + F_VBa * rows(kBa) + F_VBg * rows(kBg);
+    out.middleRows<6>(kBa) = X.middleRows<6>(kBa);
+    return out;
+  };
+  jacobian = apply_F(jacobian);
   // The noise parameters are continuous-time densities: a reading of a step dt carries white noise
   // of variance n^2 / dt, and the bias walks w^2 dt (through V's dt), so the covariance does not
-  // depend on the IMU rate.
-  covariance = F * covariance * F.transpose() + V * (noise_cov_ / dt) * V.transpose();
+  // depend on the IMU rate. F cov F^T = (F (F cov)^T)^T, and V N V^T is a sum over N's six diagonal
+  // 3x3 blocks (acc and gyro at each end of the step, the two bias walks), each of which enters
+  // at most three block rows of V:
+  //   acc0: P 0.25 R0 dt^2, V 0.5 R0 dt;     gyro0 and gyro1: P -0.125 R1 A1 dt^3, R 0.5 I dt, V -0.25 R1 A1 dt^2;
+  //   acc1: P 0.25 R1 dt^2, V 0.5 R1 dt;     bias walks: Ba I dt, Bg I dt.
+  Matrix15d next = apply_F(Matrix15d(apply_F(covariance).transpose())).transpose();
+  const Eigen::Matrix3d V_P_gyr = -0.125 * R1_A1 * dt2 * dt, V_V_gyr = -0.25 * R1_A1 * dt2;
+  const Eigen::Matrix3d V_R_gyr = 0.5 * kI3 * dt;
+  struct NoiseBlock {
+    double variance;  // per axis, of this block of N / dt
+    std::array<const Eigen::Matrix3d*, 3> rows;  // V's blocks in rows P, R, V (null: zero)
+  };
+  const Eigen::Matrix3d V_P_acc0 = 0.25 * R0 * dt2, V_V_acc0 = 0.5 * R0 * dt;
+  const Eigen::Matrix3d V_P_acc1 = 0.25 * R1 * dt2, V_V_acc1 = 0.5 * R1 * dt;
+  const std::array<NoiseBlock, 4> blocks{{
+      {noise_cov_(0, 0) / dt, {&V_P_acc0, nullptr, &V_V_acc0}},
+      {noise_cov_(3, 3) / dt, {&V_P_gyr, &V_R_gyr, &V_V_gyr}},
+      {noise_cov_(6, 6) / dt, {&V_P_acc1, nullptr, &V_V_acc1}},
+      {noise_cov_(9, 9) / dt, {&V_P_gyr, &V_R_gyr, &V_V_gyr}},
+  }};
+  constexpr std::array<int, 3> kRowBlock{kP, kR, kV};
+  for (const NoiseBlock& b : blocks) {
+    for (int x = 0; x < 3; ++x) {
+      if (!b.rows[x]) continue;
+      const Eigen::Matrix3d scaled = b.variance * *b.rows[x];
+      for (int y = 0; y < 3; ++y)
+        if (b.rows[y]) next.block<3, 3>(kRowBlock[x], kRowBlock[y]) += scaled * b.rows[y]->transpose();
+    }
+  }
+  // The bias walks: V's blocks there are I dt, so they add w^2 dt^2 / dt on the diagonal.
+  next.block<3, 3>(kBa, kBa) += (noise_cov_(12, 12) / dt) * dt2 * kI3;
+  next.block<3, 3>(kBg, kBg) += (noise_cov_(15, 15) / dt) * dt2 * kI3;
+  covariance = next;
 
   delta_p += delta_v * dt + 0.5 * acc_mid * dt2;
   delta_v += acc_mid * dt;
