@@ -1,7 +1,9 @@
 // The whole estimator on noise-free synthetic tracks: it initializes within the first window,
 // tracks the true trajectory with near-zero error, is bit-for-bit repeatable, carries a stretch
 // without features on the IMU, and survives repeated frames (a true failure) by initializing
-// again in the same world frame. A non-finite state is never written as a pose.
+// again in the same world frame, as does an accelerometer bias jump. A non-finite state is never
+// written as a pose.
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 
@@ -215,6 +217,99 @@ TEST_F(EstimatorGap, RepeatedFramesWhileOnlyTranslatingAreAFailureToo) {
   // window initialized again from translation alone is itself 0.1 rad off (the SfM window holds
   // frames of the frozen view), so only the failure and the recovery are checked here.
   expect_frozen_view_survived(SyntheticScene(scene_options(0.0)), false);
+}
+
+TEST_F(EstimatorGap, AnAccelerometerBiasJumpIsARestartInTheSameWorldFrame) {
+  // A true failure (VINS-Mono's): for 0.2 s the accelerometer reads 8 m/s^2 too much along y. The
+  // window's solves take part of it into the bias until |ba| passes 2.5 m/s^2: a restart, reported
+  // with its time and reason. The last good state (the newest frame's after the last accepted
+  // solve) is carried by the IMU until the new window stands, and the new window is put where the
+  // carry ends. So after the restart the trajectory is in the world frame of the poses before it
+  // (one alignment, at the first pose), within what dead reckoning from that state drifts over the
+  // carried interval: its errors against the truth, measured here, propagated over the duration T.
+  // The yaw is the sharp check (the new window's own would be ~0.13 rad off here: measured with the
+  // continuation disabled); the position bound is loose (the carried state is ~0.9 m/s off, and this
+  // trajectory stays within ~0.4 m of where a new world frame would start it).
+  const Eigen::Vector3d step(0, 8.0, 0);
+  const Nanoseconds step_end = gap_begin + from_seconds(0.2);
+  ImuSamples imu = scene.imu();
+  double max_acc = 0;
+  for (ImuSample& sample : imu) {
+    if (sample.t >= gap_begin && sample.t < step_end) sample.acc += step;
+    max_acc = std::max(max_acc, sample.acc.norm());
+  }
+  Estimator estimator(config_for(scene));
+  std::size_t next_imu = 0;
+  struct Estimate {
+    StampedPose camera, body;
+    Eigen::Vector3d v, ba, bg;
+  };
+  std::vector<Estimate> estimates;
+  for (const FeatureFrame& frame : scene.frames()) {
+    feed_frame(estimator, frame, imu, next_imu);
+    if (estimator.initialized())
+      estimates.push_back({estimator.camera_pose(), estimator.body_pose(), estimator.velocity(), estimator.acc_bias(),
+                           estimator.gyr_bias()});
+  }
+  ASSERT_EQ(estimator.restarts().size(), 1u) << (estimator.failures().empty() ? "" : estimator.failures().front());
+  const Estimator::Restart& restart = estimator.restarts().front();
+  EXPECT_NE(restart.reason.find("accelerometer bias"), std::string::npos) << restart.reason;
+  EXPECT_GE(restart.t, gap_begin);
+  EXPECT_LT(restart.t, gap_begin + from_seconds(0.5));
+  // The carry below starts after the step: it integrates clean readings with the carried biases.
+  ASSERT_GE(restart.t, step_end);
+  for (const Estimate& e : estimates) {
+    ASSERT_TRUE(e.camera.p.allFinite() && e.camera.q.coeffs().allFinite()) << to_seconds(e.camera.t);
+  }
+
+  // One alignment for the whole run, at the first pose (it maps body states as well as cameras).
+  ASSERT_FALSE(estimates.empty());
+  const StampedPose truth0 = scene.camera_pose(estimates.front().camera.t);
+  const Eigen::Matrix3d R_align = truth0.q.toRotationMatrix() * estimates.front().camera.q.toRotationMatrix().transpose();
+  const Eigen::Vector3d p_align = truth0.p - R_align * estimates.front().camera.p;
+  const auto position_error = [&](const StampedPose& est, const StampedPose& truth) {
+    return (R_align * est.p + p_align - truth.p).norm();
+  };
+  const auto rotation_error = [&](const StampedPose& est, const StampedPose& truth) {
+    return rotation_angle(truth.q.toRotationMatrix().transpose() * R_align * est.q.toRotationMatrix());
+  };
+  // The last good state: the last pose before the failure's frame; the first pose after it is the
+  // new window's.
+  const Nanoseconds physical_td = from_seconds(scene.options().td_s);
+  auto after = std::find_if(estimates.begin(), estimates.end(),
+                            [&](const Estimate& e) { return e.camera.t >= restart.t + physical_td; });
+  ASSERT_NE(after, estimates.begin());
+  ASSERT_NE(after, estimates.end()) << "never initialized again";
+  const Estimate& good = *(after - 1);
+  const double T = to_seconds(after->camera.t - good.camera.t);
+  const testing::BodyState truth_good = scene.body_state(good.body.t);
+  const double dp0 = position_error(good.body, scene.body_pose(good.body.t));
+  const double dtheta0 = rotation_error(good.body, scene.body_pose(good.body.t));
+  // Roll and pitch are gravity's in the new window too; only the yaw is carried: about the world's z.
+  const double dyaw0 = std::abs(so3_log(R_align * good.body.q.toRotationMatrix() *
+                                        scene.body_pose(good.body.t).q.toRotationMatrix().transpose())
+                                    .z());
+  const double dv0 = (R_align * good.v - truth_good.v).norm();
+  const double dba = good.ba.norm(), dbg = good.bg.norm();  // the true biases are zero after the step
+  // Dead reckoning: position errors grow by the velocity error, the acceleration error (bias
+  // error, and the specific force turned by the attitude error) and the attitude error's growth.
+  // The new window's own error on top: the bounds of the other continuity test (5 cm, 0.02 rad).
+  const double position_tol =
+      dp0 + dv0 * T + 0.5 * (dba + max_acc * dtheta0) * T * T + max_acc * dbg * T * T * T / 6.0 + 0.05;
+  const double rotation_tol = dyaw0 + dbg * T + 0.02;
+  double max_p = 0, max_r = 0;
+  for (auto it = after; it != estimates.end(); ++it) {
+    const StampedPose truth = scene.camera_pose(it->camera.t);
+    max_p = std::max(max_p, position_error(it->camera, truth));
+    max_r = std::max(max_r, rotation_error(it->camera, truth));
+  }
+  std::printf("restart at %.3f s (%s); carried %.3f s from errors %.3f m, %.3f m/s, %.4f rad (yaw %.4f), |ba| %.2f, |bg| %.4f: "
+              "after it %.3f m (bound %.3f), %.4f rad (bound %.4f)\n",
+              to_seconds(restart.t - t0), restart.reason.c_str(), T, dp0, dv0, dtheta0, dyaw0, dba, dbg, max_p, position_tol,
+              max_r, rotation_tol);
+  EXPECT_LT(max_p, position_tol) << "the restart did not continue the world frame";
+  EXPECT_LT(max_r, rotation_tol) << "the restart did not continue the world frame";
+  EXPECT_GT(estimates.back().camera.t, t0 + from_seconds(4.5));
 }
 
 TEST(Estimator, NoisyTracksAndImuKeepTheBiasesPlausible) {
