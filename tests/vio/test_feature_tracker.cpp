@@ -342,6 +342,37 @@ TEST(FeatureTracker, ABlankImageGivesNoFeaturesAndNoCrash) {
   EXPECT_TRUE(tracker.track(frame_time(3), blank).features.empty()) << "everything is lost on a blank frame";
 }
 
+/// `image` with each lit pixel that has no lit 8-neighbour inside the image cleared, pixel by pixel.
+cv::Mat isolated_pixels_cleared_by_brute_force(const cv::Mat& image) {
+  cv::Mat out = image.clone();
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      bool neighbour = false;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc)
+          if ((dr || dc) && r + dr >= 0 && r + dr < image.rows && c + dc >= 0 && c + dc < image.cols &&
+              image.at<unsigned char>(r + dr, c + dc) != 0)
+            neighbour = true;
+      if (!neighbour) out.at<unsigned char>(r, c) = 0;
+    }
+  }
+  return out;
+}
+
+/// How many pixels of `out` differ from the brute force's; fails at the first that does.
+int expect_isolated_pixels_cleared(const cv::Mat& image, const cv::Mat& out) {
+  const cv::Mat expected = isolated_pixels_cleared_by_brute_force(image);
+  int cleared = 0;
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) {
+      EXPECT_EQ(out.at<unsigned char>(r, c), expected.at<unsigned char>(r, c)) << "at row " << r << " column " << c;
+      if (out.at<unsigned char>(r, c) != expected.at<unsigned char>(r, c)) return -1;
+      cleared += image.at<unsigned char>(r, c) != expected.at<unsigned char>(r, c);
+    }
+  }
+  return cleared;
+}
+
 TEST(RemoveIsolatedPixels, ClearsExactlyTheLitPixelsWithoutALitNeighbour) {
   // A sparse random image (isolated dots, pairs, short lines, dots on the border) against a
   // brute-force count of each lit pixel's lit 8-neighbours.
@@ -353,25 +384,24 @@ TEST(RemoveIsolatedPixels, ClearsExactlyTheLitPixelsWithoutALitNeighbour) {
   image.at<unsigned char>(179, 239) = 9;
   cv::line(image, {20, 20}, {60, 25}, cv::Scalar(200));
   const cv::Mat out = es::vio::remove_isolated_pixels(image);
-  int cleared = 0;
-  for (int r = 0; r < image.rows; ++r) {
-    for (int c = 0; c < image.cols; ++c) {
-      const unsigned char v = image.at<unsigned char>(r, c);
-      bool neighbour = false;
-      for (int dr = -1; dr <= 1; ++dr)
-        for (int dc = -1; dc <= 1; ++dc)
-          if ((dr || dc) && r + dr >= 0 && r + dr < image.rows && c + dc >= 0 && c + dc < image.cols &&
-              image.at<unsigned char>(r + dr, c + dc) != 0)
-            neighbour = true;
-      const unsigned char expected = v != 0 && !neighbour ? 0 : v;
-      ASSERT_EQ(out.at<unsigned char>(r, c), expected) << "at row " << r << " column " << c;
-      cleared += v != expected;
-    }
-  }
+  const int cleared = expect_isolated_pixels_cleared(image, out);
   EXPECT_GT(cleared, 1000);  // most random dots are alone
   EXPECT_EQ(out.at<unsigned char>(0, 0), 0);
   EXPECT_EQ(out.at<unsigned char>(22, 40), image.at<unsigned char>(22, 40)) << "a line keeps its pixels";
   EXPECT_THROW(es::vio::remove_isolated_pixels(cv::Mat(4, 4, CV_32FC1)), std::invalid_argument);
+}
+
+TEST(RemoveIsolatedPixels, DenseFramesAndImageViewsToo) {
+  // A quarter of the pixels lit (most have a lit neighbour), and a view into a larger image (rows
+  // not contiguous, lit pixels just outside it must not count): against the same brute force.
+  std::mt19937_64 rng(11);
+  std::bernoulli_distribution lit(0.25);
+  cv::Mat big(200, 260, CV_8UC1, cv::Scalar(0));
+  for (int r = 0; r < big.rows; ++r)
+    for (int c = 0; c < big.cols; ++c) big.at<unsigned char>(r, c) = lit(rng) ? 77 : 0;
+  for (const cv::Mat& image : {big, big(cv::Rect(10, 10, 240, 180))}) {
+    EXPECT_GT(expect_isolated_pixels_cleared(image.clone(), es::vio::remove_isolated_pixels(image)), 100);
+  }
 }
 
 TEST(FeatureTracker, HotPixelsOfAnEventFrameAreNoFeatures) {
