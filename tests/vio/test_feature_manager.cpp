@@ -131,5 +131,26 @@ TEST(FeatureManager, DiscardsDepthsTooNearOrBehind) {
   EXPECT_LT(m.tracks().at(3).inv_depth, 0);
 }
 
+TEST(FeatureManager, DepthQuantileIsTheOrderStatisticOfTheSolvableTracksDepths) {
+  FeatureManager m(kRbc, kPbc);
+  // Tracks 0..19 over 4 frames (solvable once given a depth), track 20 over 2 (never solvable).
+  for (int k = 0; k < 4; ++k) {
+    std::vector<FeatureObservation> features;
+    for (int id = 0; id <= 20; ++id)
+      if (id < 20 || k < 2) features.push_back(observation(id, 0.01 * id, 0.0));
+    m.add_frame(k, frame_of(features));
+  }
+  EXPECT_EQ(m.depth_quantile(0.1, 1), 0.0) << "no depths yet";
+  // Depths 1, 2, ..., 20 m in a scrambled order; track 20 gets 0.1 m but has too few observations.
+  for (int id = 0; id < 20; ++id) m.tracks().at(id).inv_depth = 1.0 / ((id * 7) % 20 + 1);
+  m.tracks().at(20).inv_depth = 10.0;
+  // The k-th smallest of n with k = floor(q (n - 1)), counted by hand.
+  EXPECT_DOUBLE_EQ(m.depth_quantile(0.0, 10), 1.0);
+  EXPECT_DOUBLE_EQ(m.depth_quantile(0.1, 10), 2.0);   // floor(1.9) = 1: the second smallest
+  EXPECT_DOUBLE_EQ(m.depth_quantile(0.5, 10), 10.0);  // floor(9.5) = 9
+  EXPECT_DOUBLE_EQ(m.depth_quantile(1.0, 10), 20.0);
+  EXPECT_EQ(m.depth_quantile(0.1, 21), 0.0) << "fewer solvable tracks than asked for";
+}
+
 }  // namespace
 }  // namespace es::vio

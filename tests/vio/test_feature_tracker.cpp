@@ -437,3 +437,119 @@ TEST(GyroCameraRotation, IntegratesAConstantRateOverAnIntervalBetweenReadings) {
   // Not covered by the readings: no prediction.
   EXPECT_EQ(es::vio::gyro_camera_rotation(imu, t0, 1'200'000'000, bias, R_bc), Eigen::Matrix3d::Identity());
 }
+
+namespace {
+
+// A camera turning in place before a static background at infinity (a turn moves every pixel by
+// the rotation alone), with a large patch that slides across the view on its own, as a person does
+// who fills an event frame while the camera barely moves. Frame i is turned by R_step^i; the patch
+// covers most of the image, so its tracks are the majority.
+struct TurningViewWithAMovingPatch {
+  es::PinholeRadtan camera = test_camera();
+  Texture background{21}, patch{22};
+  Eigen::Matrix3d R_step = (Eigen::AngleAxisd(0.010, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(-0.006, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  cv::Point2d patch_corner{30, 25}, patch_size{150, 130}, patch_step{-1.5, 1.2};  // px per frame, in the image
+  cv::Point2d patch_at(int i) const { return patch_corner + patch_step * i; }
+  /// Inside the patch of frame i grown by `margin` px (negative: shrunk).
+  bool in_patch(const Eigen::Vector2d& p, int i, double margin = 0) const {
+    const cv::Point2d c = patch_at(i);
+    return p.x() >= c.x - margin && p.x() <= c.x + patch_size.x + margin && p.y() >= c.y - margin &&
+           p.y() <= c.y + patch_size.y + margin;
+  }
+  cv::Mat render(int i) const {
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // camera i's orientation in camera 0
+    for (int k = 0; k < i; ++k) R = R * R_step;
+    cv::Mat image(camera.height, camera.width, CV_8UC1);
+    const cv::Point2d c = patch_at(i);
+    for (int v = 0; v < image.rows; ++v)
+      for (int u = 0; u < image.cols; ++u) {
+        if (u >= c.x && u < c.x + patch_size.x && v >= c.y && v < c.y + patch_size.y) {
+          image.at<unsigned char>(v, u) = to_byte(patch(u - patch_step.x * i, v - patch_step.y * i));
+          continue;
+        }
+        const Eigen::Vector2d ray = camera.pixel_to_normalized({double(u), double(v)});
+        const Eigen::Vector3d d = R * Eigen::Vector3d(ray.x(), ray.y(), 1.0);  // in camera 0
+        image.at<unsigned char>(v, u) = to_byte(background(camera.fx * d.x() / d.z() + camera.cx,
+                                                           camera.fy * d.y() / d.z() + camera.cy));
+      }
+    return image;
+  }
+};
+
+}  // namespace
+
+TEST(FeatureTracker, TheStaticSceneCheckDropsAMovingMajorityThatTheEpipolarCheckKeeps) {
+  const TurningViewWithAMovingPatch view;
+  TrackerOptions options;
+  options.max_cnt = 150;
+  options.min_dist = 8;
+  // The camera does not translate; the window's near depth is 1 m (any depth: no parallax).
+  es::vio::StaticScenePrior prior;
+  prior.near_depth_m = 1.0;
+  constexpr int kFrames = 8;
+  int long_tracks[2][2] = {{0, 0}, {0, 0}};  // [with the check][on the patch]
+  int rejected_off_patch = 0, rejected_on_patch = 0, checked_off_patch = 0;
+  for (int check = 0; check < 2; ++check) {
+    FeatureTracker tracker(view.camera, options);
+    FeatureFrame frame;
+    for (int i = 0; i < kFrames; ++i) {
+      frame = tracker.track(frame_time(i), view.render(i), i > 0 ? &view.R_step : nullptr,
+                            check && i > 0 ? &prior : nullptr);
+      // Corners within 8 px of the patch's rim see its edge slide over the background: neither.
+      for (const Eigen::Vector2d& p : tracker.last_static_rejects()) {
+        if (view.in_patch(p, i, -8)) ++rejected_on_patch;
+        else if (!view.in_patch(p, i, 8)) ++rejected_off_patch;
+      }
+      for (const auto& c : tracker.last_static_checks()) checked_off_patch += !view.in_patch(c.pixel, i, 8);
+      if (!check) {
+        EXPECT_TRUE(tracker.last_static_rejects().empty()) << "no prior, no check";
+      }
+    }
+    // Tracks at least 4 frames old, VINS-Mono's minimum for a depth, away from the patch's rim.
+    for (const FeatureObservation& f : frame.features) {
+      if (f.track_length < 4) continue;
+      if (view.in_patch(f.pixel, kFrames - 1, -8)) ++long_tracks[check][1];
+      else if (!view.in_patch(f.pixel, kFrames - 1, 8)) ++long_tracks[check][0];
+    }
+  }
+  // Without the check the patch, being the majority, keeps its tracks through the epipolar check.
+  EXPECT_GT(long_tracks[0][1], 20) << "patch tracks without the check";
+  EXPECT_GT(long_tracks[0][1], long_tracks[0][0]) << "the patch is the majority";
+  // With it, none of the patch's tracks lives 4 frames, and the background keeps its own.
+  EXPECT_EQ(long_tracks[1][1], 0);
+  EXPECT_GE(long_tracks[1][0], long_tracks[0][0] * 9 / 10) << "background tracks, without the check " << long_tracks[0][0];
+  EXPECT_GT(rejected_on_patch, 20);
+  EXPECT_GT(checked_off_patch, 100);
+  EXPECT_LE(rejected_off_patch, checked_off_patch / 50) << rejected_off_patch << " of " << checked_off_patch;
+}
+
+TEST(FeatureTracker, TheStaticSceneCheckKeepsAStaticSceneWhenTheTranslationIsKnown) {
+  // Two planes at 2 and 4 m, the camera translating by t per frame (1-2 px of parallax at 2 m);
+  // the prior gives that translation and the near plane's depth. Every track is static.
+  const TwoPlaneScene scene;
+  const Eigen::Vector3d t(0.012, -0.006, 0.015);
+  const Eigen::Matrix3d no_turn = Eigen::Matrix3d::Identity();
+  TrackerOptions options;
+  options.max_cnt = 150;
+  options.min_dist = 8;
+  es::vio::StaticScenePrior prior;
+  prior.p_prev_cur = t;
+  prior.near_depth_m = 2.0;
+  std::vector<FeatureFrame> frames[2];
+  std::size_t checked = 0, rejected = 0;
+  for (int check = 0; check < 2; ++check) {
+    FeatureTracker tracker(scene.camera, options);
+    for (int i = 0; i < 10; ++i) {
+      frames[check].push_back(tracker.track(frame_time(i), scene.render(t * i), i > 0 ? &no_turn : nullptr,
+                                            check && i > 0 ? &prior : nullptr));
+      if (check) {
+        checked += tracker.last_static_checks().size();
+        rejected += tracker.last_static_rejects().size();
+      }
+    }
+  }
+  EXPECT_GT(checked, 500u);
+  // Corners on the planes' occluding edge see two motions and may go; no more than those.
+  EXPECT_LE(rejected, checked / 100) << rejected << " of " << checked;
+}

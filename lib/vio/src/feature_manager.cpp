@@ -1,5 +1,6 @@
 #include "es/vio/feature_manager.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/SVD>
@@ -26,6 +27,16 @@ void FeatureManager::add_frame(int k, const FeatureFrame& frame) {
       }
     }
   }
+}
+
+double FeatureManager::depth_quantile(double q, std::size_t min_tracks) const {
+  std::vector<double> depths;
+  for (const auto& [id, track] : tracks_)
+    if (solvable(track)) depths.push_back(1.0 / track.inv_depth);
+  if (depths.empty() || depths.size() < min_tracks) return 0.0;
+  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(depths.size() - 1));
+  std::nth_element(depths.begin(), depths.begin() + static_cast<long>(k), depths.end());
+  return depths[k];
 }
 
 int FeatureManager::continued(const FeatureFrame& frame) const {

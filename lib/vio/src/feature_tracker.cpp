@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -30,8 +31,11 @@ bool in_border(const cv::Point2f& p, const cv::Size& size, float border) {
 template <typename T>
 void keep_where(std::vector<T>& values, const std::vector<unsigned char>& keep) {
   std::size_t out = 0;
-  for (std::size_t i = 0; i < values.size(); ++i)
-    if (keep[i]) values[out++] = values[i];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!keep[i]) continue;
+    if (out != i) values[out] = std::move(values[i]);
+    ++out;
+  }
   values.resize(out);
 }
 
@@ -51,7 +55,20 @@ struct FeatureTracker::State {
   std::vector<int> track_lengths;
   std::vector<Eigen::Vector2d> normalized;
   std::vector<Eigen::Vector2d> velocities;
+  // Per track its normalized points over the last frames, newest last (static-scene check).
+  std::vector<std::deque<Eigen::Vector2d>> histories;
+  // The camera's motion between consecutive frames, newest last, as far back as it is known
+  // without a break: R_prev_cur, p_prev_cur and the window's near depth of each step.
+  struct Step {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    double near_depth_m;
+  };
+  std::deque<Step> steps;
   int next_id = 0;
+  std::vector<Eigen::Vector2d> epipolar_rejects;  // this call's, raw pixels
+  std::vector<Eigen::Vector2d> static_rejects;
+  std::vector<StaticCheck> static_checks;
   std::size_t lost = 0;
   double total_ms = 0;
   std::size_t calls = 0;
@@ -62,6 +79,7 @@ struct FeatureTracker::State {
     keep_where(track_lengths, mask);
     keep_where(normalized, mask);
     keep_where(velocities, mask);
+    keep_where(histories, mask);
   }
 };
 
@@ -70,7 +88,8 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
   if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
       options_.flow_back_pyramid_levels < 0 ||
       options_.window_px < 3 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
-      options_.block_size < 1 || options_.blur_sigma_px < 0)
+      options_.block_size < 1 || options_.blur_sigma_px < 0 || options_.static_check_frames < 0 ||
+      options_.static_check_px <= 0)
     throw std::invalid_argument("FeatureTracker: invalid TrackerOptions");
   // Single-threaded numerics: results must not depend on how OpenCV splits its work.
   cv::setNumThreads(1);
@@ -98,7 +117,8 @@ cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
   return blurred;
 }
 
-FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur) {
+FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur,
+                                   const StaticScenePrior* prior) {
   const auto start = std::chrono::steady_clock::now();
   if (gray.empty() || gray.type() != CV_8UC1)
     throw std::invalid_argument("FeatureTracker::track: expected a non-empty CV_8UC1 image");
@@ -117,6 +137,9 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
   const std::size_t previous_tracks = s.has_previous ? s.ids.size() : 0;
+  s.epipolar_rejects.clear();
+  s.static_rejects.clear();
+  s.static_checks.clear();
   if (s.has_previous && !s.pixels.empty()) {
     std::vector<cv::Point2f> tracked = s.pixels;
     std::vector<unsigned char> status;
@@ -128,6 +151,14 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     // A repeated image (an event camera's frames without new events) shows no motion whatever the
     // IMU says: KLT must find that, so that the estimator sees a frozen view.
     const bool repeated = cv::norm(image, s.previous_image, cv::NORM_INF) == 0;
+    // The static-scene check looks back only over frames whose motion is known (and not over a
+    // repeated image, whose features must stay still for the estimator to see a frozen view).
+    if (R_prev_cur && prior && !repeated && prior->near_depth_m > 0 && options_.static_check_frames > 0) {
+      s.steps.push_back({*R_prev_cur, prior->p_prev_cur, prior->near_depth_m});
+      while (s.steps.size() > static_cast<std::size_t>(options_.static_check_frames)) s.steps.pop_front();
+    } else {
+      s.steps.clear();
+    }
     if (R_prev_cur && !repeated) {
       // Where the turn alone moves each bearing; the full pyramid still searches around it.
       for (std::size_t i = 0; i < s.pixels.size(); ++i) {
@@ -160,8 +191,12 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     std::vector<Eigen::Vector2d> previous_normalized = s.normalized;
     s.keep(status);
     keep_where(previous_normalized, status);
-    for (std::size_t i = 0; i < s.pixels.size(); ++i)
+    for (std::size_t i = 0; i < s.pixels.size(); ++i) {
       s.normalized[i] = camera_.pixel_to_normalized(Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y));
+      s.histories[i].push_back(s.normalized[i]);
+      while (s.histories[i].size() > static_cast<std::size_t>(options_.static_check_frames) + 1) s.histories[i].pop_front();
+    }
+    reject_moving_on_their_own(previous_normalized);
     reject_with_fundamental_matrix(previous_normalized);
     const double dt = to_seconds(t - s.previous_t);
     for (std::size_t i = 0; i < s.ids.size(); ++i) {
@@ -216,8 +251,59 @@ void FeatureTracker::reject_with_fundamental_matrix(std::vector<Eigen::Vector2d>
   const cv::Mat F = cv::findFundamentalMat(from, to, cv::FM_RANSAC, options_.F_threshold, 0.99, inliers);
   // A degenerate configuration (no motion, all points on a line) gives no F: keep everything.
   if (F.empty() || inliers.size() != s.pixels.size()) return;
+  for (std::size_t i = 0; i < inliers.size(); ++i)
+    if (!inliers[i]) s.epipolar_rejects.emplace_back(s.pixels[i].x, s.pixels[i].y);
   s.keep(inliers);
   keep_where(previous_normalized, inliers);
+}
+
+void FeatureTracker::reject_moving_on_their_own(std::vector<Eigen::Vector2d>& previous_normalized) {
+  State& s = *state_;
+  if (s.steps.empty()) return;
+  // The motion from frame n-l to the newest frame n, for l = 1..steps: R_{n-l,n} and the newest
+  // camera centre in frame n-l (composed newest first: T_{a,c} = T_{a,b} T_{b,c}).
+  std::vector<State::Step> back(s.steps.size());
+  back[0] = s.steps.back();
+  for (std::size_t l = 1; l < s.steps.size(); ++l) {
+    const State::Step& step = s.steps[s.steps.size() - 1 - l];
+    back[l] = {step.R * back[l - 1].R, step.p + step.R * back[l - 1].p, step.near_depth_m};
+  }
+  const double near_depth = s.steps.back().near_depth_m;
+  std::vector<unsigned char> keep(s.ids.size(), 1);
+  bool any = false;
+  for (std::size_t i = 0; i < s.ids.size(); ++i) {
+    const std::deque<Eigen::Vector2d>& history = s.histories[i];
+    const std::size_t l = std::min(history.size() - 1, back.size());
+    if (l == 0) continue;
+    const Eigen::Vector2d& x_ref = history[history.size() - 1 - l];
+    // Where the turn alone takes the reference bearing (a point at infinity), and where a static
+    // point at the near depth would be: a static point lies on the segment between the two, as far
+    // along it as it is near. The window's velocity may be off by kStaticCheckSpeedMargin - 1 of
+    // itself, which moves the point by that share of its parallax in any direction.
+    const Eigen::Vector3d b_ref(x_ref.x(), x_ref.y(), 1.0);
+    const Eigen::Matrix3d Rt = back[l - 1].R.transpose();
+    const Eigen::Vector3d far = Rt * b_ref;
+    const Eigen::Vector3d near = Rt * (b_ref - back[l - 1].p / near_depth);
+    if (far.z() < 0.1 || near.z() < 0.1) continue;
+    const Eigen::Vector2d x_far = far.head<2>() / far.z(), x_near = near.head<2>() / near.z();
+    const Eigen::Vector2d segment = x_near - x_far;
+    const double length_sq = segment.squaredNorm();
+    const double u = length_sq > 0 ? std::clamp((history.back() - x_far).dot(segment) / length_sq, 0.0, 1.0) : 0.0;
+    const double off_px = camera_.fx * (history.back() - (x_far + u * segment)).norm();
+    // What the velocity's error can add: a share of the parallax the track shows, and no more than
+    // that share of a static point's at the near depth.
+    const double parallax = std::min(std::sqrt(length_sq), (history.back() - x_far).norm());
+    const double allowed_px = options_.static_check_px + (kStaticCheckSpeedMargin - 1.0) * camera_.fx * parallax;
+    s.static_checks.push_back({Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y), off_px, allowed_px});
+    if (off_px > allowed_px) {
+      keep[i] = 0;
+      any = true;
+      s.static_rejects.emplace_back(s.pixels[i].x, s.pixels[i].y);
+    }
+  }
+  if (!any) return;
+  s.keep(keep);
+  keep_where(previous_normalized, keep);
 }
 
 void FeatureTracker::keep_longest_tracks_apart(const cv::Size& size) {
@@ -273,6 +359,7 @@ void FeatureTracker::add_new_corners(const cv::Mat& image) {
     s.track_lengths.push_back(1);
     s.normalized.push_back(camera_.pixel_to_normalized(Eigen::Vector2d(corner.x, corner.y)));
     s.velocities.push_back(Eigen::Vector2d::Zero());
+    s.histories.push_back({s.normalized.back()});
   }
 }
 
@@ -295,6 +382,12 @@ Eigen::Matrix3d gyro_camera_rotation(const ImuSamples& imu, Nanoseconds t0, Nano
     ++i;
   }
   return R_body_cam.transpose() * R_body * R_body_cam;
+}
+
+const std::vector<Eigen::Vector2d>& FeatureTracker::last_epipolar_rejects() const { return state_->epipolar_rejects; }
+const std::vector<Eigen::Vector2d>& FeatureTracker::last_static_rejects() const { return state_->static_rejects; }
+const std::vector<FeatureTracker::StaticCheck>& FeatureTracker::last_static_checks() const {
+  return state_->static_checks;
 }
 
 double FeatureTracker::mean_ms() const {

@@ -99,6 +99,11 @@ void write_states_csv(const std::string& file, const std::vector<VioFrameState>&
   write_file_atomic(file, out.str());
 }
 
+namespace {
+// Fewer solvable tracks than this give no near depth for the static-scene check.
+constexpr std::size_t kMinNearDepthTracks = 10;
+}  // namespace
+
 VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const ImuSamples& imu,
                      const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -126,9 +131,22 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       // KLT's initial guess: the gyroscope's turn since the previous frame.
       const Nanoseconds td = from_seconds(estimator.td());
       const Eigen::Matrix3d turn = gyro_camera_rotation(imu, last_t + td, frame.t + td, estimator.gyr_bias(), R_bc);
-      features = tracker.track(frame.t, frame.gray, result.stats.frames > 1 ? &turn : nullptr);
+      // The static-scene check's prior: the window's newest velocity over the frame interval, in
+      // the previous camera's frame, and the near depth of the window's tracks (their tenth
+      // percentile, from at least kMinNearDepthTracks).
+      StaticScenePrior prior;
+      const double near_depth =
+          estimator.initialized() ? estimator.feature_manager().depth_quantile(0.1, kMinNearDepthTracks) : 0.0;
+      if (near_depth > 0) {
+        prior.p_prev_cur = estimator.camera_pose().q.toRotationMatrix().transpose() * estimator.velocity() *
+                           to_seconds(frame.t - last_t);
+        prior.near_depth_m = near_depth;
+      }
+      features = tracker.track(frame.t, frame.gray, result.stats.frames > 1 ? &turn : nullptr,
+                               near_depth > 0 ? &prior : nullptr);
     }
     last_t = frame.t;
+    if (options.track_observer) options.track_observer(features, tracker);
     feed_frame(estimator, features, imu, next_imu);
     const bool go_on = !options.observer || options.observer(estimator);
     if (estimator.initialized()) {

@@ -74,6 +74,7 @@ class Estimator {
   double td() const { return td_[0]; }
 
   int keyframes() const { return keyframes_; }
+  const FeatureManager& feature_manager() const { return features_; }
   int reinitializations() const { return reinitializations_; }
   /// One line per detected failure: time (s) and reason.
   const std::vector<std::string>& failures() const { return failures_; }

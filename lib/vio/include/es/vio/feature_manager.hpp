@@ -68,6 +68,10 @@ class FeatureManager {
     return track.inv_depth > 0 && track.observations.size() >= kMinObservations;
   }
 
+  /// The q-quantile (0..1) of the solvable tracks' depths in their first observation's camera, m;
+  /// 0 with fewer than `min_tracks` of them.
+  double depth_quantile(double q, std::size_t min_tracks) const;
+
   const std::map<int, Track>& tracks() const { return tracks_; }
   std::map<int, Track>& tracks() { return tracks_; }
   std::size_t size() const { return tracks_.size(); }

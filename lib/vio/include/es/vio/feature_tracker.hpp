@@ -41,7 +41,31 @@ struct TrackerOptions {
   /// DAVIS240C frames of 10,000 events (../shared/ecd_event_samples) have 2-7 % of their active
   /// pixels so isolated; as corners they are features that do not move with the scene.
   bool remove_isolated_pixels = true;
+  /// The static-scene check (given a StaticScenePrior): over its last `static_check_frames` frames
+  /// (0 = off), once the gyroscope's turn is taken out, a track must have moved as the camera's
+  /// translation moves a static point no nearer than the window's near depth: along the segment
+  /// from where the turn alone puts it (infinitely far) to where it would be at the near depth,
+  /// within `static_check_px` + (kStaticCheckSpeedMargin - 1) x its parallax. A track that moves
+  /// otherwise moves on its own (a person in the view) and is dropped. The epipolar check cannot
+  /// see this when the moving body is the majority, or when the camera barely translates (every
+  /// track then fits any translation).
+  int static_check_frames = 10;
+  /// ~ F_threshold x sqrt(static_check_frames): the epipolar check's 1 px per frame pair, as a
+  /// random walk over the horizon.
+  double static_check_px = 3.0;
 };
+
+/// What the back end knows of the camera's translation since the previous frame, for the
+/// static-scene check: the current camera centre in the previous camera's frame (velocity x dt
+/// from the window's newest state) and the near depth of the window's static points.
+struct StaticScenePrior {
+  Eigen::Vector3d p_prev_cur = Eigen::Vector3d::Zero();  ///< m
+  double near_depth_m = 0;                               ///< > 0
+};
+
+/// The allowance for the predicted translation's error in the static-scene check: the window's
+/// velocity may be off by half of itself (in size or direction) and static points still pass.
+inline constexpr double kStaticCheckSpeedMargin = 1.5;
 
 /// `image` (CV_8UC1) with every non-zero pixel that has no non-zero 8-neighbour set to 0.
 cv::Mat remove_isolated_pixels(const cv::Mat& image);
@@ -53,18 +77,34 @@ class FeatureTracker {
   /// Tracks the previous frame's features into `gray` (CV_8UC1, raw pixels), removes outliers,
   /// tops up with new corners, and returns this frame's features sorted by id.
   /// `R_prev_cur`, if given, is the camera's rotation from the previous frame to this one
-  /// (gyro_camera_rotation): KLT's initial guess for each feature.
-  FeatureFrame track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur = nullptr);
+  /// (gyro_camera_rotation): KLT's initial guess for each feature. With it and `prior`, tracks
+  /// that move on their own are dropped (TrackerOptions::static_check_frames).
+  FeatureFrame track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur = nullptr,
+                     const StaticScenePrior* prior = nullptr);
 
   /// Mean milliseconds per call of track(), for run statistics.
   double mean_ms() const;
   /// Tracks of the previous frame lost per call (KLT, backward check, border, RANSAC, spacing).
   double lost_per_frame() const;
+  /// Where, in the last call's image (raw pixels), the tracks lie that the epipolar check dropped,
+  /// and those the static-scene check dropped.
+  const std::vector<Eigen::Vector2d>& last_epipolar_rejects() const;
+  const std::vector<Eigen::Vector2d>& last_static_rejects() const;
+  /// Every track the static-scene check looked at in the last call: where it is (raw pixel), how
+  /// far it lies from where a static point could be, and the allowance (px); dropped if above.
+  struct StaticCheck {
+    Eigen::Vector2d pixel;
+    double off_px, allowed_px;
+  };
+  const std::vector<StaticCheck>& last_static_checks() const;
 
  private:
   cv::Mat preprocess(const cv::Mat& gray) const;
   /// Drops tracks whose motion disagrees with the frame's fundamental matrix (RANSAC, fixed seed).
   void reject_with_fundamental_matrix(std::vector<Eigen::Vector2d>& previous_normalized);
+  /// Drops tracks that move on their own (TrackerOptions::static_check_frames) over the frames whose
+  /// motion is known.
+  void reject_moving_on_their_own(std::vector<Eigen::Vector2d>& previous_normalized);
   /// Keeps tracks at least min_dist apart, longest first, and leaves the free area in mask_.
   void keep_longest_tracks_apart(const cv::Size& size);
   bool far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const;

@@ -76,9 +76,13 @@ class Estimator;
 /// Called after each frame has been fed to the estimator; returning false ends the run there.
 using FrameObserver = std::function<bool(const Estimator& estimator)>;
 
+/// Called with each frame's features and the tracker that made them (offline analysis of tracks).
+using TrackObserver = std::function<void(const FeatureFrame& features, const FeatureTracker& tracker)>;
+
 struct RunOptions {
   ProgressCallback progress;
   FrameObserver observer;
+  TrackObserver track_observer;
   double max_seconds = 0;       ///< only the frames of the first S seconds (0: all)
   bool decode_images_first = false;  ///< images: decode them all before the timed run (benchmarks)
 };
