@@ -1,6 +1,6 @@
 // es-vio: the VINS-Mono-style estimator on a sequence, offline at the frame rate of the frames.
 //   es-vio SEQ --out TRAJ.txt [--settings S.yaml] [--vio V.yaml] [--frames events|images]
-//          [--sensor NAME] [--output-frame camera|body] [--json]
+//          [--sensor NAME] [--output-frame camera|body] [--duration S] [--json]
 // SEQ is a directory, a .zip or a .bag; its events stream from the file as the frames need them.
 // Frames come from the accumulator (the catalog's settings for the sequence named by SEQ_DIR's
 // basename, then --settings) or from the sequence's images. Estimator settings: the catalog's
@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     std::string catalog_file = es::default_sequences_yaml().string();
     std::string states_file, plot_out, sensor;
     bool json = false;
+    double duration_s = 0;
     app.add_option("SEQ_DIR", sequence_dir, "sequence: ECD-layout directory, .zip or .bag")->required();
     app.add_option("--out", out_file, "trajectory file (TUM)")->required();
     app.add_option("--settings", settings_file, "YAML with an accumulator: map over the sequence's defaults");
@@ -41,6 +42,7 @@ int main(int argc, char** argv) {
                    "catalog sensor (size, camera, IMU noise, bag topics), e.g. DAVIS346 (default: the sequence's, else DAVIS240C)");
     es::add_catalog_flag(app, catalog_file);
     app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
+    app.add_option("--duration", duration_s, "only the frames of the first S seconds (0: all)")->check(CLI::NonNegativeNumber);
     app.add_flag("--json", json, "print a JSON summary on stdout");
     app.add_option("--plot", plot_out, "also draw the run against the sequence's ground truth (es-eval --plot): OUT.png or DIR");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
     const bool terminal = isatty(STDERR_FILENO);
     int last_percent = -1;
     es::vio::RunOptions options;
+    options.max_seconds = duration_s;
     options.progress = [&](double done) {
       const int percent = static_cast<int>(done * 100);
       if (terminal && percent != last_percent) {

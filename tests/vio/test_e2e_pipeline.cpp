@@ -56,6 +56,22 @@ TEST(EndToEnd, SimulatedPosterTwinIsInitializedEarlyAndTracked) {
   ASSERT_EQ(status, 0) << eval_out;
   const nlohmann::json eval = nlohmann::json::parse(eval_out);
   EXPECT_LT(eval["mean_position_error_pct"].get<double>(), 20.0) << eval_out;
+
+  // --duration S: the same run over the frames of the first S seconds only, pose for pose.
+  const fs::path piece = work / "piece.txt";
+  const std::string piece_out = run_capture((bin / "es-vio").string() + " " + seq.string() + " --duration 4 --out " +
+                                                piece.string() + " --json 2>/dev/null",
+                                            status);
+  ASSERT_EQ(status, 0) << piece_out;
+  const nlohmann::json piece_json = nlohmann::json::parse(piece_out);
+  EXPECT_LT(piece_json["sequence_s"].get<double>(), 4.0 + 0.05);  // the last frame period included
+  EXPECT_GT(piece_json["poses"].get<int>(), 0);
+  EXPECT_LT(piece_json["poses"].get<int>(), vio["poses"].get<int>());
+  std::ifstream full_lines(traj), piece_lines(piece);
+  for (std::string a, b; std::getline(piece_lines, b);) {
+    ASSERT_TRUE(std::getline(full_lines, a));
+    EXPECT_EQ(a, b);
+  }
   fs::remove_all(work);
 }
 
