@@ -74,6 +74,12 @@ estimator:
   # change at which a solve stops. 1e-3 scores like 1e-6 on the twins with 40-60 % fewer
   # iterations (lib/vio/include/es/vio/run.hpp).
   function_tolerance: 1.0e-3
+  # Ours: whether the initial SfM's bundle adjustment estimates a gyroscope bias correction (true)
+  # or takes the gyroscope's rotations as they are and leaves the bias to the window solves
+  # (false). On event frames of a camera sliding past a plane its correction was 0.10-0.18 rad/s
+  # off (bas-relief), and false fixed shapes_translation (2.98 -> 0.36 %), but it broke
+  # dynamic_translation (0.23 -> 3.17 %, 3 restarts): DEVELOPERS.md has the figures.
+  sfm_gyro_bias: true
 
 evaluation:
   align: se3

@@ -334,5 +334,32 @@ TEST(GyroBias, FromTheSfmOfIdealAndNoisyTracks) {
   }
 }
 
+// Without its own bias estimate the SfM keeps the gyroscope's rotations at the intervals'
+// linearization: the correction stays zero, and on ideal tracks of an unbiased gyroscope the
+// window's relative rotations are the gyroscope's (the same reconstruction as with the estimate).
+TEST(GyroBias, TheSfmCanLeaveTheBiasToTheWindowSolves) {
+  SceneOptions o;
+  const SyntheticScene scene(o);
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  std::vector<FeatureFrame> window;
+  std::vector<GyroInterval> gyro;
+  for (std::size_t n = 0; n < c.frames.size(); ++n) {
+    window.push_back(scene.frames()[3 * n]);
+    if (n > 0) gyro.push_back(gyro_interval(*c.frames[n].preintegration, scene.R_body_cam()));
+  }
+  SfmOptions fixed;
+  fixed.estimate_gyro_bias = false;
+  const SfmResult with = solve_initial_sfm(window, SfmOptions{}, gyro);
+  const SfmResult without = solve_initial_sfm(window, fixed, gyro);
+  ASSERT_TRUE(with.success) << with.failure;
+  ASSERT_TRUE(without.success) << without.failure;
+  EXPECT_EQ(without.gyro_bias_correction, Eigen::Vector3d::Zero());
+  for (std::size_t k = 1; k < window.size(); ++k) {
+    const Eigen::Matrix3d sfm = (without.q_ref_cam[k - 1].inverse() * without.q_ref_cam[k]).toRotationMatrix();
+    EXPECT_LT(rotation_angle(gyro[k - 1].R_prev_cur.transpose() * sfm), 1e-4) << "frame " << k;
+    EXPECT_LT(rotation_angle((with.q_ref_cam[k].inverse() * without.q_ref_cam[k]).toRotationMatrix()), 1e-4) << "frame " << k;
+  }
+}
+
 }  // namespace
 }  // namespace es::vio::testing

@@ -25,13 +25,16 @@ TEST(VioConfig, DefaultsComeFromTheCatalog) {
   EXPECT_EQ(c.max_num_iterations, estimator["max_num_iterations"].as<int>());
   EXPECT_DOUBLE_EQ(c.function_tolerance, estimator["function_tolerance"].as<double>());
   EXPECT_DOUBLE_EQ(c.keyframe_parallax, estimator["keyframe_parallax"].as<double>());
+  EXPECT_EQ(c.sfm_gyro_bias, estimator["sfm_gyro_bias"].as<bool>());
   EXPECT_EQ(c.camera.width, 240);
   EXPECT_EQ(c.camera.height, 180);
 }
 
 TEST(VioConfig, OverridesReplaceTheDefaults) {
-  const YAML::Node overrides = YAML::Load("{max_cnt: 150, function_tolerance: 1.0e-6, flow_back: false, td: 0.01}");
+  const YAML::Node overrides =
+      YAML::Load("{max_cnt: 150, function_tolerance: 1.0e-6, flow_back: false, td: 0.01, sfm_gyro_bias: false}");
   const VioConfig c = make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
+  EXPECT_FALSE(c.sfm_gyro_bias);
   EXPECT_EQ(c.max_cnt, 150);
   EXPECT_DOUBLE_EQ(c.function_tolerance, 1e-6);
   EXPECT_FALSE(c.flow_back);

@@ -241,7 +241,9 @@ bool Estimator::initialize() {
       frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), linearized_bg);
   std::vector<FeatureFrame> window;
   for (const Frame& f : frames_) window.push_back(f.features);
-  const SfmResult sfm = solve_initial_sfm(window, SfmOptions{}, gyro_intervals());
+  SfmOptions sfm_options;
+  sfm_options.estimate_gyro_bias = config_.sfm_gyro_bias;
+  const SfmResult sfm = solve_initial_sfm(window, sfm_options, gyro_intervals());
   if (!sfm.success) {
     init_failure_ = "structure from motion: " + sfm.failure;
     return false;

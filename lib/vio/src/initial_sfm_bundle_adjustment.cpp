@@ -102,6 +102,7 @@ BundleAdjustmentReport bundle_adjust(std::vector<Track>& tracks, std::vector<Cam
   for (std::size_t k = 1; k < n && !gyro.empty(); ++k)
     problem.AddResidualBlock(GyroRotation::create(gyro[k - 1]), nullptr, q[k - 1].coeffs().data(),
                              q[k].coeffs().data(), bias_correction.data());
+  if (!gyro.empty() && !options.estimate_gyro_bias) problem.SetParameterBlockConstant(bias_correction.data());
   for (std::size_t i = 0; i < n; ++i) {
     if (!problem.HasParameterBlock(q[i].coeffs().data())) continue;
     problem.SetManifold(q[i].coeffs().data(), new ceres::EigenQuaternionManifold());

@@ -11,7 +11,7 @@ const std::set<std::string>& vio_setting_keys() {
   static const std::set<std::string> keys = {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
-      "body_T_cam", "frame_rate_hz", "function_tolerance"};
+      "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias"};
   return keys;
 }
 
@@ -45,6 +45,7 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
     if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
+  c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
   c.td = io::yaml_get_or<double>(file, map, "td", c.td);
   if (map["body_T_cam"]) {
     const std::vector<double> v = io::yaml_get<std::vector<double>>(file, map, "body_T_cam");
@@ -106,6 +107,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["estimate_td"] = c.estimate_td;
   n["td"] = c.td;
   n["frame_rate_hz"] = c.frame_rate_hz;
+  n["sfm_gyro_bias"] = c.sfm_gyro_bias;
   return n;
 }
 

@@ -33,6 +33,12 @@ struct SfmOptions {
   /// from the gyroscope's. It leaves room for the uncorrected gyroscope bias (0.05 rad/s over a
   /// 1.5 s window is 4.3 deg); a wrong reconstruction is off by far more.
   double max_gyro_disagreement_deg = 6;
+  /// With gyroscope rotations: whether the bundle adjustment also estimates one gyroscope bias
+  /// correction for the window. Without it the window's rotations are the gyroscope's at the
+  /// intervals' linearization bias, and gyro_bias_correction stays zero. Event-frame windows of
+  /// a camera translating past a plane trade rotation for translation along the bias (bas-relief):
+  /// on the replay twins their correction was 0.10-0.18 rad/s off where images were 0.001-0.004.
+  bool estimate_gyro_bias = true;
 };
 
 struct SfmResult {

@@ -31,6 +31,10 @@ struct VioConfig {
   bool estimate_td = false;
   double td = 0.0;  ///< seconds, t_imu = t_cam + td
   double frame_rate_hz = 30;
+  /// Ours, not VINS-Mono's: whether the initial SfM's bundle adjustment estimates a gyroscope bias
+  /// correction (SfmOptions::estimate_gyro_bias). Off, the initial window takes the gyroscope's
+  /// rotations at the bias the estimator holds and leaves the bias to the window solves.
+  bool sfm_gyro_bias = true;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
