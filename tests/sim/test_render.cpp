@@ -71,6 +71,59 @@ TEST(Render, TileRenderingEqualsTheFullImage) {
   }
 }
 
+// The masks only skip rectangles that cannot be hit: every pixel shades as it does when all the
+// rectangles in front of the camera are tried, and a tile mask narrowed by one from the union of
+// several poses' bounds (as simulate() narrows per chunk) is the tile mask itself.
+TEST(Render, TileMasksSkipOnlyRectanglesThatCannotBeHit) {
+  es::sim::SceneSettings settings;
+  settings.type = "desk";
+  settings.distance_m = 1.2;
+  settings.person = true;
+  settings.texel_m = 0.004;
+  const auto built = es::sim::build_scene(settings, 3);
+  const es::sim::Renderer renderer(davis(), built.scene);
+  const std::size_t count = built.scene.rects.size();
+  std::vector<es::sim::Renderer::Frame> frames(4);
+  es::sim::Renderer::RectBounds all;
+  all.clear(count);
+  for (std::size_t j = 0; j < frames.size(); ++j) {
+    const double s = static_cast<double>(j);
+    const Eigen::Vector3d p = built.base_position + Eigen::Vector3d(0.05 * s - 0.4, 0.3 - 0.02 * s, -0.2);
+    const Eigen::Matrix3d R = es::sim::look_at_rotation(p, built.base_target + Eigen::Vector3d(0.3 * s - 0.6, 0, 0.1 * s - 0.4));
+    renderer.prepare(R, p, frames[j], 0.7 * s);
+    all.include(frames[j].bounds);
+  }
+  for (std::size_t k = 0; k < count; ++k) {
+    double min_x = INFINITY, max_x = -INFINITY;
+    for (const auto& f : frames) min_x = std::min(min_x, f.bounds.min_x[k]), max_x = std::max(max_x, f.bounds.max_x[k]);
+    EXPECT_EQ(all.min_x[k], min_x);
+    EXPECT_EQ(all.max_x[k], max_x);
+  }
+  int hits = 0;
+  for (const auto& frame : frames) {
+    std::uint64_t visible = 0;  // every rectangle with bounds, whatever the tile
+    for (std::size_t k = 0; k < count; ++k)
+      if (frame.bounds.min_x[k] <= frame.bounds.max_x[k]) visible |= std::uint64_t{1} << k;
+    for (int tile = 0; tile < renderer.tile_count(); ++tile) {
+      const std::uint64_t mask = renderer.tile_mask(frame, tile);
+      ASSERT_EQ(mask & ~visible, 0u);
+      ASSERT_EQ(renderer.tile_mask(frame, tile, renderer.tile_mask(all, tile)), mask) << "tile " << tile;
+      int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+      renderer.tile_rect(tile, x0, y0, x1, y1);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          std::uint8_t a = 0, b = 0;
+          const float masked = renderer.shade(frame, mask, x, y, a);
+          ASSERT_EQ(masked, renderer.shade(frame, visible, x, y, b)) << "pixel " << x << ", " << y;
+          ASSERT_EQ(a, b);
+          hits += a != es::sim::Renderer::kNoSurface && built.scene.rects[a].body >= 0;
+        }
+      }
+    }
+  }
+  EXPECT_GT(hits, 1000);  // the person is in view
+}
+
 TEST(Render, ScenesAreSeededAndDeterministic) {
   es::sim::SceneSettings settings;
   settings.type = "poster";

@@ -3,9 +3,65 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace es::sim {
+
+// Texture sampling lives here, beside its one caller, so that it is inlined into shade().
+namespace {
+
+// log2 with a piecewise-linear mantissa: continuous and monotone, which is all the mip level
+// needs (a jump in the level would flicker into spurious events).
+inline float smooth_log2(float x) {
+  // x = (1 + f) 2^e read from the IEEE-754 bits; log2 ~ e + f.
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &x, sizeof bits);
+  const int exponent = static_cast<int>((bits >> 23) & 0xffu) - 127;
+  bits = (bits & 0x007fffffu) | 0x3f800000u;
+  float mantissa = 0;
+  std::memcpy(&mantissa, &bits, sizeof mantissa);
+  return static_cast<float>(exponent) + mantissa - 1.0f;
+}
+
+inline float bilinear(const cv::Mat1f& image, float x, float y) {
+  const int w = image.cols, h = image.rows;
+  x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
+  y = std::clamp(y, 0.0f, static_cast<float>(h - 1));
+  const int x0 = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
+  const int y0 = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
+  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+  const float* r0 = image.ptr<float>(y0);
+  const float* r1 = image.ptr<float>(y1);
+  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
+  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
+  return top + fy * (bottom - top);
+}
+
+}  // namespace
+
+float Texture::sample(double u, double v, double footprint_m) const {
+  const int top = static_cast<int>(levels.size()) - 1;
+  float level = smooth_log2(static_cast<float>(std::max(footprint_m / texel_m, 1e-6)));
+  level = std::clamp(level, 0.0f, static_cast<float>(top));
+  const int k = std::min(static_cast<int>(level), std::max(top - 1, 0));
+  const float blend = top == 0 ? 0.0f : level - static_cast<float>(k);
+  const float scale0 = inverse_texel[static_cast<std::size_t>(k)];
+  // cv::pyrDown centres texel i of level k on texel 2^k i of level 0 (integer-centred), so a
+  // point at level-0 coordinate c = u / texel - 0.5 lies at c / 2^k on level k.
+  // 0.5 / 2^k, built from its exponent bits (exact, without a division).
+  const std::uint32_t half_bits = static_cast<std::uint32_t>(126 - k) << 23;
+  float half = 0;
+  std::memcpy(&half, &half_bits, sizeof half);
+  const float x0 = static_cast<float>(u) * scale0 - half, y0 = static_cast<float>(v) * scale0 - half;
+  const float a = bilinear(levels[static_cast<std::size_t>(k)], x0, y0);
+  if (blend <= 0.0f) return a;
+  const float x1 = (static_cast<float>(u) * scale0 - half) * 0.5f, y1 = (static_cast<float>(v) * scale0 - half) * 0.5f;
+  const float b = bilinear(levels[static_cast<std::size_t>(k + 1)], x1, y1);
+  return a + blend * (b - a);
+}
+
 
 Renderer::Renderer(const PinholeRadtan& camera, const Scene& scene)
     : width_(camera.width), height_(camera.height), scene_(scene) {
@@ -65,8 +121,11 @@ void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d
     body_R[b] = cam_R_world * R;
     body_p[b] = cam_R_world * (q - p);
   }
-  frame.rects.clear();
-  for (std::size_t id = 0; id < scene_.rects.size(); ++id) {
+  const std::size_t count = scene_.rects.size();
+  frame.rects.resize(count);
+  frame.bounds.clear(count);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t id = 0; id < count; ++id) {
     const Rect& rect = scene_.rects[id];
     const bool moving = rect.body >= 0;
     const Eigen::Matrix3d& R = moving ? body_R[static_cast<std::size_t>(rect.body)] : cam_R_world;
@@ -75,37 +134,66 @@ void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d
     const Eigen::Vector3d n = R * rect.normal;
     if (!rect.two_sided && n.dot(c) >= 0) continue;  // seen from behind
     CameraRect r{n, R * rect.axis_u, R * rect.axis_v, n.dot(c), 0, 0, rect.extent_u, rect.extent_v,
-                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id),
-                 1e300, -1e300, 1e300, -1e300, false};
+                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id)};
     r.corner_u = c.dot(r.axis_u);
     r.corner_v = c.dot(r.axis_v);
     const Eigen::Vector3d corners[4] = {c, c + r.axis_u * r.extent_u, c + r.axis_v * r.extent_v,
                                         c + r.axis_u * r.extent_u + r.axis_v * r.extent_v};
+    double min_x = kInf, max_x = -kInf, min_y = kInf, max_y = -kInf;
     int behind = 0;
     for (const auto& k : corners) {
       if (k.z() <= 1e-3) {
         ++behind;
         continue;
       }
-      r.min_x = std::min(r.min_x, k.x() / k.z());
-      r.max_x = std::max(r.max_x, k.x() / k.z());
-      r.min_y = std::min(r.min_y, k.y() / k.z());
-      r.max_y = std::max(r.max_y, k.y() / k.z());
+      min_x = std::min(min_x, k.x() / k.z());
+      max_x = std::max(max_x, k.x() / k.z());
+      min_y = std::min(min_y, k.y() / k.z());
+      max_y = std::max(max_y, k.y() / k.z());
     }
     if (behind == 4) continue;
-    r.partly_behind = behind > 0;
-    frame.rects.push_back(r);
+    if (behind > 0) min_x = min_y = -kInf, max_x = max_y = kInf;  // a corner behind the camera: bounds unknown, every tile
+    frame.rects[id] = r;
+    frame.bounds.min_x[id] = min_x;
+    frame.bounds.max_x[id] = max_x;
+    frame.bounds.min_y[id] = min_y;
+    frame.bounds.max_y[id] = max_y;
   }
 }
 
-std::uint64_t Renderer::tile_mask(const Frame& frame, int tile) const {
+void Renderer::RectBounds::clear(std::size_t count) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  min_x.assign(count, kInf);
+  max_x.assign(count, -kInf);
+  min_y.assign(count, kInf);
+  max_y.assign(count, -kInf);
+}
+
+void Renderer::RectBounds::include(const RectBounds& other) {
+  for (std::size_t k = 0; k < min_x.size(); ++k) {
+    min_x[k] = std::min(min_x[k], other.min_x[k]);
+    max_x[k] = std::max(max_x[k], other.max_x[k]);
+    min_y[k] = std::min(min_y[k], other.min_y[k]);
+    max_y[k] = std::max(max_y[k], other.max_y[k]);
+  }
+}
+
+std::uint64_t Renderer::tile_mask(const RectBounds& bounds, int tile, std::uint64_t candidates) const {
   const TileBounds& b = tiles_[static_cast<std::size_t>(tile)];
+  // Branch-free tests: whether a rectangle meets the tile is close to a coin toss.
+  auto meets = [&](std::size_t k) {
+    return static_cast<std::uint64_t>((bounds.max_x[k] >= b.min_x) & (bounds.min_x[k] <= b.max_x) & (bounds.max_y[k] >= b.min_y) &
+                                      (bounds.min_y[k] <= b.max_y));
+  };
   std::uint64_t mask = 0;
-  for (std::size_t k = 0; k < frame.rects.size(); ++k) {
-    const CameraRect& r = frame.rects[k];
-    if (r.partly_behind || (r.max_x >= b.min_x && r.min_x <= b.max_x && r.max_y >= b.min_y && r.min_y <= b.max_y)) {
-      mask |= std::uint64_t{1} << k;
-    }
+  if (candidates == ~std::uint64_t{0}) {
+    for (std::size_t k = 0; k < bounds.min_x.size(); ++k) mask |= meets(k) << k;
+    return mask;
+  }
+  while (candidates != 0) {
+    const int k = __builtin_ctzll(candidates);
+    candidates &= candidates - 1;
+    mask |= meets(static_cast<std::size_t>(k)) << k;
   }
   return mask;
 }
@@ -120,7 +208,9 @@ float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std:
     mask &= mask - 1;
     const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
     const double denom = r.normal.dot(ray);
-    if (denom == 0) continue;
+    // t = normal_dot_corner / denom is positive only where the two have one sign: the division
+    // is skipped for the planes behind the ray (t <= 0 below rejects the rest as before).
+    if (denom == 0 || (denom < 0) != (r.normal_dot_corner < 0)) continue;
     const double t = r.normal_dot_corner / denom;
     if (t <= 0 || t >= best_t) continue;
     const double u = t * r.axis_u.dot(ray) - r.corner_u;

@@ -103,7 +103,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
   pixels.reset(full, 0);
   const std::size_t slots = static_cast<std::size_t>(chunk / grid) + 1;
   std::vector<Renderer::Frame> frames(slots);
-  std::vector<char> frame_ready(slots);
+  Renderer::RectBounds chunk_bounds;  // every rectangle's bounds over the chunk's poses
   std::vector<std::uint64_t> masks(slots);
   std::vector<std::int64_t> mask_owner(slots);  // which (chunk, tile) a cached mask belongs to
   std::int64_t owner = 0;
@@ -113,10 +113,19 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
     const Nanoseconds chunk_end = std::min(duration, chunk_start + chunk);
     const std::int64_t last_slot = (chunk_end - chunk_start + grid - 1) / grid;
     auto slot_time = [&](std::int64_t j) { return std::min(chunk_end, chunk_start + j * grid); };
-    std::fill(frame_ready.begin(), frame_ready.end(), 0);
+    // The scene at every slot a sample can fall on (1 ... last_slot; busy twins use nearly all),
+    // and the union of the rectangles' bounds over them: a tile's mask from that union holds the
+    // few rectangles its per-slot masks need to test.
+    chunk_bounds.clear(built.scene.rects.size());
+    for (std::int64_t j = 1; j <= last_slot; ++j) {
+      const CameraState s = state_at(slot_time(j));
+      renderer.prepare(s.R, s.p, frames[static_cast<std::size_t>(j)], body_time(slot_time(j)));
+      chunk_bounds.include(frames[static_cast<std::size_t>(j)].bounds);
+    }
     pending.clear();
     for (int tile = 0; tile < renderer.tile_count(); ++tile) {
       ++owner;
+      const std::uint64_t tile_candidates = renderer.tile_mask(chunk_bounds, tile);
       int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
       renderer.tile_rect(tile, x0, y0, x1, y1);
       for (int y = y0; y < y1; ++y) {
@@ -127,13 +136,8 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
             const std::int64_t steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(c.dt_ns / static_cast<double>(grid)));
             const std::int64_t next = std::min(last_slot, slot + steps);
             const std::size_t n = static_cast<std::size_t>(next);
-            if (!frame_ready[n]) {
-              const CameraState s = state_at(slot_time(next));
-              renderer.prepare(s.R, s.p, frames[n], body_time(slot_time(next)));
-              frame_ready[n] = 1;
-            }
             if (mask_owner[n] != owner) {
-              masks[n] = renderer.tile_mask(frames[n], tile);
+              masks[n] = renderer.tile_mask(frames[n], tile, tile_candidates);
               mask_owner[n] = owner;
             }
             std::uint8_t surface = 0;

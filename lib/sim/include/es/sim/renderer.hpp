@@ -37,18 +37,30 @@ class Renderer {
     Eigen::Vector3d normal, axis_u, axis_v;
     double normal_dot_corner, corner_u, corner_v, extent_u, extent_v;
     const Texture* texture;
-    std::uint8_t id;                     ///< index in the scene
-    double min_x, max_x, min_y, max_y;   ///< normalized-plane bounds of its corners
-    bool partly_behind;                  ///< a corner behind the camera: bounds unknown, every tile
+    std::uint8_t id;  ///< index in the scene
   };
-  /// The scene as seen from one pose: the rectangles that can be seen, in the camera frame.
+  /// Normalized-plane bounds of the scene's rectangles, by scene index: those of the corners;
+  /// unbounded for a rectangle with a corner behind the camera, empty for one not seen.
+  struct RectBounds {
+    std::vector<double> min_x, max_x, min_y, max_y;
+    void clear(std::size_t count);        ///< every rectangle empty
+    void include(const RectBounds& other);  ///< grow to hold `other` too (a union over poses)
+  };
+  /// The scene as seen from one pose, by scene index: rects[k] is rectangle k in the camera frame
+  /// (meaningless where bounds say it is not seen).
   struct Frame {
     std::vector<CameraRect> rects;
+    RectBounds bounds;
   };
   /// The moving bodies are placed at t_s seconds of the motion's time.
   void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s = 0) const;
-  /// Bit k set: frame.rects[k] may cover some pixel of the tile.
-  std::uint64_t tile_mask(const Frame& frame, int tile) const;
+  /// Bit k set: rectangle k may cover some pixel of the tile. Only the bits of `candidates` are
+  /// tested: passing a mask of the tile from bounds that hold these (a union over poses) gives the
+  /// same mask, sooner.
+  std::uint64_t tile_mask(const RectBounds& bounds, int tile, std::uint64_t candidates = ~std::uint64_t{0}) const;
+  std::uint64_t tile_mask(const Frame& frame, int tile, std::uint64_t candidates = ~std::uint64_t{0}) const {
+    return tile_mask(frame.bounds, tile, candidates);
+  }
   /// Log intensity of one pixel, looking only at the rectangles of `mask`.
   float shade(const Frame& frame, std::uint64_t mask, int x, int y, std::uint8_t& surface) const;
 
