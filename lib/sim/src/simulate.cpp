@@ -103,7 +103,12 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
   pixels.reset(full, 0);
   const std::size_t slots = static_cast<std::size_t>(chunk / grid) + 1;
   std::vector<Renderer::Frame> frames(slots);
+  std::vector<char> frame_ready(slots);
   Renderer::RectBounds chunk_bounds;  // every rectangle's bounds over the chunk's poses
+  // With few rectangles a tile's mask costs little; preparing every slot of a chunk for the union
+  // would cost more (poster_translation's pixels use ~160 of a chunk's 501 slots, and each costs
+  // a pose of the motion), so frames are then prepared as pixels need them.
+  const bool chunk_masks = built.scene.rects.size() > 8;
   std::vector<std::uint64_t> masks(slots);
   std::vector<std::int64_t> mask_owner(slots);  // which (chunk, tile) a cached mask belongs to
   std::int64_t owner = 0;
@@ -113,19 +118,26 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
     const Nanoseconds chunk_end = std::min(duration, chunk_start + chunk);
     const std::int64_t last_slot = (chunk_end - chunk_start + grid - 1) / grid;
     auto slot_time = [&](std::int64_t j) { return std::min(chunk_end, chunk_start + j * grid); };
-    // The scene at every slot a sample can fall on (1 ... last_slot; busy twins use nearly all),
-    // and the union of the rectangles' bounds over them: a tile's mask from that union holds the
-    // few rectangles its per-slot masks need to test.
-    chunk_bounds.clear(built.scene.rects.size());
-    for (std::int64_t j = 1; j <= last_slot; ++j) {
+    auto prepare_slot = [&](std::int64_t j) {
       const CameraState s = state_at(slot_time(j));
       renderer.prepare(s.R, s.p, frames[static_cast<std::size_t>(j)], body_time(slot_time(j)));
-      chunk_bounds.include(frames[static_cast<std::size_t>(j)].bounds);
+      frame_ready[static_cast<std::size_t>(j)] = 1;
+    };
+    std::fill(frame_ready.begin(), frame_ready.end(), 0);
+    if (chunk_masks) {
+      // The scene at every slot a sample can fall on (1 ... last_slot; busy twins use nearly all),
+      // and the union of the rectangles' bounds over them: a tile's mask from that union holds
+      // the few rectangles its per-slot masks need to test.
+      chunk_bounds.clear(built.scene.rects.size());
+      for (std::int64_t j = 1; j <= last_slot; ++j) {
+        prepare_slot(j);
+        chunk_bounds.include(frames[static_cast<std::size_t>(j)].bounds);
+      }
     }
     pending.clear();
     for (int tile = 0; tile < renderer.tile_count(); ++tile) {
       ++owner;
-      const std::uint64_t tile_candidates = renderer.tile_mask(chunk_bounds, tile);
+      const std::uint64_t tile_candidates = chunk_masks ? renderer.tile_mask(chunk_bounds, tile) : ~std::uint64_t{0};
       int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
       renderer.tile_rect(tile, x0, y0, x1, y1);
       for (int y = y0; y < y1; ++y) {
@@ -136,6 +148,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
             const std::int64_t steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(c.dt_ns / static_cast<double>(grid)));
             const std::int64_t next = std::min(last_slot, slot + steps);
             const std::size_t n = static_cast<std::size_t>(next);
+            if (!frame_ready[n]) prepare_slot(next);
             if (mask_owner[n] != owner) {
               masks[n] = renderer.tile_mask(frames[n], tile, tile_candidates);
               mask_owner[n] = owner;
