@@ -65,8 +65,11 @@ void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d
     body_R[b] = cam_R_world * R;
     body_p[b] = cam_R_world * (q - p);
   }
-  frame.rects.clear();
-  for (std::size_t id = 0; id < scene_.rects.size(); ++id) {
+  const std::size_t count = scene_.rects.size();
+  frame.rects.resize(count);
+  frame.bounds.clear(count);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t id = 0; id < count; ++id) {
     const Rect& rect = scene_.rects[id];
     const bool moving = rect.body >= 0;
     const Eigen::Matrix3d& R = moving ? body_R[static_cast<std::size_t>(rect.body)] : cam_R_world;
@@ -75,37 +78,66 @@ void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d
     const Eigen::Vector3d n = R * rect.normal;
     if (!rect.two_sided && n.dot(c) >= 0) continue;  // seen from behind
     CameraRect r{n, R * rect.axis_u, R * rect.axis_v, n.dot(c), 0, 0, rect.extent_u, rect.extent_v,
-                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id),
-                 1e300, -1e300, 1e300, -1e300, false};
+                 &scene_.textures[static_cast<std::size_t>(rect.texture)], static_cast<std::uint8_t>(id)};
     r.corner_u = c.dot(r.axis_u);
     r.corner_v = c.dot(r.axis_v);
     const Eigen::Vector3d corners[4] = {c, c + r.axis_u * r.extent_u, c + r.axis_v * r.extent_v,
                                         c + r.axis_u * r.extent_u + r.axis_v * r.extent_v};
+    double min_x = kInf, max_x = -kInf, min_y = kInf, max_y = -kInf;
     int behind = 0;
     for (const auto& k : corners) {
       if (k.z() <= 1e-3) {
         ++behind;
         continue;
       }
-      r.min_x = std::min(r.min_x, k.x() / k.z());
-      r.max_x = std::max(r.max_x, k.x() / k.z());
-      r.min_y = std::min(r.min_y, k.y() / k.z());
-      r.max_y = std::max(r.max_y, k.y() / k.z());
+      min_x = std::min(min_x, k.x() / k.z());
+      max_x = std::max(max_x, k.x() / k.z());
+      min_y = std::min(min_y, k.y() / k.z());
+      max_y = std::max(max_y, k.y() / k.z());
     }
     if (behind == 4) continue;
-    r.partly_behind = behind > 0;
-    frame.rects.push_back(r);
+    if (behind > 0) min_x = min_y = -kInf, max_x = max_y = kInf;  // a corner behind the camera: bounds unknown, every tile
+    frame.rects[id] = r;
+    frame.bounds.min_x[id] = min_x;
+    frame.bounds.max_x[id] = max_x;
+    frame.bounds.min_y[id] = min_y;
+    frame.bounds.max_y[id] = max_y;
   }
 }
 
-std::uint64_t Renderer::tile_mask(const Frame& frame, int tile) const {
+void Renderer::RectBounds::clear(std::size_t count) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  min_x.assign(count, kInf);
+  max_x.assign(count, -kInf);
+  min_y.assign(count, kInf);
+  max_y.assign(count, -kInf);
+}
+
+void Renderer::RectBounds::include(const RectBounds& other) {
+  for (std::size_t k = 0; k < min_x.size(); ++k) {
+    min_x[k] = std::min(min_x[k], other.min_x[k]);
+    max_x[k] = std::max(max_x[k], other.max_x[k]);
+    min_y[k] = std::min(min_y[k], other.min_y[k]);
+    max_y[k] = std::max(max_y[k], other.max_y[k]);
+  }
+}
+
+std::uint64_t Renderer::tile_mask(const RectBounds& bounds, int tile, std::uint64_t candidates) const {
   const TileBounds& b = tiles_[static_cast<std::size_t>(tile)];
+  // Branch-free tests: whether a rectangle meets the tile is close to a coin toss.
+  auto meets = [&](std::size_t k) {
+    return static_cast<std::uint64_t>((bounds.max_x[k] >= b.min_x) & (bounds.min_x[k] <= b.max_x) & (bounds.max_y[k] >= b.min_y) &
+                                      (bounds.min_y[k] <= b.max_y));
+  };
   std::uint64_t mask = 0;
-  for (std::size_t k = 0; k < frame.rects.size(); ++k) {
-    const CameraRect& r = frame.rects[k];
-    if (r.partly_behind || (r.max_x >= b.min_x && r.min_x <= b.max_x && r.max_y >= b.min_y && r.min_y <= b.max_y)) {
-      mask |= std::uint64_t{1} << k;
-    }
+  if (candidates == ~std::uint64_t{0}) {
+    for (std::size_t k = 0; k < bounds.min_x.size(); ++k) mask |= meets(k) << k;
+    return mask;
+  }
+  while (candidates != 0) {
+    const int k = __builtin_ctzll(candidates);
+    candidates &= candidates - 1;
+    mask |= meets(static_cast<std::size_t>(k)) << k;
   }
   return mask;
 }
