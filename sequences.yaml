@@ -77,9 +77,11 @@ estimator:
   # Ours: whether the initial SfM's bundle adjustment estimates a gyroscope bias correction (true)
   # or takes the gyroscope's rotations as they are and leaves the bias to the window solves
   # (false). On event frames of a camera sliding past a plane its correction was 0.10-0.18 rad/s
-  # off (bas-relief), and false fixed shapes_translation (2.98 -> 0.36 %), but it broke
-  # dynamic_translation (0.23 -> 3.17 %, 3 restarts): DEVELOPERS.md has the figures.
-  sfm_gyro_bias: true
+  # off (bas-relief: a short window of a camera sliding past a plane trades rotation for
+  # translation), and the device's gyroscope bias is small enough for its rotations to be taken as
+  # they are. Over the 10 full-length twins (events, with the static-scene check) false gave the
+  # smaller error on 7 of 10 (shapes_translation 2.83 -> 0.40 %): DEVELOPERS.md has the figures.
+  sfm_gyro_bias: false
 
 evaluation:
   align: se3
