@@ -78,10 +78,12 @@ estimator:
   # or takes the gyroscope's rotations as they are and leaves the bias to the window solves
   # (false). On event frames of a camera sliding past a plane its correction was 0.10-0.18 rad/s
   # off (bas-relief: a short window of a camera sliding past a plane trades rotation for
-  # translation), and the device's gyroscope bias is small enough for its rotations to be taken as
-  # they are. Over the 10 full-length twins (events, with the static-scene check) false gave the
-  # smaller error on 7 of 10 (shapes_translation 2.83 -> 0.40 %): DEVELOPERS.md has the figures.
-  sfm_gyro_bias: false
+  # translation, and event tracks are 2-4x noisier than image tracks). Over the 10 full-length
+  # twins false gave the smaller error on 7 of 10 on events (shapes_translation 2.83 -> 0.40 %) and
+  # true on 8 of 10 on images (dynamic_translation 3 restarts -> 0): DEVELOPERS.md has the figures.
+  sfm_gyro_bias: true
+  # Over the keys above for one frame kind.
+  events: {sfm_gyro_bias: false}
 
 evaluation:
   align: se3

@@ -9,6 +9,7 @@
 #include "es/core/error.hpp"
 #include "es/io/catalog.hpp"
 #include "es/vio/run.hpp"
+#include "es/vio/run_settings.hpp"
 
 namespace es::vio {
 namespace {
@@ -25,9 +26,27 @@ TEST(VioConfig, DefaultsComeFromTheCatalog) {
   EXPECT_EQ(c.max_num_iterations, estimator["max_num_iterations"].as<int>());
   EXPECT_DOUBLE_EQ(c.function_tolerance, estimator["function_tolerance"].as<double>());
   EXPECT_DOUBLE_EQ(c.keyframe_parallax, estimator["keyframe_parallax"].as<double>());
-  EXPECT_EQ(c.sfm_gyro_bias, estimator["sfm_gyro_bias"].as<bool>());
   EXPECT_EQ(c.camera.width, 240);
   EXPECT_EQ(c.camera.height, 180);
+}
+
+// The block's `events:` / `images:` maps go over its own keys for that frame kind only, and the
+// caller's overrides over both.
+TEST(VioConfig, TheFrameKindsMapGoesOverTheBlock) {
+  const YAML::Node& estimator = catalog().estimator();
+  ASSERT_TRUE(estimator["events"]) << "sequences.yaml's estimator block has no events: map";
+  const bool common = estimator["sfm_gyro_bias"].as<bool>();
+  const bool for_events = estimator["events"]["sfm_gyro_bias"].as<bool>();
+  ASSERT_NE(common, for_events) << "the test needs the events: map to change sfm_gyro_bias";
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").sfm_gyro_bias, for_events);
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").sfm_gyro_bias, common);
+  const YAML::Node overrides = YAML::Load(common ? "{sfm_gyro_bias: true}" : "{sfm_gyro_bias: false}");
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml", "events").sfm_gyro_bias, common);
+  RunOverrides image_frames;
+  image_frames.frames = FrameKind::images;
+  const RunSettings images = resolve(catalog(), "shapes_translation", image_frames);
+  EXPECT_EQ(images.vio.sfm_gyro_bias, common);
+  EXPECT_EQ(resolve(catalog(), "shapes_translation", RunOverrides{}).vio.sfm_gyro_bias, for_events);
 }
 
 TEST(VioConfig, OverridesReplaceTheDefaults) {

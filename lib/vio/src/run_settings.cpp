@@ -44,7 +44,7 @@ RunSettings resolve(const io::Catalog& catalog, const std::string& sequence, con
   settings.accumulator = overrides.accumulator && !overrides.accumulator.IsNull()
                              ? accumulator::settings_from_yaml(overrides.accumulator, overrides.accumulator_file, base)
                              : base;
-  settings.vio = make_vio_config(catalog, settings.sensor.name, overrides.vio, overrides.vio_file);
+  settings.vio = make_vio_config(catalog, settings.sensor.name, overrides.vio, overrides.vio_file, to_string(settings.frames));
   return settings;
 }
 

@@ -58,7 +58,7 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
 }  // namespace
 
 VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
-                          const std::string& overrides_file) {
+                          const std::string& overrides_file, const std::string& frame_kind) {
   const io::SensorInfo& s = catalog.sensor(sensor);
   if (!s.camera) throw InputError(catalog.file().string(), "sensor " + sensor + " has no camera calibration");
   VioConfig c;
@@ -71,7 +71,22 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
   c.g_norm = s.imu.g_norm;
   c.td = s.td_s;
   c.estimate_td = s.estimate_td;
-  io::yaml_guard(catalog.file().string(), [&] { apply_keys(c, catalog.estimator(), catalog.file().string()); });
+  io::yaml_guard(catalog.file().string(), [&] {
+    // The block's own keys, then its map for this frame kind: what event frames and images need
+    // can differ (their tracks' noise does).
+    const YAML::Node block = catalog.estimator();
+    if (block && block.IsMap()) {
+      YAML::Node common(YAML::NodeType::Map);
+      for (const auto& kv : block) {
+        const auto key = kv.first.as<std::string>();
+        if (key != "events" && key != "images") common[key] = kv.second;
+      }
+      apply_keys(c, common, catalog.file().string());
+      if (block[frame_kind]) apply_keys(c, block[frame_kind], catalog.file().string());
+    } else {
+      apply_keys(c, block, catalog.file().string());
+    }
+  });
   io::yaml_guard(overrides_file, [&] { apply_keys(c, overrides, overrides_file); });
   return c;
 }

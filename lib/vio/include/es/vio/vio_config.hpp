@@ -40,10 +40,12 @@ struct VioConfig {
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
 const std::set<std::string>& vio_setting_keys();
 
-/// Builds a VioConfig from sequences.yaml defaults for `sensor`, then applies `overrides` (a map of
-/// the VINS names above; unknown keys or bad values are InputErrors naming `overrides_file`).
+/// Builds a VioConfig from sequences.yaml defaults for `sensor`, then the catalog estimator block's
+/// map for the frame kind (`events:` or `images:`, the VINS names above), then applies `overrides`
+/// (a map of the VINS names above; unknown keys or bad values are InputErrors naming
+/// `overrides_file`).
 VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor, const YAML::Node& overrides,
-                          const std::string& overrides_file);
+                          const std::string& overrides_file, const std::string& frame_kind = "events");
 
 /// The estimator settings of a --vio file: VINS names at the top level or under `estimator:`.
 /// An empty path gives an empty node.
