@@ -58,13 +58,13 @@ struct FeatureTracker::State {
   // Per track its normalized points over the last frames, newest last (static-scene check).
   std::vector<std::deque<Eigen::Vector2d>> histories;
   // The camera's motion between consecutive frames, newest last, as far back as it is known
-  // without a break: R_prev_cur, p_prev_cur and the window's near depth of each step.
+  // without a break: R_prev_cur and p_prev_cur of each step.
   struct Step {
     Eigen::Matrix3d R;
     Eigen::Vector3d p;
-    double near_depth_m;
   };
   std::deque<Step> steps;
+  double near_depth_m = 0;  // the window's near depth at the newest step
   int next_id = 0;
   std::vector<Eigen::Vector2d> epipolar_rejects;  // this call's, raw pixels
   std::vector<Eigen::Vector2d> static_rejects;
@@ -203,7 +203,8 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     // The static-scene check looks back only over frames whose motion is known (and not over a
     // repeated image, whose features must stay still for the estimator to see a frozen view).
     if (R_prev_cur && prior && !repeated && prior->near_depth_m > 0 && options_.static_check_frames > 0) {
-      s.steps.push_back({*R_prev_cur, prior->p_prev_cur, prior->near_depth_m});
+      s.steps.push_back({*R_prev_cur, prior->p_prev_cur});
+      s.near_depth_m = prior->near_depth_m;
       while (s.steps.size() > static_cast<std::size_t>(options_.static_check_frames)) s.steps.pop_front();
     } else {
       s.steps.clear();
@@ -313,9 +314,9 @@ void FeatureTracker::reject_moving_on_their_own(std::vector<Eigen::Vector2d>& pr
   back[0] = s.steps.back();
   for (std::size_t l = 1; l < s.steps.size(); ++l) {
     const State::Step& step = s.steps[s.steps.size() - 1 - l];
-    back[l] = {step.R * back[l - 1].R, step.p + step.R * back[l - 1].p, step.near_depth_m};
+    back[l] = {step.R * back[l - 1].R, step.p + step.R * back[l - 1].p};
   }
-  const double near_depth = s.steps.back().near_depth_m;
+  const double near_depth = s.near_depth_m;
   std::vector<unsigned char> keep(s.ids.size(), 1);
   bool any = false;
   for (std::size_t i = 0; i < s.ids.size(); ++i) {
