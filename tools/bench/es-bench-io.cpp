@@ -2,8 +2,9 @@
 // parsed in memory and from the file, the same file in a zip (deflated and stored), ROS bags
 // (uncompressed and lz4; bz2 with --bz2), and the binary cache. Generates a synthetic ECD-like
 // events.txt (absolute timestamps with 9 decimals, DAVIS240C coordinates, ~1 M events/s), writes
-// the other forms from it, then times each reader through its event stream (batches counted, never
-// collected), best of N. Prints figures; asserts nothing.
+// the other forms from it (the deflated zip at level 6, --zip-level: the zip tool's default, so
+// what downloaded archives hold), then times each reader through its event stream (batches
+// counted, never collected), best of N. Prints figures; asserts nothing.
 //
 // Each line gives two figures: wall (elapsed time) and cpu (user + system time of every thread of
 // the process, i.e. what the read costs in cores). The parse always runs in the calling thread; a
@@ -81,13 +82,15 @@ std::size_t stream_count(const std::filesystem::path& path, const std::filesyste
   return n;
 }
 
-void zip_events_txt(const std::filesystem::path& file, const std::filesystem::path& zip_path, bool deflate) {
+// `level` is the deflate level (1-9); stored entries ignore it.
+void zip_events_txt(const std::filesystem::path& file, const std::filesystem::path& zip_path, bool deflate, int level) {
   int error = 0;
   zip_t* zip = zip_open(zip_path.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
   if (zip == nullptr) throw std::runtime_error("cannot create " + zip_path.string());
   zip_source_t* source = zip_source_file(zip, file.c_str(), 0, -1);
   const zip_int64_t index = zip_file_add(zip, "events.txt", source, ZIP_FL_OVERWRITE);
-  zip_set_file_compression(zip, static_cast<zip_uint64_t>(index), deflate ? ZIP_CM_DEFLATE : ZIP_CM_STORE, 1);
+  zip_set_file_compression(zip, static_cast<zip_uint64_t>(index), deflate ? ZIP_CM_DEFLATE : ZIP_CM_STORE,
+                           deflate ? static_cast<zip_uint32_t>(level) : 0);
   if (zip_close(zip) != 0) throw std::runtime_error("cannot write " + zip_path.string());
 }
 
@@ -109,6 +112,12 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingFile);
     app.add_option("--repeats", repeats, "runs per figure; the best is printed")->capture_default_str();
     app.add_option("--work-dir", work, "scratch directory (removed afterwards)")->capture_default_str();
+    // Level 6 is the zip tool's, zlib's and Python's zipfile's default, so what a downloaded archive
+    // holds; level 1 (fastest to write) leaves ~25 % more work to the inflater per byte.
+    int zip_level = 6;
+    app.add_option("--zip-level", zip_level, "deflate level of the deflated zip (1-9; 6 is zip's default)")
+        ->check(CLI::Range(1, 9))
+        ->capture_default_str();
     bool bz2 = false;
     app.add_flag("--bz2", bz2, "also a bz2 bag (slow to write and to read: bzip2 runs at ~10-30 MB/s)");
     std::vector<std::string> forms = {"text", "zip", "bag", "cache"};
@@ -175,7 +184,7 @@ int main(int argc, char** argv) {
       // The default (ReaderThread::automatic) is a thread for the deflated entry, none for the stored.
       for (const bool deflate : {true, false}) {
         const auto zip = work / (deflate ? "deflated.zip" : "stored.zip");
-        zip_events_txt(events_txt, zip, deflate);
+        zip_events_txt(events_txt, zip, deflate, zip_level);
         for (const ReaderThread thread : {ReaderThread::off, ReaderThread::on}) {
           std::size_t n = 0;
           double caller_cpu_s = 1e300;
@@ -185,7 +194,7 @@ int main(int argc, char** argv) {
             caller_cpu_s = std::min(caller_cpu_s, thread_cpu_seconds() - begin);
           });
           const bool is_default = (thread == ReaderThread::on) == deflate;
-          const std::string what = std::string(deflate ? "zip (deflated)" : "zip (stored)") + ": events.txt entry" +
+          const std::string what = (deflate ? "zip (deflated " + std::to_string(zip_level) + ")" : std::string("zip (stored)")) + ": events.txt entry" +
                                    (is_default ? " (default)" : "");
           print(what.c_str(), thread == ReaderThread::on ? "yes" : "no", timing, million, megabytes(zip));
           if (thread == ReaderThread::on) {
