@@ -1,5 +1,7 @@
 // Every factor's analytic Jacobian against central differences in the tangent space, the pose
 // manifold's Plus/Minus round trip, and zero residuals at the true states.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "es/core/so3.hpp"
@@ -84,6 +86,27 @@ TEST(ImuFactor, ResidualIsSmallAtTheTrueStates) {
   EXPECT_LT(r.norm(), 0.1);
 }
 
+TEST(ImuFactor, WhitensItsIntervalUntilTheCovarianceChanges) {
+  // The estimator keeps a factor across solves while whitens() holds: a kept factor must evaluate
+  // as a new one, and an interval that grew (a merge) or was re-propagated must not be whitened so.
+  ImuFactorCase c;
+  const ImuFactor kept(&c.pre, c.traj.g_world);
+  EXPECT_TRUE(kept.whitens(&c.pre));
+  ImuPreintegration other = c.pre;
+  EXPECT_FALSE(kept.whitens(&other));  // the same values, another interval
+  const double* blocks[4] = {c.pose_i.data(), c.sb_i.data(), c.pose_j.data(), c.sb_j.data()};
+  Vector15d r_kept, r_new;
+  kept.Evaluate(blocks, r_kept.data(), nullptr);
+  ImuFactor(&c.pre, c.traj.g_world).Evaluate(blocks, r_new.data(), nullptr);
+  EXPECT_EQ(r_kept, r_new);
+  c.pre.repropagate(c.ba * 0.6, c.bg * 0.6);
+  EXPECT_FALSE(kept.whitens(&c.pre));
+  const ImuFactor rebuilt(&c.pre, c.traj.g_world);
+  EXPECT_TRUE(rebuilt.whitens(&c.pre));
+  c.pre.push_back(1e-3, c.traj.accel(c.t1 + 1e-3), c.traj.gyro(c.t1 + 1e-3));
+  EXPECT_FALSE(rebuilt.whitens(&c.pre));
+}
+
 struct ReprojectionCase {
   Eigen::Matrix3d R_bc = so3_exp(Eigen::Vector3d(0.01, -0.02, 0.005));
   Eigen::Vector3d p_bc{0.005, -0.006, 0.03};
@@ -131,6 +154,25 @@ TEST(ReprojectionFactor, ZeroResidualAtTheTruthAndJacobiansMatchNumericDifferent
                                                                       << analytic << "\nnumeric\n"
                                                                       << numeric;
   }
+}
+
+TEST(ReprojectionFactor, ObservesExactlyItsTwoObservations) {
+  // The estimator reuses a factor for a track's observation pair only when observes() holds.
+  const ReprojectionCase c;
+  const auto obs_i = c.observe(c.Pi, c.Qi, {0.2, -0.1}, 0.001);
+  const auto obs_j = c.observe(c.Pj, c.Qj, {-0.05, 0.3}, 0.002);
+  const ReprojectionFactor factor(obs_i, obs_j, c.R_bc, c.p_bc, 200.0 / 1.5);
+  EXPECT_TRUE(factor.observes(obs_i, obs_j));
+  EXPECT_FALSE(factor.observes(obs_j, obs_i));
+  auto moved = obs_j;
+  moved.point.x() = std::nextafter(moved.point.x(), 1.0);
+  EXPECT_FALSE(factor.observes(obs_i, moved));
+  moved = obs_j;
+  moved.velocity.y() += 1e-12;
+  EXPECT_FALSE(factor.observes(obs_i, moved));
+  moved = obs_i;
+  moved.td += 1e-9;
+  EXPECT_FALSE(factor.observes(moved, obs_j));
 }
 
 }  // namespace

@@ -94,7 +94,8 @@ TEST(Marginalization, LinearProblemKeepsTheFullSolution) {
   EXPECT_NEAR(z[0], fz[0], 1e-6);
 }
 
-TEST(Marginalization, LandmarksSharingAPoseGiveTheDenseSchurComplement) {
+// `rows` residuals per factor: 2 takes the marginalizer's two-row (reprojection) path.
+void expect_landmarks_give_the_dense_schur_complement(int rows) {
   // x (3, dropped) is shared by the dropped 1-d blocks l1..l3, which the marginalizer eliminates
   // one by one before x; y, z (2 each) are kept. Brute force: the dense Schur complement of all.
   std::mt19937_64 rng(11);
@@ -113,11 +114,11 @@ TEST(Marginalization, LandmarksSharingAPoseGiveTheDenseSchurComplement) {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(10);
   Marginalizer marginalizer;
   for (const Use& u : uses) {
-    auto f = random_factor(rng, 4, u.na, u.nb);
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(4, 10);
-    Eigen::VectorXd r(4);
+    auto f = random_factor(rng, rows, u.na, u.nb);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, 10);
+    Eigen::VectorXd r(rows);
     using RM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    RM Ja(4, u.na), Jb(4, u.nb);
+    RM Ja(rows, u.na), Jb(rows, u.nb);
     double* jac[2] = {Ja.data(), Jb.data()};
     const double* params[2] = {u.a, u.b};
     f->Evaluate(params, r.data(), jac);
@@ -140,6 +141,12 @@ TEST(Marginalization, LandmarksSharingAPoseGiveTheDenseSchurComplement) {
   EXPECT_LT((prior->J0.transpose() * prior->J0 - A).norm(), 1e-9 * A.norm());
   EXPECT_LT((prior->J0.transpose() * prior->r0 - b).norm(), 1e-9 * b.norm());
 }
+
+TEST(Marginalization, LandmarksSharingAPoseGiveTheDenseSchurComplement) {
+  expect_landmarks_give_the_dense_schur_complement(4);
+}
+
+TEST(Marginalization, TwoRowFactorsGiveTheDenseSchurComplement) { expect_landmarks_give_the_dense_schur_complement(2); }
 
 TEST(FactorPrior, FactorsARankDeficientMatrixAtItsRank) {
   // A = X^T X of rank 5 in 9 dimensions, columns of very different scales; b in its range.

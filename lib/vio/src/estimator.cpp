@@ -20,6 +20,7 @@ namespace {
 // VINS-Mono measures parallax and weighs reprojections in pixels of a virtual 460 px camera.
 constexpr double kVirtualFocal = 460.0;
 constexpr double kPixelSigma = 1.5;
+constexpr double kReprojectionSqrtInfo = kVirtualFocal / kPixelSigma;
 constexpr int kMinTrackedForParallax = 20;
 constexpr double kMinDepth = FeatureManager::kMinDepth;
 // A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
@@ -165,7 +166,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
 
   // Append the frame with an IMU-propagated initial state.
   const int prev = newest();
-  frames_.push_back({frame, td_[0], std::move(pre)});
+  frames_.push_back({frame, td_[0], std::move(pre), nullptr});
   const int k = newest();
   if (prev >= 0) {
     pose_[k] = pose_[prev];
@@ -295,17 +296,43 @@ WindowPoses Estimator::window_poses() const {
   return poses;
 }
 
-template <typename Add>
-void Estimator::add_reprojection_factors(const Track& track, double* inv_depth, Add&& add) {
-  const double sqrt_info = kVirtualFocal / kPixelSigma;
-  const TrackObservation& a = track.observations.front();
-  const ReprojectionFactor::Observation oa{a.point, a.velocity, frames_[a.frame].td};
-  for (std::size_t i = 1; i < track.observations.size(); ++i) {
-    const TrackObservation& b = track.observations[i];
-    const ReprojectionFactor::Observation ob{b.point, b.velocity, frames_[b.frame].td};
-    add(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, sqrt_info),
-        std::vector<double*>{pose_[a.frame].data(), pose_[b.frame].data(), inv_depth, td_.data()});
+ReprojectionFactor::Observation Estimator::observation(const TrackObservation& o) const {
+  return {o.point, o.velocity, frames_[o.frame].td};
+}
+
+ImuFactor& Estimator::imu_factor(int k) {
+  Frame& frame = frames_[k];
+  if (!frame.imu_factor || !frame.imu_factor->whitens(frame.preintegration.get()))
+    frame.imu_factor = std::make_unique<ImuFactor>(frame.preintegration.get(), g_world_);
+  return *frame.imu_factor;
+}
+
+void Estimator::update_factor_cache() {
+  std::vector<TrackFactors> cache;
+  auto old = factor_cache_.begin();
+  for (const auto& [id, track] : features_.tracks()) {
+    if (!FeatureManager::solvable(track)) continue;
+    while (old != factor_cache_.end() && old->id < id) ++old;
+    std::vector<std::unique_ptr<ReprojectionFactor>> previous;
+    if (old != factor_cache_.end() && old->id == id) previous = std::move(old->factors);
+    TrackFactors entry{id, {}};
+    const ReprojectionFactor::Observation oa = observation(track.observations.front());
+    // Observations are only appended or removed, so the factors still valid come in order.
+    std::size_t next = 0;
+    for (std::size_t i = 1; i < track.observations.size(); ++i) {
+      const ReprojectionFactor::Observation ob = observation(track.observations[i]);
+      std::size_t c = next;
+      while (c < previous.size() && !previous[c]->observes(oa, ob)) ++c;
+      if (c < previous.size()) {
+        entry.factors.push_back(std::move(previous[c]));
+        next = c + 1;
+      } else {
+        entry.factors.push_back(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, kReprojectionSqrtInfo));
+      }
+    }
+    cache.push_back(std::move(entry));
   }
+  factor_cache_ = std::move(cache);
 }
 
 void Estimator::optimize() {
@@ -319,10 +346,14 @@ void Estimator::optimize() {
   }
 
   ceres::Problem::Options problem_options;
+  // The problem owns nothing: the manifold and the loss are locals, the reprojection factors are
+  // factor_cache_'s, the IMU factors the frames', and the prior `owned`'s, which outlives the problem.
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   // The one loss shared by all reprojection factors outlives the problem, which does not own it: a
   // window without a solvable track adds none, and a loss the problem was to own leaked (LSan).
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  std::vector<std::unique_ptr<ceres::CostFunction>> owned;
   ceres::HuberLoss huber(1.0);
   // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
   // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
@@ -336,28 +367,32 @@ void Estimator::optimize() {
   problem.AddParameterBlock(td_.data(), 1);
   if (!config_.estimate_td) problem.SetParameterBlockConstant(td_.data());
   if (prior_) {
-    problem.AddResidualBlock(new PriorFactor(prior_), nullptr, prior_->blocks);
+    owned.push_back(std::make_unique<PriorFactor>(prior_));
+    problem.AddResidualBlock(owned.back().get(), nullptr, prior_->blocks);
   } else {
     problem.SetParameterBlockConstant(pose_[0].data());
-    problem.AddResidualBlock(make_acc_bias_prior(), nullptr, speed_bias_[0].data());
+    owned.emplace_back(make_acc_bias_prior());
+    problem.AddResidualBlock(owned.back().get(), nullptr, speed_bias_[0].data());
   }
   for (int k = 1; k <= newest(); ++k) {
     const ImuPreintegration* p = frames_[k].preintegration.get();
     if (!p || p->sum_dt <= 0 || p->sum_dt > 10.0) continue;
-    problem.AddResidualBlock(new ImuFactor(p, g_world_), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
+    problem.AddResidualBlock(&imu_factor(k), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
                              pose_[k].data(), speed_bias_[k].data());
   }
   ceres::LossFunction* loss = &huber;
   // The depths are solved in one contiguous buffer, in track order: Ceres orders the blocks of an
   // elimination group by address, so only a buffer makes that order the same on every run.
+  update_factor_cache();
   const std::vector<Track*> solved_tracks = features_.solvable();
   std::vector<double> inv_depths(solved_tracks.size());
   for (std::size_t i = 0; i < solved_tracks.size(); ++i) inv_depths[i] = solved_tracks[i]->inv_depth;
   for (std::size_t t = 0; t < solved_tracks.size(); ++t) {
-    add_reprojection_factors(*solved_tracks[t], &inv_depths[t],
-                             [&](std::unique_ptr<ReprojectionFactor> factor, const std::vector<double*>& blocks) {
-                               problem.AddResidualBlock(factor.release(), loss, blocks);
-                             });
+    const std::vector<TrackObservation>& obs = solved_tracks[t]->observations;
+    double* anchor = pose_[obs.front().frame].data();
+    for (std::size_t i = 1; i < obs.size(); ++i)
+      problem.AddResidualBlock(factor_cache_[t].factors[i - 1].get(), loss, anchor, pose_[obs[i].frame].data(),
+                               &inv_depths[t], td_.data());
   }
   // The Schur complement eliminates the depths (group 0) and keeps every state block, each in a
   // group of its own so that the reduced system's column order is the window's order. Left to
@@ -499,6 +534,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
   StageClock clock(timing_.marginalization_ms);
   const int W = newest();
   if (initialized_) {
+    const ceres::HuberLoss huber(1.0);
     Marginalizer marginalizer;
     std::map<const double*, double*> rename;
     if (keyframe) {
@@ -511,17 +547,23 @@ void Estimator::marginalize_and_slide(bool keyframe) {
       }
       const ImuPreintegration* p = frames_[1].preintegration.get();
       if (p && p->sum_dt > 0 && p->sum_dt <= 10.0) {
-        marginalizer.add_factor(std::make_unique<ImuFactor>(p, g_world_), nullptr,
+        marginalizer.add_factor(&imu_factor(1), nullptr,
                                 {pose_[0].data(), speed_bias_[0].data(), pose_[1].data(), speed_bias_[1].data()},
                                 {0, 1});
       }
+      // The solve's factors of the tracks anchored on the oldest frame (factor_cache_ holds the
+      // solvable tracks in id order), with one loss that outlives marginalize().
+      update_factor_cache();
+      std::size_t cached = 0;
       for (auto& [id, track] : features_.tracks()) {
-        if (!FeatureManager::solvable(track) || track.observations.front().frame != 0) continue;
-        add_reprojection_factors(track, &track.inv_depth,
-                                 [&](std::unique_ptr<ReprojectionFactor> factor, const std::vector<double*>& blocks) {
-                                   marginalizer.add_factor(std::move(factor), std::make_unique<ceres::HuberLoss>(1.0),
-                                                           blocks, {0, 2});
-                                 });
+        if (!FeatureManager::solvable(track)) continue;
+        const TrackFactors& factors = factor_cache_[cached++];
+        if (track.observations.front().frame != 0) continue;
+        for (std::size_t i = 1; i < track.observations.size(); ++i)
+          marginalizer.add_factor(factors.factors[i - 1].get(), &huber,
+                                  {pose_[0].data(), pose_[track.observations[i].frame].data(), &track.inv_depth,
+                                   td_.data()},
+                                  {0, 2});
       }
       for (int k = 1; k <= W; ++k) {
         rename[pose_[k].data()] = pose_[k - 1].data();
@@ -584,6 +626,7 @@ void Estimator::reset(const std::string& reason, Nanoseconds t) {
   initialized_ = false;
   prior_.reset();
   features_.clear();
+  factor_cache_.clear();
   // Keep the newest frame's IMU continuity; start the window afresh.
   frames_.clear();
   td_[0] = config_.td;

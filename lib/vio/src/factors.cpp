@@ -66,6 +66,7 @@ bool PoseManifold::MinusJacobian(const double* x, double* jacobian) const {
 ImuFactor::ImuFactor(const ImuPreintegration* preintegration, const Eigen::Vector3d& g_world)
     : pre_(preintegration),
       g_world_(g_world),
+      covariance_(preintegration->covariance),
       // Whitening by the Cholesky factor of the information: |L^T r|^2 = r^T cov^-1 r.
       sqrt_info_(Eigen::LLT<Matrix15d>(preintegration->covariance.inverse()).matrixL().transpose()) {}
 

@@ -112,10 +112,21 @@ bool PriorFactor::Evaluate(double const* const* parameters, double* residuals, d
 
 void Marginalizer::add_factor(std::unique_ptr<ceres::CostFunction> factor, std::unique_ptr<ceres::LossFunction> loss,
                               std::vector<double*> blocks, const std::vector<int>& drop) {
+  add_factor(factor.get(), loss.get(), std::move(blocks), drop);
+  entries_.back().owned_factor = std::move(factor);
+  entries_.back().owned_loss = std::move(loss);
+}
+
+void Marginalizer::add_factor(const ceres::CostFunction* factor, const ceres::LossFunction* loss,
+                              std::vector<double*> blocks, const std::vector<int>& drop) {
   for (int index : drop) {
     if (std::find(dropped_.begin(), dropped_.end(), blocks[index]) == dropped_.end()) dropped_.push_back(blocks[index]);
   }
-  entries_.push_back({std::move(factor), std::move(loss), std::move(blocks), nullptr});
+  Entry entry;
+  entry.factor = factor;
+  entry.loss = loss;
+  entry.blocks = std::move(blocks);
+  entries_.push_back(std::move(entry));
 }
 
 bool Marginalizer::add_prior(std::shared_ptr<const MarginalizationPrior> prior,
@@ -328,6 +339,30 @@ void add_factor_entry(const Layout& layout, std::size_t ei, const Marginalizer::
   }
   s.r *= weight;
   for (std::size_t k = 0; k < sizes.size(); ++k) s.Jt[k] = weight * s.J[k].leftCols(tangent_size_of(sizes[k]));
+  if (rows == 2) {
+    // A reprojection: every entry of J_a^T J_b and J_a^T r is a sum of two products, which has one
+    // value in any order, so explicit loops into fixed-capacity blocks give Eigen's products bit
+    // for bit without their dynamic dispatch (the marginalization's ~100 factors per keyframe).
+    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSpeedBiasSize, kSpeedBiasSize>;
+    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSpeedBiasSize, 1>;
+    accumulate(
+        layout, ei,
+        [&](std::size_t a, std::size_t b) {
+          const Eigen::MatrixXd &A = s.Jt[a], &B = s.Jt[b];
+          Small H(A.cols(), B.cols());
+          for (Eigen::Index j = 0; j < B.cols(); ++j)
+            for (Eigen::Index i = 0; i < A.cols(); ++i) H(i, j) = A(0, i) * B(0, j) + A(1, i) * B(1, j);
+          return H;
+        },
+        [&](std::size_t a) {
+          const Eigen::MatrixXd& A = s.Jt[a];
+          SmallVector g(A.cols());
+          for (Eigen::Index i = 0; i < A.cols(); ++i) g(i) = A(0, i) * s.r(0) + A(1, i) * s.r(1);
+          return g;
+        },
+        eq);
+    return;
+  }
   accumulate(
       layout, ei, [&](std::size_t a, std::size_t b) { return s.Jt[a].transpose() * s.Jt[b]; },
       [&](std::size_t a) { return s.Jt[a].transpose() * s.r; }, eq);
@@ -350,31 +385,45 @@ NormalEquations linearize(const std::vector<Marginalizer::Entry>& entries, const
 /// Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl,
 /// with C the leaf's couplings side by side: one product, then scattered into H.
 void eliminate_leaves(NormalEquations& eq) {
+  std::vector<double> c_h;  // an inverse depth's C^T h, reused
   for (const Leaf& leaf : eq.leaves) {
     if (leaf.H.size() == 0) continue;
     const int t = static_cast<int>(leaf.H.rows());
-    Eigen::MatrixXd H_inv;
-    if (t == 1) {
-      H_inv.setConstant(1, 1, leaf.H(0, 0) > 1e-8 ? 1.0 / leaf.H(0, 0) : 0.0);  // an inverse depth
-    } else {
-      H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
-    }
     std::vector<int> column(leaf.offsets.size());
     int width = 0;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       column[i] = width;
       width += static_cast<int>(leaf.coupling[i].cols());
     }
+    if (t == 1) {
+      // An inverse depth: with h = 1 / H_ll, H(r, c) -= (C_r h) C_c and g(r) -= (C_r h) g_l,
+      // straight into H and g, column by column (the products a general C^T H^-1 C forms, without
+      // its matrices: a product with an inner size of 1 is one multiplication in any order).
+      const double h = leaf.H(0, 0) > 1e-8 ? 1.0 / leaf.H(0, 0) : 0.0;
+      c_h.resize(width);
+      for (std::size_t i = 0; i < leaf.offsets.size(); ++i)
+        for (Eigen::Index r = 0; r < leaf.coupling[i].cols(); ++r) c_h[column[i] + r] = leaf.coupling[i](0, r) * h;
+      for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
+        const Eigen::Index wi = leaf.coupling[i].cols();
+        const double* ci_h = &c_h[column[i]];
+        for (Eigen::Index r = 0; r < wi; ++r) eq.g(leaf.offsets[i] + r) -= ci_h[r] * leaf.g(0);
+        for (std::size_t j = 0; j < leaf.offsets.size(); ++j) {
+          const Eigen::MatrixXd& Cj = leaf.coupling[j];
+          for (Eigen::Index c = 0; c < Cj.cols(); ++c) {
+            double* H_col = &eq.H(leaf.offsets[i], leaf.offsets[j] + c);
+            const double cj = Cj(0, c);
+            for (Eigen::Index r = 0; r < wi; ++r) H_col[r] -= ci_h[r] * cj;
+          }
+        }
+      }
+      continue;
+    }
+    const Eigen::MatrixXd H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
     Eigen::MatrixXd C(t, width);
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) C.middleCols(column[i], leaf.coupling[i].cols()) = leaf.coupling[i];
     const Eigen::MatrixXd CT_Hinv = C.transpose() * H_inv;
     Eigen::MatrixXd update(width, width);
-    if (t == 1) {
-      // An inverse depth: an outer product, column by column (a general product is slower at k = 1).
-      for (int c = 0; c < width; ++c) update.col(c) = CT_Hinv.col(0) * C(0, c);
-    } else {
-      update.noalias() = CT_Hinv * C;
-    }
+    update.noalias() = CT_Hinv * C;
     const Eigen::VectorXd g_update = CT_Hinv * leaf.g;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       const int wi = static_cast<int>(leaf.coupling[i].cols());

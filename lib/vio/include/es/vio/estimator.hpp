@@ -19,6 +19,7 @@
 
 #include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
+#include "es/vio/factors.hpp"
 #include "es/vio/feature_manager.hpp"
 #include "es/vio/imu_preintegration.hpp"
 #include "es/vio/initial_sfm.hpp"
@@ -95,6 +96,9 @@ class Estimator {
     FeatureFrame features;
     double td = 0;                                   ///< td when it was added
     std::unique_ptr<ImuPreintegration> preintegration;  ///< from the previous window frame
+    /// The solves' factor of `preintegration`, kept while it still whitens it (its whitening, a
+    /// 15x15 inverse and Cholesky factor, is the costly part of building one).
+    std::unique_ptr<ImuFactor> imu_factor;
   };
 
   int newest() const { return static_cast<int>(frames_.size()) - 1; }
@@ -108,10 +112,11 @@ class Estimator {
   std::vector<GyroInterval> gyro_intervals() const;
   /// The window's body poses as the feature manager reads them.
   WindowPoses window_poses() const;
-  /// Calls add(factor, blocks) for each reprojection factor of `track` (anchor to every later
-  /// observation), with the depth at `inv_depth`: the window solve and the marginalization share it.
-  template <typename Add>
-  void add_reprojection_factors(const Track& track, double* inv_depth, Add&& add);
+  ReprojectionFactor::Observation observation(const TrackObservation& o) const;
+  /// Brings factor_cache_ to the solvable tracks, in id order, reusing the factors still valid.
+  void update_factor_cache();
+  /// Window frame k's IMU factor (k >= 1, with a pre-integration), built anew only when needed.
+  ImuFactor& imu_factor(int k);
   void optimize();
   void hold_gauge(const Eigen::Matrix3d& R0_before, const Eigen::Vector3d& P0_before);
   /// Turns the window about gravity and shifts it so that frame k's yaw and position become those of
@@ -147,6 +152,15 @@ class Estimator {
   std::vector<std::array<double, 9>> speed_bias_;
   std::array<double, 1> td_{};
   std::shared_ptr<MarginalizationPrior> prior_;
+  /// A solvable track's reprojection factors (anchor to each later observation), kept from one
+  /// solve to the next: a factor depends only on its two observations and the extrinsics, so a
+  /// solve rebuilds only the new and changed ones instead of ~1000 (their allocations were ~5 %
+  /// of a frame). By track id.
+  struct TrackFactors {
+    int id = 0;
+    std::vector<std::unique_ptr<ReprojectionFactor>> factors;
+  };
+  std::vector<TrackFactors> factor_cache_;
 
   bool initialized_ = false;
   Nanoseconds newest_t_ = 0;

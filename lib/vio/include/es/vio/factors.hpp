@@ -39,11 +39,15 @@ class ImuFactor : public ceres::SizedCostFunction<15, kPoseSize, kSpeedBiasSize,
   /// (the whitening is computed here, once, rather than at every evaluation).
   ImuFactor(const ImuPreintegration* preintegration, const Eigen::Vector3d& g_world);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// Whether this factor still whitens `p` as a new one would: the same interval, with the
+  /// covariance it was built from (a re-propagation or a merge changes it).
+  bool whitens(const ImuPreintegration* p) const { return pre_ == p && covariance_ == p->covariance; }
 
  private:
   const ImuPreintegration* pre_;
   Eigen::Vector3d g_world_;
-  Matrix15d sqrt_info_;  ///< L^T of the information's Cholesky factor L
+  Matrix15d covariance_;  ///< the pre-integration's when the factor was built
+  Matrix15d sqrt_info_;   ///< L^T of the information's Cholesky factor L
 };
 
 /// Reprojection of a feature anchored in frame i (inverse depth along its normalized ray) into
@@ -56,11 +60,15 @@ class ReprojectionFactor : public ceres::SizedCostFunction<2, kPoseSize, kPoseSi
     Eigen::Vector3d point;     ///< normalized (x, y, 1)
     Eigen::Vector2d velocity;  ///< on the normalized plane, 1/s
     double td;                 ///< time offset the frame's state was stamped with
+    /// Exactly the same values (a factor built from equal observations evaluates bit for bit alike).
+    bool operator==(const Observation& o) const { return point == o.point && velocity == o.velocity && td == o.td; }
   };
   /// `sqrt_information`: scalar weight, focal length / pixel noise.
   ReprojectionFactor(const Observation& i, const Observation& j, const Eigen::Matrix3d& R_body_cam,
                      const Eigen::Vector3d& p_body_cam, double sqrt_information);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// Whether this factor is the one of observations (i, j): it depends on nothing else that varies.
+  bool observes(const Observation& i, const Observation& j) const { return i_ == i && j_ == j; }
 
  private:
   Observation i_, j_;

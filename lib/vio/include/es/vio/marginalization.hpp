@@ -54,6 +54,10 @@ class Marginalizer {
   /// blocks. `loss` may be null. The marginalizer owns both.
   void add_factor(std::unique_ptr<ceres::CostFunction> factor, std::unique_ptr<ceres::LossFunction> loss,
                   std::vector<double*> blocks, const std::vector<int>& drop);
+  /// The same for a factor and a loss (may be null) that the caller keeps alive until
+  /// marginalize() has returned.
+  void add_factor(const ceres::CostFunction* factor, const ceres::LossFunction* loss, std::vector<double*> blocks,
+                  const std::vector<int>& drop);
 
   /// An earlier prior, of which the blocks in `leaving` are dropped (the others are carried over).
   /// Returns whether any of its blocks leaves. With the prior's H0 and g0 it is linearized from them.
@@ -66,8 +70,10 @@ class Marginalizer {
 
   /// One factor or earlier prior held for marginalize() (whose steps, in marginalization.cpp, read it).
   struct Entry {
-    std::unique_ptr<ceres::CostFunction> factor;
-    std::unique_ptr<ceres::LossFunction> loss;
+    const ceres::CostFunction* factor = nullptr;
+    const ceres::LossFunction* loss = nullptr;
+    std::unique_ptr<const ceres::CostFunction> owned_factor;  ///< factor, when the marginalizer owns it
+    std::unique_ptr<const ceres::LossFunction> owned_loss;    ///< loss, likewise
     std::vector<double*> blocks;
     std::shared_ptr<const MarginalizationPrior> prior;  ///< set by add_prior
   };
