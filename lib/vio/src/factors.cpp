@@ -163,11 +163,14 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
   reduce << 1 / z, 0, -cam_j.x() / (z * z), 0, 1 / z, -cam_j.y() / (z * z);
   reduce *= sqrt_info_;
   const Mat3 Rcb_Rj_T = R_bc_.transpose() * Rj.transpose();
+  // Shared by the first pose's and the depth's and td's Jacobians (negating a product's factor
+  // negates the product exactly).
+  const Mat3 Rcb_Rj_T_Ri = Rcb_Rj_T * Ri;
   if (jacobians[0]) {
     Eigen::Map<Eigen::Matrix<double, 2, 7, Eigen::RowMajor>> J(jacobians[0]);
     Eigen::Matrix<double, 3, 6> d;
     d.leftCols<3>() = Rcb_Rj_T;
-    d.rightCols<3>() = -Rcb_Rj_T * Ri * skew(body_i);
+    d.rightCols<3>() = -Rcb_Rj_T_Ri * skew(body_i);
     J.leftCols<6>() = reduce * d;
     J.col(6).setZero();
   }
@@ -179,7 +182,7 @@ bool ReprojectionFactor::Evaluate(double const* const* parameters, double* resid
     J.leftCols<6>() = reduce * d;
     J.col(6).setZero();
   }
-  const Mat3 cam_i_to_cam_j = Rcb_Rj_T * Ri * R_bc_;
+  const Mat3 cam_i_to_cam_j = Rcb_Rj_T_Ri * R_bc_;
   if (jacobians[2]) {
     Eigen::Map<Eigen::Vector2d> J(jacobians[2]);
     J = reduce * cam_i_to_cam_j * pts_i * (-1.0 / (inv_depth * inv_depth));

@@ -246,10 +246,10 @@ struct NormalEquations {
   Eigen::VectorXd g;
 };
 
-/// Adds one entry's normal-equation blocks, H_ab(a, b) = J_a^T J_b and g_a(a) = J_a^T r over its
-/// blocks' tangents, into the leaves' blocks or the dense H and g.
+/// Adds one entry's normal-equation blocks over its blocks' tangents into the leaves' blocks or the
+/// dense H and g: add_H(a, b, dst) does dst += J_a^T J_b, add_g(a, dst) dst += J_a^T r.
 template <class HBlocks, class GBlocks>
-void accumulate(const Layout& layout, std::size_t ei, const HBlocks& H_ab, const GBlocks& g_a, NormalEquations& eq) {
+void accumulate(const Layout& layout, std::size_t ei, const HBlocks& add_H, const GBlocks& add_g, NormalEquations& eq) {
   const std::vector<Block>& blocks = layout.blocks;
   const std::vector<int>& id = layout.ids[ei];
   for (std::size_t a = 0; a < id.size(); ++a) {
@@ -261,21 +261,21 @@ void accumulate(const Layout& layout, std::size_t ei, const HBlocks& H_ab, const
         leaf.H = Eigen::MatrixXd::Zero(ta, ta);
         leaf.g = Eigen::VectorXd::Zero(ta);
       }
-      leaf.H.noalias() += H_ab(a, a);
-      leaf.g.noalias() += g_a(a);
+      add_H(a, a, leaf.H);
+      add_g(a, leaf.g);
       for (std::size_t b = 0; b < id.size(); ++b) {
         if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
         const Block& block_b = blocks[id[b]];
-        leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+        add_H(a, b, leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)));
       }
       continue;
     }
     const int oa = block_a.offset;
-    eq.g.segment(oa, ta).noalias() += g_a(a);
+    add_g(a, eq.g.segment(oa, ta));
     for (std::size_t b = 0; b < id.size(); ++b) {
       const Block& block_b = blocks[id[b]];
       if (block_b.leaf) continue;
-      eq.H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+      add_H(a, b, eq.H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)));
     }
   }
 }
@@ -304,8 +304,11 @@ void add_prior_entry(const Layout& layout, std::size_t ei, const Marginalizer::E
     gp.segment<3>(o) = Jinv.transpose() * gp.segment<3>(o);
   }
   accumulate(
-      layout, ei, [&](std::size_t a, std::size_t b) { return Hp.block(offset[a], offset[b], tangent[a], tangent[b]); },
-      [&](std::size_t a) { return gp.segment(offset[a], tangent[a]); }, eq);
+      layout, ei,
+      [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
+        dst += Hp.block(offset[a], offset[b], tangent[a], tangent[b]);
+      },
+      [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) { dst += gp.segment(offset[a], tangent[a]); }, eq);
 }
 
 /// A factor's Jacobians and residual, reused from one factor to the next.
@@ -341,31 +344,30 @@ void add_factor_entry(const Layout& layout, std::size_t ei, const Marginalizer::
   for (std::size_t k = 0; k < sizes.size(); ++k) s.Jt[k] = weight * s.J[k].leftCols(tangent_size_of(sizes[k]));
   if (rows == 2) {
     // A reprojection: every entry of J_a^T J_b and J_a^T r is a sum of two products, which has one
-    // value in any order, so explicit loops into fixed-capacity blocks give Eigen's products bit
-    // for bit without their dynamic dispatch (the marginalization's ~100 factors per keyframe).
-    using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kSpeedBiasSize, kSpeedBiasSize>;
-    using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kSpeedBiasSize, 1>;
+    // value in any order, so explicit loops straight into the blocks give Eigen's products bit for
+    // bit without their dynamic dispatch (the marginalization's ~100 factors per keyframe).
     accumulate(
         layout, ei,
-        [&](std::size_t a, std::size_t b) {
+        [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
           const Eigen::MatrixXd &A = s.Jt[a], &B = s.Jt[b];
-          Small H(A.cols(), B.cols());
-          for (Eigen::Index j = 0; j < B.cols(); ++j)
-            for (Eigen::Index i = 0; i < A.cols(); ++i) H(i, j) = A(0, i) * B(0, j) + A(1, i) * B(1, j);
-          return H;
+          for (Eigen::Index j = 0; j < B.cols(); ++j) {
+            const double b0 = B(0, j), b1 = B(1, j);
+            for (Eigen::Index i = 0; i < A.cols(); ++i) dst(i, j) += A(0, i) * b0 + A(1, i) * b1;
+          }
         },
-        [&](std::size_t a) {
+        [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) {
           const Eigen::MatrixXd& A = s.Jt[a];
-          SmallVector g(A.cols());
-          for (Eigen::Index i = 0; i < A.cols(); ++i) g(i) = A(0, i) * s.r(0) + A(1, i) * s.r(1);
-          return g;
+          for (Eigen::Index i = 0; i < A.cols(); ++i) dst(i) += A(0, i) * s.r(0) + A(1, i) * s.r(1);
         },
         eq);
     return;
   }
   accumulate(
-      layout, ei, [&](std::size_t a, std::size_t b) { return s.Jt[a].transpose() * s.Jt[b]; },
-      [&](std::size_t a) { return s.Jt[a].transpose() * s.r; }, eq);
+      layout, ei,
+      [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
+        dst.noalias() += s.Jt[a].transpose() * s.Jt[b];
+      },
+      [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) { dst.noalias() += s.Jt[a].transpose() * s.r; }, eq);
 }
 
 NormalEquations linearize(const std::vector<Marginalizer::Entry>& entries, const Layout& layout) {
