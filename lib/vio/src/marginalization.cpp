@@ -112,10 +112,21 @@ bool PriorFactor::Evaluate(double const* const* parameters, double* residuals, d
 
 void Marginalizer::add_factor(std::unique_ptr<ceres::CostFunction> factor, std::unique_ptr<ceres::LossFunction> loss,
                               std::vector<double*> blocks, const std::vector<int>& drop) {
+  add_factor(factor.get(), loss.get(), std::move(blocks), drop);
+  entries_.back().owned_factor = std::move(factor);
+  entries_.back().owned_loss = std::move(loss);
+}
+
+void Marginalizer::add_factor(const ceres::CostFunction* factor, const ceres::LossFunction* loss,
+                              std::vector<double*> blocks, const std::vector<int>& drop) {
   for (int index : drop) {
     if (std::find(dropped_.begin(), dropped_.end(), blocks[index]) == dropped_.end()) dropped_.push_back(blocks[index]);
   }
-  entries_.push_back({std::move(factor), std::move(loss), std::move(blocks), nullptr});
+  Entry entry;
+  entry.factor = factor;
+  entry.loss = loss;
+  entry.blocks = std::move(blocks);
+  entries_.push_back(std::move(entry));
 }
 
 bool Marginalizer::add_prior(std::shared_ptr<const MarginalizationPrior> prior,
@@ -235,10 +246,10 @@ struct NormalEquations {
   Eigen::VectorXd g;
 };
 
-/// Adds one entry's normal-equation blocks, H_ab(a, b) = J_a^T J_b and g_a(a) = J_a^T r over its
-/// blocks' tangents, into the leaves' blocks or the dense H and g.
+/// Adds one entry's normal-equation blocks over its blocks' tangents into the leaves' blocks or the
+/// dense H and g: add_H(a, b, dst) does dst += J_a^T J_b, add_g(a, dst) dst += J_a^T r.
 template <class HBlocks, class GBlocks>
-void accumulate(const Layout& layout, std::size_t ei, const HBlocks& H_ab, const GBlocks& g_a, NormalEquations& eq) {
+void accumulate(const Layout& layout, std::size_t ei, const HBlocks& add_H, const GBlocks& add_g, NormalEquations& eq) {
   const std::vector<Block>& blocks = layout.blocks;
   const std::vector<int>& id = layout.ids[ei];
   for (std::size_t a = 0; a < id.size(); ++a) {
@@ -250,21 +261,21 @@ void accumulate(const Layout& layout, std::size_t ei, const HBlocks& H_ab, const
         leaf.H = Eigen::MatrixXd::Zero(ta, ta);
         leaf.g = Eigen::VectorXd::Zero(ta);
       }
-      leaf.H.noalias() += H_ab(a, a);
-      leaf.g.noalias() += g_a(a);
+      add_H(a, a, leaf.H);
+      add_g(a, leaf.g);
       for (std::size_t b = 0; b < id.size(); ++b) {
         if (b == a) continue;  // no other leaf shares the factor, so every other block is dense
         const Block& block_b = blocks[id[b]];
-        leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+        add_H(a, b, leaf.coupling_to(block_b.offset, ta, tangent_size_of(block_b.size)));
       }
       continue;
     }
     const int oa = block_a.offset;
-    eq.g.segment(oa, ta).noalias() += g_a(a);
+    add_g(a, eq.g.segment(oa, ta));
     for (std::size_t b = 0; b < id.size(); ++b) {
       const Block& block_b = blocks[id[b]];
       if (block_b.leaf) continue;
-      eq.H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)).noalias() += H_ab(a, b);
+      add_H(a, b, eq.H.block(oa, block_b.offset, ta, tangent_size_of(block_b.size)));
     }
   }
 }
@@ -293,8 +304,11 @@ void add_prior_entry(const Layout& layout, std::size_t ei, const Marginalizer::E
     gp.segment<3>(o) = Jinv.transpose() * gp.segment<3>(o);
   }
   accumulate(
-      layout, ei, [&](std::size_t a, std::size_t b) { return Hp.block(offset[a], offset[b], tangent[a], tangent[b]); },
-      [&](std::size_t a) { return gp.segment(offset[a], tangent[a]); }, eq);
+      layout, ei,
+      [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
+        dst += Hp.block(offset[a], offset[b], tangent[a], tangent[b]);
+      },
+      [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) { dst += gp.segment(offset[a], tangent[a]); }, eq);
 }
 
 /// A factor's Jacobians and residual, reused from one factor to the next.
@@ -328,9 +342,32 @@ void add_factor_entry(const Layout& layout, std::size_t ei, const Marginalizer::
   }
   s.r *= weight;
   for (std::size_t k = 0; k < sizes.size(); ++k) s.Jt[k] = weight * s.J[k].leftCols(tangent_size_of(sizes[k]));
+  if (rows == 2) {
+    // A reprojection: every entry of J_a^T J_b and J_a^T r is a sum of two products, which has one
+    // value in any order, so explicit loops straight into the blocks give Eigen's products bit for
+    // bit without their dynamic dispatch (the marginalization's ~100 factors per keyframe).
+    accumulate(
+        layout, ei,
+        [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
+          const Eigen::MatrixXd &A = s.Jt[a], &B = s.Jt[b];
+          for (Eigen::Index j = 0; j < B.cols(); ++j) {
+            const double b0 = B(0, j), b1 = B(1, j);
+            for (Eigen::Index i = 0; i < A.cols(); ++i) dst(i, j) += A(0, i) * b0 + A(1, i) * b1;
+          }
+        },
+        [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) {
+          const Eigen::MatrixXd& A = s.Jt[a];
+          for (Eigen::Index i = 0; i < A.cols(); ++i) dst(i) += A(0, i) * s.r(0) + A(1, i) * s.r(1);
+        },
+        eq);
+    return;
+  }
   accumulate(
-      layout, ei, [&](std::size_t a, std::size_t b) { return s.Jt[a].transpose() * s.Jt[b]; },
-      [&](std::size_t a) { return s.Jt[a].transpose() * s.r; }, eq);
+      layout, ei,
+      [&](std::size_t a, std::size_t b, Eigen::Ref<Eigen::MatrixXd> dst) {
+        dst.noalias() += s.Jt[a].transpose() * s.Jt[b];
+      },
+      [&](std::size_t a, Eigen::Ref<Eigen::VectorXd> dst) { dst.noalias() += s.Jt[a].transpose() * s.r; }, eq);
 }
 
 NormalEquations linearize(const std::vector<Marginalizer::Entry>& entries, const Layout& layout) {
@@ -350,31 +387,45 @@ NormalEquations linearize(const std::vector<Marginalizer::Entry>& entries, const
 /// Step 1: each leaf out of the dense blocks it couples to, H -= C^T Hll^+ C, g -= C^T Hll^+ gl,
 /// with C the leaf's couplings side by side: one product, then scattered into H.
 void eliminate_leaves(NormalEquations& eq) {
+  std::vector<double> c_h;  // an inverse depth's C^T h, reused
   for (const Leaf& leaf : eq.leaves) {
     if (leaf.H.size() == 0) continue;
     const int t = static_cast<int>(leaf.H.rows());
-    Eigen::MatrixXd H_inv;
-    if (t == 1) {
-      H_inv.setConstant(1, 1, leaf.H(0, 0) > 1e-8 ? 1.0 / leaf.H(0, 0) : 0.0);  // an inverse depth
-    } else {
-      H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
-    }
     std::vector<int> column(leaf.offsets.size());
     int width = 0;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       column[i] = width;
       width += static_cast<int>(leaf.coupling[i].cols());
     }
+    if (t == 1) {
+      // An inverse depth: with h = 1 / H_ll, H(r, c) -= (C_r h) C_c and g(r) -= (C_r h) g_l,
+      // straight into H and g, column by column (the products a general C^T H^-1 C forms, without
+      // its matrices: a product with an inner size of 1 is one multiplication in any order).
+      const double h = leaf.H(0, 0) > 1e-8 ? 1.0 / leaf.H(0, 0) : 0.0;
+      c_h.resize(width);
+      for (std::size_t i = 0; i < leaf.offsets.size(); ++i)
+        for (Eigen::Index r = 0; r < leaf.coupling[i].cols(); ++r) c_h[column[i] + r] = leaf.coupling[i](0, r) * h;
+      for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
+        const Eigen::Index wi = leaf.coupling[i].cols();
+        const double* ci_h = &c_h[column[i]];
+        for (Eigen::Index r = 0; r < wi; ++r) eq.g(leaf.offsets[i] + r) -= ci_h[r] * leaf.g(0);
+        for (std::size_t j = 0; j < leaf.offsets.size(); ++j) {
+          const Eigen::MatrixXd& Cj = leaf.coupling[j];
+          for (Eigen::Index c = 0; c < Cj.cols(); ++c) {
+            double* H_col = &eq.H(leaf.offsets[i], leaf.offsets[j] + c);
+            const double cj = Cj(0, c);
+            for (Eigen::Index r = 0; r < wi; ++r) H_col[r] -= ci_h[r] * cj;
+          }
+        }
+      }
+      continue;
+    }
+    const Eigen::MatrixXd H_inv = symmetric_pseudo_inverse(leaf.H, 1e-8);
     Eigen::MatrixXd C(t, width);
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) C.middleCols(column[i], leaf.coupling[i].cols()) = leaf.coupling[i];
     const Eigen::MatrixXd CT_Hinv = C.transpose() * H_inv;
     Eigen::MatrixXd update(width, width);
-    if (t == 1) {
-      // An inverse depth: an outer product, column by column (a general product is slower at k = 1).
-      for (int c = 0; c < width; ++c) update.col(c) = CT_Hinv.col(0) * C(0, c);
-    } else {
-      update.noalias() = CT_Hinv * C;
-    }
+    update.noalias() = CT_Hinv * C;
     const Eigen::VectorXd g_update = CT_Hinv * leaf.g;
     for (std::size_t i = 0; i < leaf.offsets.size(); ++i) {
       const int wi = static_cast<int>(leaf.coupling[i].cols());
