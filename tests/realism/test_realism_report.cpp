@@ -23,7 +23,7 @@ TEST(RealismReport, TranslationTwinsMeetTheTargets) {
     EXPECT_EQ(result.twin_motion, "replay") << which.sample;
     for (const auto& row : result.rows) {
       const bool region = row.name.rfind("region size", 0) == 0;
-      EXPECT_GE(row.ratio(), region ? 0.3 : cases.target_low) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
+      EXPECT_GE(row.ratio(), region ? 0.35 : cases.target_low) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
       EXPECT_LE(row.ratio(), cases.target_high) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
     }
     EXPECT_EQ(result.picture.cols, 2 * 2 * 240 + 8);

@@ -200,3 +200,53 @@ TEST(EventSimulator, HotPixelsFireAtTheirRateOnTopOfTheBackground) {
   std::mt19937_64 rng2(5);
   EXPECT_TRUE(es::sim::EventSimulator(w, h, none, rng2).hot_pixels().empty());
 }
+
+TEST(EventSimulator, RefractorySpreadHasTheConfiguredMeanAndSpread) {
+  // Per-pixel periods of a DAVIS240C-sized array: sample mean and sd within 5 standard errors of
+  // the configured ones, and the thresholds and hot pixels the same as without the spread.
+  es::sim::EventSettings s = with_noise(0.05, 4, 100);
+  s.contrast_sigma = 0.02;
+  s.refractory = 1'800'000;
+  es::sim::EventSettings without = s;
+  s.refractory_sigma = 150'000;
+  std::mt19937_64 rng_a(5), rng_b(5);
+  es::sim::EventSimulator sensor(240, 180, s, rng_a), plain(240, 180, without, rng_b);
+  const auto& periods = sensor.refractory_periods();
+  ASSERT_EQ(periods.size(), 240u * 180u);
+  EXPECT_TRUE(plain.refractory_periods().empty());
+  const double n = static_cast<double>(periods.size());
+  double sum = 0, squares = 0;
+  for (es::Nanoseconds p : periods) sum += static_cast<double>(p);
+  const double mean = sum / n;
+  for (es::Nanoseconds p : periods) squares += (static_cast<double>(p) - mean) * (static_cast<double>(p) - mean);
+  const double sd = std::sqrt(squares / (n - 1));
+  EXPECT_NEAR(mean, 1.8e6, 5 * 1.5e5 / std::sqrt(n));
+  EXPECT_NEAR(sd, 1.5e5, 5 * 1.5e5 / std::sqrt(2 * (n - 1)));
+  EXPECT_EQ(sensor.thresholds_on(), plain.thresholds_on());
+  EXPECT_EQ(sensor.thresholds_off(), plain.thresholds_off());
+  EXPECT_EQ(sensor.hot_pixels(), plain.hot_pixels());
+}
+
+TEST(EventSimulator, EachPixelKeepsItsOwnRefractoryPeriod) {
+  // Background activity far faster than the periods (1 ms +- 0.3 ms): no pixel fires twice within
+  // its own period, and some pixels fire closer than the mean period (the spread is used).
+  es::sim::EventSettings s = with_noise(20000, 0, 0);
+  s.refractory = 1'000'000;
+  s.refractory_sigma = 300'000;
+  const int w = 8, h = 8;
+  std::mt19937_64 rng(13);
+  es::sim::EventSimulator sensor(w, h, s, rng);
+  sensor.reset(std::vector<float>(static_cast<std::size_t>(w * h), 0.0f), 0);
+  es::Events events;
+  for (int k = 1; k <= 200; ++k) sensor.step(std::vector<float>(static_cast<std::size_t>(w * h), 0.0f), k * 1'000'000LL, events);
+  std::vector<es::Nanoseconds> last(static_cast<std::size_t>(w * h), -1'000'000'000LL);
+  es::Nanoseconds shortest = 1'000'000'000LL;
+  for (const es::Event& e : events) {
+    const std::size_t i = static_cast<std::size_t>(e.y * w + e.x);
+    ASSERT_GE(e.t - last[i], sensor.refractory_periods()[i]) << "pixel " << e.x << "," << e.y << " at " << e.t;
+    if (last[i] > 0) shortest = std::min(shortest, e.t - last[i]);
+    last[i] = e.t;
+  }
+  EXPECT_GT(events.size(), 5000u);
+  EXPECT_LT(shortest, 900'000);
+}

@@ -117,12 +117,17 @@ SimConfig load_sim_config(const std::filesystem::path& path, std::optional<std::
   // Sensor effects (events, APS, IMU timing): the settings of the DAVIS240C model, in one block.
   const YAML::Node events = root["events"];
   io::yaml_check_keys(file, events,
-                      {"contrast_on", "contrast_off", "contrast_sigma", "refractory_s", "noise_rate_hz", "hot_pixels", "hot_pixel_rate_hz"},
+                      {"contrast_on", "contrast_off", "contrast_sigma", "refractory_s", "noise_rate_hz", "hot_pixels", "hot_pixel_rate_hz",
+                       "refractory_sigma_s"},
                       "events");
   c.events.contrast_on = positive(file, events, "contrast_on", c.events.contrast_on);
   c.events.contrast_off = positive(file, events, "contrast_off", c.events.contrast_off);
   c.events.contrast_sigma = non_negative(file, events, "contrast_sigma", 0.02);
-  c.events.refractory = from_seconds(non_negative(file, events, "refractory_s", 1e-4));
+  // The refractory period as the real ECD windows show it (../shared/ecd_event_samples, all six:
+  // no pixel's two events closer than 1.3 ms; the share of intervals reaches half its plateau at
+  // 1.6-2.1 ms, 1.8 ms in the median sample, over a rise of ~0.4 ms from 10 % to 90 %).
+  c.events.refractory = from_seconds(non_negative(file, events, "refractory_s", 1.8e-3));
+  c.events.refractory_sigma = from_seconds(non_negative(file, events, "refractory_sigma_s", 0.15e-3));
   c.events.noise_rate_hz = non_negative(file, events, "noise_rate_hz", 0.05);
   // A few pixels that fire on their own. The real ECD windows (../shared/ecd_event_samples) show
   // no pixel above ~110 events/s over 106 ms of shapes_rotation, so they stay at 100 Hz.

@@ -28,6 +28,13 @@ EventSimulator::EventSimulator(int width, int height, const EventSettings& setti
     if (std::find(hot_.begin(), hot_.end(), i) == hot_.end()) hot_.push_back(i);
   }
   hot_rng_.seed(rng());
+  // Drawn last, from a stream of their own, so that without a spread nothing else changes.
+  if (settings.refractory_sigma > 0) {
+    std::mt19937_64 refractory_rng(rng());
+    std::normal_distribution<double> period(static_cast<double>(settings.refractory), static_cast<double>(settings.refractory_sigma));
+    refractory_.resize(n);
+    for (Nanoseconds& r : refractory_) r = std::max<Nanoseconds>(0, std::llround(period(refractory_rng)));
+  }
 }
 
 void EventSimulator::reset(const std::vector<float>& log_image, Nanoseconds t) {
@@ -101,8 +108,9 @@ void EventSimulator::add_noise(Nanoseconds t_to, Events& out) {
 void EventSimulator::apply_refractory(Events& events, std::size_t first) {
   auto kept = events.begin() + static_cast<std::ptrdiff_t>(first);
   for (auto e = kept; e != events.end(); ++e) {
-    Nanoseconds& last = last_event_[static_cast<std::size_t>(e->y) * static_cast<std::size_t>(width_) + e->x];
-    if (e->t - last < settings_.refractory) continue;
+    const std::size_t i = static_cast<std::size_t>(e->y) * static_cast<std::size_t>(width_) + e->x;
+    Nanoseconds& last = last_event_[i];
+    if (e->t - last < (refractory_.empty() ? settings_.refractory : refractory_[i])) continue;
     last = e->t;
     *kept++ = *e;
   }

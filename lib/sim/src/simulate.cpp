@@ -281,8 +281,8 @@ void write_sequence_files(const SimConfig& config, const SimResult& result, cons
   }
   const auto& e = config.events;
   j["events"] = {{"contrast_on", e.contrast_on},   {"contrast_off", e.contrast_off}, {"contrast_sigma", e.contrast_sigma},
-                 {"refractory_s", to_seconds(e.refractory)}, {"noise_rate_hz", e.noise_rate_hz}, {"hot_pixels", e.hot_pixels},
-                 {"hot_pixel_rate_hz", e.hot_pixel_rate_hz}};
+                 {"refractory_s", to_seconds(e.refractory)}, {"refractory_sigma_s", to_seconds(e.refractory_sigma)},
+                 {"noise_rate_hz", e.noise_rate_hz},         {"hot_pixels", e.hot_pixels},     {"hot_pixel_rate_hz", e.hot_pixel_rate_hz}};
   j["images"] = {{"rate_hz", config.image_rate_hz}, {"exposure_s", config.image_exposure_s}};
   j["sampling"] = {{"max_log_change", config.max_log_change}, {"min_dt_s", config.min_dt_s}, {"max_dt_s", config.max_dt_s}};
   j["blackout"] = nlohmann::json::array();

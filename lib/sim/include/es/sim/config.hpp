@@ -8,8 +8,8 @@
 //              rotation_amplitude_deg, f_start_hz, f_end_hz, ramp_s}
 //          or {type: replay, file: PATH, knot_spacing_s, smoothing}; PATH relative to the config,
 //             or starting with "${ES_SHARED_DIR}" or "shared:" for es::shared_dir()
-//   events:   {contrast_on, contrast_off, contrast_sigma, refractory_s, noise_rate_hz, hot_pixels,
-//              hot_pixel_rate_hz}
+//   events:   {contrast_on, contrast_off, contrast_sigma, refractory_s, refractory_sigma_s,
+//              noise_rate_hz, hot_pixels, hot_pixel_rate_hz}
 //   sampling: {max_log_change (fraction of the smaller mean threshold), min_dt_s, max_dt_s}
 //   images:   {rate_hz, exposure_s}
 //   imu:      {rate_hz, acc_n, gyr_n, acc_w, gyr_w, noise, time_offset_s (default: the sensor's

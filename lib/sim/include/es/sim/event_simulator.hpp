@@ -6,7 +6,9 @@
 // microsecond. Background activity adds Poisson noise on every pixel, and a few hot pixels fire at
 // a high constant rate (Poisson too), as on the DAVIS240C. A pixel that fired less than the
 // refractory period ago drops the event, whatever made it (its reference still steps, as the
-// hardware's reset does).
+// hardware's reset does). The refractory period has a per-pixel spread (normal, refractory_sigma,
+// clipped at 0), as the DAVIS's reset transistors do: the real ECD windows show no pixel firing
+// twice within 1.3 ms and the share of a pixel's intervals rising over 1.4-2.2 ms.
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -19,7 +21,8 @@ struct EventSettings {
   double contrast_on = 0.2;     ///< mean ON threshold, log intensity
   double contrast_off = 0.2;    ///< mean OFF threshold
   double contrast_sigma = 0.0;  ///< per-pixel spread of both thresholds (normal, clipped at 0.01)
-  Nanoseconds refractory = 0;   ///< minimum time between two events of one pixel
+  Nanoseconds refractory = 0;   ///< minimum time between two events of one pixel (the mean over pixels)
+  Nanoseconds refractory_sigma = 0;  ///< per-pixel spread of the refractory period (normal, clipped at 0)
   double noise_rate_hz = 0.0;   ///< background-activity events per pixel per second
   int hot_pixels = 0;           ///< pixels (drawn at random, distinct) that fire on their own
   double hot_pixel_rate_hz = 0; ///< events per second of each hot pixel
@@ -28,7 +31,7 @@ struct EventSettings {
 class EventSimulator {
  public:
   /// Draws the per-pixel thresholds from `rng` (width * height of them, ON then OFF per pixel),
-  /// then the hot pixels.
+  /// then the hot pixels, then (with refractory_sigma > 0) the seed of the refractory periods.
   EventSimulator(int width, int height, const EventSettings& settings, std::mt19937_64& rng);
 
   /// Sets every pixel's reference to `log_image` at time t (no events).
@@ -55,6 +58,8 @@ class EventSimulator {
   const std::vector<int>& hot_pixels() const { return hot_; }
   const std::vector<double>& thresholds_on() const { return on_; }
   const std::vector<double>& thresholds_off() const { return off_; }
+  /// Each pixel's refractory period (ns); empty without a spread (every pixel's is `refractory`).
+  const std::vector<Nanoseconds>& refractory_periods() const { return refractory_; }
 
  private:
   int width_, height_;
@@ -63,6 +68,7 @@ class EventSimulator {
   std::vector<double> on_, off_, reference_;
   std::vector<float> previous_;
   std::vector<Nanoseconds> last_event_;
+  std::vector<Nanoseconds> refractory_;  ///< per pixel, with refractory_sigma > 0 only
   Nanoseconds t_previous_ = 0;
   std::vector<int> hot_;
   double next_noise_s_ = 0;  ///< time of the next background event, seconds
