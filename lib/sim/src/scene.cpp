@@ -24,6 +24,14 @@ constexpr double kLensBlurPx = 1.5;
 constexpr double kShapeSpacingM = 0.55;  // at distance_m 1.5, scaling with it
 // Prints: the unsharp mask of the photographs (sigma in texels, amount).
 constexpr double kPrintSharpenSigma = 3.0, kPrintSharpenAmount = 1.5;
+// Photographic prints: their fine detail (sd of the image less its Gaussian blur of
+// kPrintDetailSigma texels, grey levels of 255). The sharpened sample photographs give 13-58 (the
+// poster's first eight: fur and foliage against fruit and sky), so some prints fired as solid
+// patches and others not at all, where the real poster window shows edges spread over the whole
+// view (DEVELOPERS.md, "The realism report's region size"). Not on the boxes' and desk's prints:
+// there it costs CPU the boxes and dynamic twins do not have (their 60 s renders are at the 120 s
+// target).
+constexpr double kPrintDetailGrey = 30.0, kPrintDetailSigma = 4.0;
 // Boxes: the size of the prints that cover their faces (metres).
 constexpr double kBoxPrintM = 0.5;
 using Rng = std::mt19937_64;
@@ -122,7 +130,8 @@ const cv::Mat1b& photo(int index) {
 
 // A random crop of a random photograph scaled to w x h (covering it, aspect kept). `crisp`
 // (photographic prints): sharpened and its grey levels stretched to [lo, hi]; otherwise (prints on
-// cardboard, carpets, walls) the photograph's own grey levels, lo and hi unused.
+// cardboard, carpets, walls) the photograph's own grey levels, lo and hi unused. A crisp print's
+// fine detail is then brought to kPrintDetailGrey (equalize_print_detail).
 cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, bool crisp) {
   const double max_zoom = 1.6;
   const cv::Mat1b& source = photo(static_cast<int>(uniform(rng, 0, kPhotoCount)) % kPhotoCount);
@@ -146,6 +155,7 @@ cv::Mat1b photo_crop(Rng& rng, int w, int h, double lo, double hi, bool crisp) {
   double a = 0, b = 0;
   cv::minMaxLoc(out, &a, &b);
   out.convertTo(out, CV_8U, (hi - lo) * 255.0 / std::max(1.0, b - a), lo * 255.0 - a * (hi - lo) * 255.0 / std::max(1.0, b - a));
+  equalize_print_detail(out, kPrintDetailGrey, kPrintDetailSigma);
   return out;
 }
 
@@ -412,6 +422,18 @@ double harmonic_sum(const std::vector<MovingBody::Harmonic>& terms, double t) {
 }
 
 }  // namespace
+
+void equalize_print_detail(cv::Mat1b& image, double target_sd, double sigma_texels) {
+  cv::Mat1f value, soft;
+  image.convertTo(value, CV_32F);
+  cv::GaussianBlur(value, soft, cv::Size(0, 0), sigma_texels);
+  cv::Scalar mean_detail, sd_detail;
+  cv::meanStdDev(value - soft, mean_detail, sd_detail);
+  const double gain = std::clamp(target_sd / std::max(1e-3, sd_detail[0]), 0.4, 2.5);
+  const double mean = cv::mean(value)[0];
+  value = (value - mean) * gain + mean;
+  value.convertTo(image, CV_8U);  // rounded, saturated
+}
 
 void MovingBody::pose(double t_s, Eigen::Matrix3d& R, Eigen::Vector3d& p) const {
   R = so3_exp(Eigen::Vector3d::UnitZ() * (rest_yaw + harmonic_sum(yaw, t_s)));

@@ -78,4 +78,9 @@ BuiltScene build_scene(const SceneSettings& settings, std::uint64_t seed);
 /// Builds the pyramid of a level-0 log-intensity image.
 Texture make_texture(cv::Mat1f level0, double texel_m);
 
+/// Scales the grey levels of a print about their mean so that its fine detail (the image less its
+/// Gaussian blur of sigma_texels; its sd) becomes target_sd, the gain held to [0.4, 2.5]; rounded
+/// and saturated to 8 bits.
+void equalize_print_detail(cv::Mat1b& image, double target_sd, double sigma_texels);
+
 }  // namespace es::sim
