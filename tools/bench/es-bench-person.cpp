@@ -3,16 +3,28 @@
 // frame a ray cast of the twin's scene (--config, the es-sim configuration that rendered SEQ_DIR,
 // from its start) at the true camera pose tells which features, and which tracks the epipolar and
 // the static-scene checks dropped, lie within 2 px of a moving body. The estimator never sees this truth. Nothing is asserted.
+// It also measures the tracks' drift, the front end's yardstick: the 3-D point the ray cast gives at a
+// track's first observation (a static surface, away from a depth edge), projected with the true poses
+// into its later frames (where it is not occluded), against where the track is; by the frames since
+// the first observation, and split along the true image's gradient (across the edge) and along the
+// edge. A track "slides" when it is off by more than 1 px, on an edge (structure tensor's eigenvalues
+// 10:1 or more), and at least twice as far along the edge as across it.
+// The drift's signed step per frame, by time bin, says whether the tracks slip one way (a turn the
+// gyroscope does not see); --drift-shift-ms scores against the poses that much later (a timing probe).
 //   es-bench-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--seconds S] [--bin S]
+//                   [--vio FILE] [--drift-shift-ms MS]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Eigenvalues>
 
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
@@ -34,19 +46,59 @@ struct Bin {
   double speed = 0, turn = 0;                 // true camera speed m/s and rate rad/s
 };
 
+// Where the ray through the undistorted normalized point `x` (camera frame) first meets one of the
+// frame's rectangles: depth (z) of the hit and the rectangle's index; false for the background.
+bool ray_cast(const es::sim::Renderer::Frame& frame, const Eigen::Vector2d& x, double& depth, std::uint8_t& surface) {
+  const Eigen::Vector3d ray(x.x(), x.y(), 1.0);
+  double best = std::numeric_limits<double>::max();
+  bool hit = false;
+  for (std::size_t k = 0; k < frame.rects.size(); ++k) {
+    const auto& b = frame.bounds;
+    if (!(x.x() >= b.min_x[k] && x.x() <= b.max_x[k] && x.y() >= b.min_y[k] && x.y() <= b.max_y[k])) continue;
+    const auto& r = frame.rects[k];
+    double t = 0, u = 0, v = 0, denom = 0;
+    if (!es::sim::Renderer::hit(r, ray, best, t, u, v, denom)) continue;
+    best = t;
+    surface = r.id;
+    hit = true;
+  }
+  depth = best;
+  return hit;
+}
+
+// The track's truth: the world point of its first observation (none if that was on a body, the
+// background or a depth edge) and its drift at its newest observation.
+struct TrackTruth {
+  bool usable = false;
+  Eigen::Vector3d X = Eigen::Vector3d::Zero();
+  int last_age = 0;
+  bool last_scored = false, last_slides = false;
+  double last_drift = 0;
+  Eigen::Vector2d last_d = Eigen::Vector2d::Zero();  // signed drift at the newest scored observation
+  int last_scored_age = 0;
+};
+
+// The drift figures of one group of observations.
+struct DriftBin {
+  std::vector<double> drift, across, along;
+  int sliding = 0, on_edge = 0, off_1px_on_edge = 0;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return es::run_tool("es-bench-person", [&] {
     CLI::App app{"Counts the tracks on the twin's moving bodies, and those the epipolar check drops"};
     std::string sequence_dir, config_file, vio_file, frames_kind = "events";
-    double seconds = 0, bin_s = 2;
+    double seconds = 0, bin_s = 2, shift_ms = 0;
     app.add_option("SEQ_DIR", sequence_dir, "a twin rendered by es-sim from --config, from its start")->required();
     app.add_option("--config", config_file, "the es-sim configuration of the twin")->required();
     app.add_option("--frames", frames_kind, "events (accumulated) or images")->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
     app.add_option("--seconds", seconds, "only the first S seconds of frames (default: all)");
     app.add_option("--bin", bin_s, "seconds per printed row");
+    app.add_option("--drift-shift-ms", shift_ms,
+                   "score the drift against the true poses this much after each frame's time (a timing probe)");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const es::vio::RunSettings settings =
@@ -63,6 +115,14 @@ int main(int argc, char** argv) {
     // The static-scene check's distance from where a static point could be (px), and its excess
     // over the allowance, for tracks on a body and off it.
     std::vector<double> off[2], excess[2];
+    std::map<int, TrackTruth> truths;
+    const int kAgeBins = 5;
+    const int age_edges[kAgeBins] = {1, 2, 4, 8, 16};  // frames since the first observation: 1, 2-3, 4-7, 8-15, 16+
+    DriftBin drift_bins[kAgeBins];
+    int occluded = 0, unusable_first = 0, usable_first = 0;
+    // The drift's signed step from one frame to the next (px, raw x and y), by time bin: a front end
+    // whose tracks all slip one way tells the estimator of a turn that is not there.
+    std::vector<std::vector<double>> step_x, step_y;
     es::vio::RunOptions options;
     options.max_seconds = seconds;
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
@@ -110,6 +170,97 @@ int main(int argc, char** argv) {
         off[k_body].push_back(check.off_px);
         excess[k_body].push_back(check.off_px - check.allowed_px);
       }
+      // Drift against the truth.
+      const es::PinholeRadtan& cam = config.camera;
+      const double t_drift = t + 1e-3 * shift_ms;
+      const std::size_t k_bin = k;
+      const auto drift_state = shift_ms == 0 ? state : motion.state(t_drift);
+      es::sim::Renderer::Frame drift_frame_storage;
+      if (shift_ms != 0) renderer.prepare(drift_state.R, drift_state.p, drift_frame_storage, t_drift + config.start_s);
+      const es::sim::Renderer::Frame& drift_frame = shift_ms == 0 ? frame : drift_frame_storage;
+      for (const auto& f : features.features) {
+        if (f.track_length == 1) {
+          TrackTruth truth;
+          const Eigen::Vector2d x = cam.pixel_to_normalized(f.pixel);
+          double depth = 0;
+          std::uint8_t surface = es::sim::Renderer::kNoSurface;
+          bool ok = ray_cast(drift_frame, x, depth, surface) && built.scene.rects[surface].body < 0;
+          // Away from a depth edge: the ray casts 1.5 px either side agree within 5 %.
+          for (const Eigen::Vector2d& o : {Eigen::Vector2d(1.5, 0), Eigen::Vector2d(-1.5, 0), Eigen::Vector2d(0, 1.5),
+                                           Eigen::Vector2d(0, -1.5)}) {
+            double d2 = 0;
+            std::uint8_t s2 = 0;
+            if (!ok) break;
+            ok = ray_cast(drift_frame, cam.pixel_to_normalized(f.pixel + o), d2, s2) && std::abs(d2 - depth) < 0.05 * depth;
+          }
+          if (ok) {
+            truth.usable = true;
+            truth.X = drift_state.R * (depth * Eigen::Vector3d(x.x(), x.y(), 1.0)) + drift_state.p;
+            ++usable_first;
+          } else {
+            ++unusable_first;
+          }
+          truths[f.id] = truth;
+          continue;
+        }
+        auto it = truths.find(f.id);
+        if (it == truths.end() || !it->second.usable) continue;
+        TrackTruth& truth = it->second;
+        const int age = f.track_length - 1;
+        truth.last_age = age;
+        truth.last_scored = false;
+        const Eigen::Vector3d Xc = drift_state.R.transpose() * (truth.X - drift_state.p);
+        if (Xc.z() < 0.05) continue;
+        const Eigen::Vector2d expected = cam.project(Xc);
+        double depth = 0;
+        std::uint8_t surface = 0;
+        if (!ray_cast(drift_frame, Xc.head<2>() / Xc.z(), depth, surface) || std::abs(depth - Xc.z()) > 0.02 * Xc.z()) {
+          ++occluded;
+          continue;
+        }
+        const Eigen::Vector2d d = f.pixel - expected;
+        // The true image's structure tensor over 5x5 pixels around the expected place (central
+        // differences of the rendered log intensity).
+        const int cx = static_cast<int>(std::lround(expected.x())), cy = static_cast<int>(std::lround(expected.y()));
+        if (cx < 3 || cy < 3 || cx >= w - 3 || cy >= h - 3) continue;
+        float L[7][7];
+        for (int y = 0; y < 7; ++y)
+          for (int x = 0; x < 7; ++x) {
+            std::uint8_t s2 = 0;
+            const int px = cx - 3 + x, py = cy - 3 + y;
+            L[y][x] = renderer.shade(drift_frame, renderer.tile_mask(drift_frame, renderer.tile_of(px, py)), px, py, s2);
+          }
+        Eigen::Matrix2d J = Eigen::Matrix2d::Zero();
+        for (int y = 1; y < 6; ++y)
+          for (int x = 1; x < 6; ++x) {
+            const Eigen::Vector2d g(0.5 * (L[y][x + 1] - L[y][x - 1]), 0.5 * (L[y + 1][x] - L[y - 1][x]));
+            J += g * g.transpose();
+          }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(J);
+        const Eigen::Vector2d normal = eig.eigenvectors().col(1), tangent = eig.eigenvectors().col(0);
+        const bool edge = eig.eigenvalues()(1) > 10.0 * std::max(eig.eigenvalues()(0), 0.0) && eig.eigenvalues()(1) > 0;
+        int age_bin = kAgeBins - 1;
+        while (age_bin > 0 && age < age_edges[age_bin]) --age_bin;
+        DriftBin& db = drift_bins[age_bin];
+        const double across = std::abs(d.dot(normal)), along = std::abs(d.dot(tangent));
+        db.drift.push_back(d.norm());
+        db.across.push_back(across);
+        db.along.push_back(along);
+        const bool slides = edge && d.norm() > 1.0 && along > 2.0 * across;
+        db.on_edge += edge;
+        db.off_1px_on_edge += edge && d.norm() > 1.0;
+        db.sliding += slides;
+        if (truth.last_scored_age == age - 1) {
+          if (step_x.size() <= k_bin) step_x.resize(k_bin + 1), step_y.resize(k_bin + 1);
+          step_x[k_bin].push_back(d.x() - truth.last_d.x());
+          step_y[k_bin].push_back(d.y() - truth.last_d.y());
+        }
+        truth.last_scored = true;
+        truth.last_slides = slides;
+        truth.last_drift = d.norm();
+        truth.last_d = d;
+        truth.last_scored_age = age;
+      }
       b.speed += state.v.norm();
       b.turn += state.omega_cam().norm();
     };
@@ -155,6 +306,52 @@ int main(int argc, char** argv) {
                 << off[k_body].size() << " checks, off px median " << quantile(off[k_body], 0.5) << ", 90 % "
                 << quantile(off[k_body], 0.9) << ", 99 % " << quantile(off[k_body], 0.99) << "; excess over allowance median "
                 << quantile(excess[k_body], 0.5) << ", 90 % " << quantile(excess[k_body], 0.9) << "\n";
+    }
+    std::cout << "drift against the truth (px; tracks whose first observation lies on a static surface away from a depth edge: "
+              << usable_first << " of " << usable_first + unusable_first << "; " << occluded
+              << " observations occluded, not scored)\n";
+    std::cout << "  frames since first   observations  median    90 %  across median  along median  on edge %  slides % (of those > 1 px on an edge)\n";
+    const char* age_labels[kAgeBins] = {"1", "2-3", "4-7", "8-15", "16+"};
+    DriftBin total;
+    for (int k = 0; k < kAgeBins; ++k) {
+      const DriftBin& db = drift_bins[k];
+      total.drift.insert(total.drift.end(), db.drift.begin(), db.drift.end());
+      total.across.insert(total.across.end(), db.across.begin(), db.across.end());
+      total.along.insert(total.along.end(), db.along.begin(), db.along.end());
+      total.on_edge += db.on_edge, total.off_1px_on_edge += db.off_1px_on_edge, total.sliding += db.sliding;
+    }
+    auto drift_row = [&](const std::string& label, const DriftBin& db) {
+      const double n = std::max<double>(1, static_cast<double>(db.drift.size()));
+      std::cout << std::setw(20) << label << std::setw(15) << db.drift.size() << std::setprecision(2) << std::setw(8)
+                << quantile(db.drift, 0.5) << std::setw(8) << quantile(db.drift, 0.9) << std::setw(15)
+                << quantile(db.across, 0.5) << std::setw(14) << quantile(db.along, 0.5) << std::setprecision(1)
+                << std::setw(11) << 100.0 * db.on_edge / n << std::setw(10)
+                << (db.off_1px_on_edge > 0 ? 100.0 * db.sliding / db.off_1px_on_edge : 0.0) << "\n";
+    };
+    for (int k = 0; k < kAgeBins; ++k) drift_row(age_labels[k], drift_bins[k]);
+    drift_row("all", total);
+    // Per track, at its newest scored observation.
+    std::vector<double> final_drift;
+    int tracks_sliding = 0;
+    double length_sum = 0;
+    for (const auto& [id, truth] : truths) {
+      if (!truth.usable || !truth.last_scored) continue;
+      final_drift.push_back(truth.last_drift);
+      tracks_sliding += truth.last_slides;
+      length_sum += truth.last_age + 1;
+    }
+    const double tracks = std::max<double>(1, static_cast<double>(final_drift.size()));
+    std::cout << "  per track at its last observation: " << final_drift.size() << " tracks, mean length "
+              << std::setprecision(2) << length_sum / tracks << ", drift median " << quantile(final_drift, 0.5)
+              << ", 90 % " << quantile(final_drift, 0.9) << ", sliding along an edge " << std::setprecision(1)
+              << 100.0 * tracks_sliding / tracks << " %\n";
+    std::cout << "  the drift's step per frame (px, signed, tracks scored in consecutive frames), by bin: median x, y; mean x, y\n";
+    for (std::size_t k = 0; k < step_x.size(); ++k) {
+      const double n = std::max<double>(1, static_cast<double>(step_x[k].size()));
+      double mx = 0, my = 0;
+      for (std::size_t i = 0; i < step_x[k].size(); ++i) mx += step_x[k][i], my += step_y[k][i];
+      std::cout << std::setprecision(3) << std::setw(8) << k * bin_s << std::setw(10) << quantile(step_x[k], 0.5)
+                << std::setw(10) << quantile(step_y[k], 0.5) << std::setw(10) << mx / n << std::setw(10) << my / n << "\n";
     }
     std::cout << "reinitializations " << result.stats.reinitializations << ", initialized at "
               << result.stats.initialized_at_s << " s\n";

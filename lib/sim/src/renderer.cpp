@@ -151,14 +151,8 @@ float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std:
     const int k = __builtin_ctzll(mask);
     mask &= mask - 1;
     const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
-    const double denom = r.normal.dot(ray);
-    if (denom == 0) continue;
-    const double t = r.normal_dot_corner / denom;
-    if (t <= 0 || t >= best_t) continue;
-    const double u = t * r.axis_u.dot(ray) - r.corner_u;
-    if (u < 0 || u > r.extent_u) continue;
-    const double v = t * r.axis_v.dot(ray) - r.corner_v;
-    if (v < 0 || v > r.extent_v) continue;
+    double t = 0, u = 0, v = 0, denom = 0;
+    if (!hit(r, ray, best_t, t, u, v, denom)) continue;
     best_t = t;
     best_u = u;
     best_v = v;

@@ -61,6 +61,20 @@ class Renderer {
   std::uint64_t tile_mask(const Frame& frame, int tile, std::uint64_t candidates = ~std::uint64_t{0}) const {
     return tile_mask(frame.bounds, tile, candidates);
   }
+  /// Whether `ray` (camera frame, from the centre) meets rectangle `r` in front of the camera and
+  /// nearer than `nearest` (in units of the ray): the hit is t * ray, at (u, v) on the rectangle;
+  /// denom is the ray's dot product with its normal.
+  static bool hit(const CameraRect& r, const Eigen::Vector3d& ray, double nearest, double& t, double& u, double& v,
+                  double& denom) {
+    denom = r.normal.dot(ray);
+    if (denom == 0) return false;
+    t = r.normal_dot_corner / denom;
+    if (t <= 0 || t >= nearest) return false;
+    u = t * r.axis_u.dot(ray) - r.corner_u;
+    if (u < 0 || u > r.extent_u) return false;
+    v = t * r.axis_v.dot(ray) - r.corner_v;
+    return !(v < 0 || v > r.extent_v);
+  }
   /// Log intensity of one pixel, looking only at the rectangles of `mask`.
   float shade(const Frame& frame, std::uint64_t mask, int x, int y, std::uint8_t& surface) const;
 
