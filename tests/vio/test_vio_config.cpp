@@ -60,6 +60,28 @@ TEST(VioConfig, OverridesReplaceTheDefaults) {
   EXPECT_DOUBLE_EQ(c.td, 0.01);
 }
 
+// The front end's keys reach the tracker as they are given; unset, the tracker keeps its own defaults.
+TEST(VioConfig, TrackerKeysReachTheTracker) {
+  const TrackerOptions defaults;
+  const TrackerOptions unset = tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images"));
+  EXPECT_EQ(unset.window_px, defaults.window_px);
+  EXPECT_EQ(unset.pyramid_levels, defaults.pyramid_levels);
+  EXPECT_EQ(unset.block_size, defaults.block_size);
+  EXPECT_DOUBLE_EQ(unset.flow_back_max_px, defaults.flow_back_max_px);
+  EXPECT_DOUBLE_EQ(unset.quality_level, defaults.quality_level);
+  EXPECT_DOUBLE_EQ(unset.blur_sigma_px, defaults.blur_sigma_px);
+  const YAML::Node overrides = YAML::Load(
+      "{klt_window_px: 15, klt_pyramid_levels: 4, flow_back_max_px: 0.3, quality_level: 0.02, block_size: 5, "
+      "blur_sigma_px: 0.8}");
+  const TrackerOptions t = tracker_options_for(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml"));
+  EXPECT_EQ(t.window_px, 15);
+  EXPECT_EQ(t.pyramid_levels, 4);
+  EXPECT_EQ(t.block_size, 5);
+  EXPECT_DOUBLE_EQ(t.flow_back_max_px, 0.3);
+  EXPECT_DOUBLE_EQ(t.quality_level, 0.02);
+  EXPECT_DOUBLE_EQ(t.blur_sigma_px, 0.8);
+}
+
 /// The InputError that make_vio_config throws for `overrides_yaml` from vio.yaml, as text and file.
 struct CaughtError {
   bool thrown = false;
@@ -86,6 +108,16 @@ TEST(VioConfig, NonPositiveToleranceIsAnError) {
   ASSERT_TRUE(e.thrown) << "no error";
   EXPECT_NE(e.message.find("function_tolerance"), std::string::npos) << e.message;
   EXPECT_NE(e.message.find("positive"), std::string::npos) << e.message;
+}
+
+TEST(VioConfig, BadTrackerKeysAreErrors) {
+  for (const char* bad : {"{klt_window_px: 2}", "{klt_pyramid_levels: -1}", "{flow_back_max_px: 0}",
+                          "{quality_level: -0.1}", "{block_size: 0}", "{blur_sigma_px: -1}"}) {
+    const CaughtError e = error_for(bad);
+    ASSERT_TRUE(e.thrown) << bad;
+    const std::string key = std::string(bad).substr(1, std::string(bad).find(':') - 1);
+    EXPECT_NE(e.message.find(key), std::string::npos) << e.message;
+  }
 }
 
 }  // namespace

@@ -83,6 +83,12 @@ TrackerOptions tracker_options_for(const VioConfig& config) {
   options.min_dist = config.min_dist;
   options.F_threshold = config.F_threshold;
   options.flow_back = config.flow_back;
+  options.window_px = config.klt_window_px;
+  options.pyramid_levels = config.klt_pyramid_levels;
+  options.flow_back_max_px = config.flow_back_max_px;
+  options.quality_level = config.quality_level;
+  options.block_size = config.block_size;
+  options.blur_sigma_px = config.blur_sigma_px;
   return options;
 }
 

@@ -11,7 +11,8 @@ const std::set<std::string>& vio_setting_keys() {
   static const std::set<std::string> keys = {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
-      "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias"};
+      "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
+      "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px"};
   return keys;
 }
 
@@ -43,6 +44,25 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
                             {"acc_w", &c.acc_w}, {"gyr_w", &c.gyr_w}, {"g_norm", &c.g_norm},
                             {"frame_rate_hz", &c.frame_rate_hz}, {"function_tolerance", &c.function_tolerance}}) {
     if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
+  }
+  for (auto [key, field] : {std::pair<const char*, double*>{"flow_back_max_px", &c.flow_back_max_px},
+                            {"quality_level", &c.quality_level}}) {
+    if (map[key]) *field = positive(key, io::yaml_get<double>(file, map, key));
+  }
+  if (map["klt_window_px"]) {
+    c.klt_window_px = io::yaml_get<int>(file, map, "klt_window_px");
+    if (c.klt_window_px < 3) io::yaml_fail(file, map["klt_window_px"], "klt_window_px", "an integer of at least 3");
+  }
+  if (map["klt_pyramid_levels"]) {
+    c.klt_pyramid_levels = io::yaml_get<int>(file, map, "klt_pyramid_levels");
+    if (c.klt_pyramid_levels < 0)
+      io::yaml_fail(file, map["klt_pyramid_levels"], "klt_pyramid_levels", "a non-negative integer");
+  }
+  if (map["block_size"])
+    c.block_size = static_cast<int>(positive("block_size", io::yaml_get<int>(file, map, "block_size")));
+  if (map["blur_sigma_px"]) {
+    c.blur_sigma_px = io::yaml_get<double>(file, map, "blur_sigma_px");
+    if (!(c.blur_sigma_px >= 0)) io::yaml_fail(file, map["blur_sigma_px"], "blur_sigma_px", "a number >= 0");
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
   c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
@@ -123,6 +143,12 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["td"] = c.td;
   n["frame_rate_hz"] = c.frame_rate_hz;
   n["sfm_gyro_bias"] = c.sfm_gyro_bias;
+  n["klt_window_px"] = c.klt_window_px;
+  n["klt_pyramid_levels"] = c.klt_pyramid_levels;
+  n["flow_back_max_px"] = c.flow_back_max_px;
+  n["quality_level"] = c.quality_level;
+  n["block_size"] = c.block_size;
+  n["blur_sigma_px"] = c.blur_sigma_px;
   return n;
 }
 

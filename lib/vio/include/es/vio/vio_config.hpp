@@ -35,6 +35,15 @@ struct VioConfig {
   /// correction (SfmOptions::estimate_gyro_bias). Off, the initial window takes the gyroscope's
   /// rotations at the bias the estimator holds and leaves the bias to the window solves.
   bool sfm_gyro_bias = true;
+  /// Ours: the front end's KLT and corner settings (TrackerOptions' window_px, pyramid_levels,
+  /// flow_back_max_px, quality_level, block_size, blur_sigma_px), so that event frames can hold
+  /// their own (the estimator block's `events:` map). Defaults are VINS-Fusion's.
+  int klt_window_px = 21;
+  int klt_pyramid_levels = 3;
+  double flow_back_max_px = 0.5;
+  double quality_level = 0.01;
+  int block_size = 3;
+  double blur_sigma_px = 0;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
