@@ -82,8 +82,14 @@ estimator:
   # twins false gave the smaller error on 7 of 10 on events (shapes_translation 2.83 -> 0.40 %) and
   # true on 8 of 10 on images (dynamic_translation 3 restarts -> 0): DEVELOPERS.md has the figures.
   sfm_gyro_bias: true
+  # Ours: the KLT backward check's bound on event frames, px (VINS-Fusion's 0.5 px is set for 752 px
+  # images; the DAVIS240C's are 240 px wide). Event tracks are 4-6x further off their true place than
+  # image tracks after one frame; at 0.25 the tracks kept drift 9-16 % less against the twins'
+  # ray-cast truth (es-bench-person), and over two full-length draws of the 10 twins the position
+  # error was smaller on 6 of 10 (geometric mean x0.90, x0.87; hdr_poster 5.5 -> 3.1 %; poster_6dof
+  # and hdr_boxes worse). Images keep 0.5 (0.25 did not help them). DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
-  events: {sfm_gyro_bias: false}
+  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25}
 
 evaluation:
   align: se3

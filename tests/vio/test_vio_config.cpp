@@ -82,6 +82,17 @@ TEST(VioConfig, TrackerKeysReachTheTracker) {
   EXPECT_DOUBLE_EQ(t.blur_sigma_px, 0.8);
 }
 
+// The catalog's events: map sets the backward check's bound for event frames only.
+TEST(VioConfig, EventFramesHoldTheirOwnBackwardCheck) {
+  const YAML::Node& estimator = catalog().estimator();
+  ASSERT_TRUE(estimator["events"]["flow_back_max_px"]) << "the events: map has no flow_back_max_px";
+  const double for_events = estimator["events"]["flow_back_max_px"].as<double>();
+  EXPECT_DOUBLE_EQ(tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events")).flow_back_max_px,
+                   for_events);
+  EXPECT_DOUBLE_EQ(tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images")).flow_back_max_px,
+                   TrackerOptions{}.flow_back_max_px);
+}
+
 /// The InputError that make_vio_config throws for `overrides_yaml` from vio.yaml, as text and file.
 struct CaughtError {
   bool thrown = false;
