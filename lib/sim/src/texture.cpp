@@ -23,41 +23,35 @@ inline float smooth_log2(float x) {
   return static_cast<float>(exponent) + mantissa - 1.0f;
 }
 
-inline float bilinear(const cv::Mat1f& image, float x, float y) {
-  const int w = image.cols, h = image.rows;
-  x = std::clamp(x, 0.0f, static_cast<float>(w - 1));
-  y = std::clamp(y, 0.0f, static_cast<float>(h - 1));
-  const int x0 = std::min(static_cast<int>(x), w - 2 < 0 ? 0 : w - 2);
-  const int y0 = std::min(static_cast<int>(y), h - 2 < 0 ? 0 : h - 2);
-  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+// Bilinear at level coordinates (x, y), clamped at the borders.
+inline float bilinear(const Texture::Mip& mip, float x, float y) {
+  x = std::clamp(x, 0.0f, mip.max_x);
+  y = std::clamp(y, 0.0f, mip.max_y);
+  const int x0 = std::min(static_cast<int>(x), mip.last_x0);
+  const int y0 = std::min(static_cast<int>(y), mip.last_y0);
   const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
-  const float* r0 = image.ptr<float>(y0);
-  const float* r1 = image.ptr<float>(y1);
-  const float top = r0[x0] + fx * (r0[x1] - r0[x0]);
-  const float bottom = r1[x0] + fx * (r1[x1] - r1[x0]);
+  const float* r0 = mip.data + static_cast<std::ptrdiff_t>(y0) * mip.row + x0;
+  const float* r1 = r0 + mip.next_y;
+  const float top = r0[0] + fx * (r0[mip.next_x] - r0[0]);
+  const float bottom = r1[0] + fx * (r1[mip.next_x] - r1[0]);
   return top + fy * (bottom - top);
 }
 
 }  // namespace
 
 float Texture::sample(double u, double v, double footprint_m) const {
-  const int top = static_cast<int>(levels.size()) - 1;
+  const int top = static_cast<int>(mips.size()) - 1;
   float level = smooth_log2(static_cast<float>(std::max(footprint_m / texel_m, 1e-6)));
   level = std::clamp(level, 0.0f, static_cast<float>(top));
   const int k = std::min(static_cast<int>(level), std::max(top - 1, 0));
   const float blend = top == 0 ? 0.0f : level - static_cast<float>(k);
-  const float scale0 = inverse_texel[static_cast<std::size_t>(k)];
+  const Mip& mip = mips[static_cast<std::size_t>(k)];
   // cv::pyrDown centres texel i of level k on texel 2^k i of level 0 (integer-centred), so a
   // point at level-0 coordinate c = u / texel - 0.5 lies at c / 2^k on level k.
-  // 0.5 / 2^k, built from its exponent bits (exact, without a division).
-  const std::uint32_t half_bits = static_cast<std::uint32_t>(126 - k) << 23;
-  float half = 0;
-  std::memcpy(&half, &half_bits, sizeof half);
-  const float x0 = static_cast<float>(u) * scale0 - half, y0 = static_cast<float>(v) * scale0 - half;
-  const float a = bilinear(levels[static_cast<std::size_t>(k)], x0, y0);
+  const float x0 = static_cast<float>(u) * mip.inverse_texel - mip.half, y0 = static_cast<float>(v) * mip.inverse_texel - mip.half;
+  const float a = bilinear(mip, x0, y0);
   if (blend <= 0.0f) return a;
-  const float x1 = (static_cast<float>(u) * scale0 - half) * 0.5f, y1 = (static_cast<float>(v) * scale0 - half) * 0.5f;
-  const float b = bilinear(levels[static_cast<std::size_t>(k + 1)], x1, y1);
+  const float b = bilinear(mips[static_cast<std::size_t>(k + 1)], x0 * 0.5f, y0 * 0.5f);
   return a + blend * (b - a);
 }
 
@@ -72,6 +66,19 @@ Texture make_texture(cv::Mat1f level0, double texel_m) {
   }
   for (std::size_t k = 0; k < texture.levels.size(); ++k) {
     texture.inverse_texel.push_back(static_cast<float>(1.0 / (texel_m * std::ldexp(1.0, static_cast<int>(k)))));
+    const cv::Mat1f& level = texture.levels[k];
+    Texture::Mip mip{};
+    mip.data = level.ptr<float>(0);
+    mip.row = static_cast<std::ptrdiff_t>(level.step1());
+    mip.max_x = static_cast<float>(level.cols - 1);
+    mip.max_y = static_cast<float>(level.rows - 1);
+    mip.last_x0 = std::max(level.cols - 2, 0);
+    mip.last_y0 = std::max(level.rows - 2, 0);
+    mip.next_x = level.cols >= 2 ? 1 : 0;
+    mip.next_y = level.rows >= 2 ? mip.row : 0;
+    mip.inverse_texel = texture.inverse_texel.back();
+    mip.half = std::ldexp(0.5f, -static_cast<int>(k));  // exact
+    texture.mips.push_back(mip);
   }
   return texture;
 }

@@ -3,6 +3,7 @@
 // log-intensity texture with its mip pyramid. Illumination and face shading are baked into the
 // textures in the log domain (log(albedo * light) = log albedo + log light), so the renderer never
 // calls log() per pixel.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -18,6 +19,19 @@ struct Texture {
   std::vector<cv::Mat1f> levels;
   double texel_m = 0.002;
   std::vector<float> inverse_texel;  ///< 1 / (texel size of level k)
+  /// What sample() reads of level k, ready to use (make_texture fills it; `levels` must not
+  /// change afterwards: `data` points into them).
+  struct Mip {
+    const float* data;
+    std::ptrdiff_t row;      ///< floats from one row to the next
+    float max_x, max_y;      ///< cols - 1, rows - 1
+    int last_x0, last_y0;    ///< the last texel a bilinear cell starts at (cols - 2, rows - 2, >= 0)
+    int next_x;              ///< 1, or 0 for a level one texel wide
+    std::ptrdiff_t next_y;   ///< row, or 0 for a level one texel high
+    float inverse_texel;     ///< inverse_texel[k]
+    float half;              ///< 0.5 / 2^k
+  };
+  std::vector<Mip> mips;
   /// Log intensity at (u, v) metres from the rectangle's corner for a pixel footprint in metres.
   float sample(double u, double v, double footprint_m) const;
 };
