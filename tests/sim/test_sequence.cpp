@@ -3,6 +3,8 @@
 #include "es/core/paths.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -275,6 +277,20 @@ TEST(SimSequence, TheImuDelayIsRecoveredByCrossCorrelatingTheGyroscopeWithTheGro
   EXPECT_NEAR(best_lag, 0.0025, 0.0005) << "correlation " << best;
   EXPECT_GT(best, 0.99);
   fs::remove_all(dir);
+}
+
+TEST(SimSequence, ImagePixelsRoundToTheNearestLevelHalvesUp) {
+  // Against the libm rounding it replaces: every half and its neighbours, the ends, out of range.
+  std::vector<double> values{0.0, -0.0, -0.3, -0.5, -0.7, -1e300, 255.0, 255.49999999999997, 255.5, 256.0, 1e300,
+                             std::numeric_limits<double>::infinity()};
+  for (int k = 0; k <= 512; ++k) {
+    const double x = 0.5 * k;
+    values.insert(values.end(), {x, std::nextafter(x, -1.0), std::nextafter(x, 1e9), x + 0.25});
+  }
+  for (const double x : values) {
+    const long expected = std::clamp(std::lround(std::min(x, 1e9)), 0L, 255L);
+    EXPECT_EQ(es::sim::round_to_8bit(x), expected) << x;
+  }
 }
 
 TEST(SimSequence, ApsFramesIntegrateTheirExposure) {

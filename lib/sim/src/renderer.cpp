@@ -56,8 +56,10 @@ void Renderer::tile_rect(int tile, int& x0, int& y0, int& x1, int& y1) const {
 void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s) const {
   const Eigen::Matrix3d cam_R_world = world_R_cam.transpose();
   // Each moving body's pose in the camera frame: cam_R_body, cam_p_body.
-  std::vector<Eigen::Matrix3d> body_R(scene_.bodies.size());
-  std::vector<Eigen::Vector3d> body_p(scene_.bodies.size());
+  std::vector<Eigen::Matrix3d>& body_R = frame.body_R;
+  std::vector<Eigen::Vector3d>& body_p = frame.body_p;
+  body_R.resize(scene_.bodies.size());
+  body_p.resize(scene_.bodies.size());
   for (std::size_t b = 0; b < scene_.bodies.size(); ++b) {
     Eigen::Matrix3d R;
     Eigen::Vector3d q;
@@ -67,9 +69,17 @@ void Renderer::prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d
   }
   const std::size_t count = scene_.rects.size();
   frame.rects.resize(count);
-  frame.bounds.clear(count);
+  // Every rectangle's bounds are written below (empty where it is not seen).
+  frame.bounds.min_x.resize(count);
+  frame.bounds.max_x.resize(count);
+  frame.bounds.min_y.resize(count);
+  frame.bounds.max_y.resize(count);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (std::size_t id = 0; id < count; ++id) {
+    frame.bounds.min_x[id] = kInf;
+    frame.bounds.max_x[id] = -kInf;
+    frame.bounds.min_y[id] = kInf;
+    frame.bounds.max_y[id] = -kInf;
     const Rect& rect = scene_.rects[id];
     const bool moving = rect.body >= 0;
     const Eigen::Matrix3d& R = moving ? body_R[static_cast<std::size_t>(rect.body)] : cam_R_world;
@@ -113,13 +123,22 @@ void Renderer::RectBounds::clear(std::size_t count) {
   max_y.assign(count, -kInf);
 }
 
+namespace {
+// a[k] = min(a[k], b[k]) (or max) over n values: separate arrays, so the loop vectorizes.
+void min_into(double* __restrict a, const double* __restrict b, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) a[k] = std::min(a[k], b[k]);
+}
+void max_into(double* __restrict a, const double* __restrict b, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) a[k] = std::max(a[k], b[k]);
+}
+}  // namespace
+
 void Renderer::RectBounds::include(const RectBounds& other) {
-  for (std::size_t k = 0; k < min_x.size(); ++k) {
-    min_x[k] = std::min(min_x[k], other.min_x[k]);
-    max_x[k] = std::max(max_x[k], other.max_x[k]);
-    min_y[k] = std::min(min_y[k], other.min_y[k]);
-    max_y[k] = std::max(max_y[k], other.max_y[k]);
-  }
+  const std::size_t n = min_x.size();
+  min_into(min_x.data(), other.min_x.data(), n);
+  max_into(max_x.data(), other.max_x.data(), n);
+  min_into(min_y.data(), other.min_y.data(), n);
+  max_into(max_y.data(), other.max_y.data(), n);
 }
 
 std::uint64_t Renderer::tile_mask(const RectBounds& bounds, int tile, std::uint64_t candidates) const {
@@ -152,9 +171,9 @@ float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std:
     mask &= mask - 1;
     const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
     const double denom = r.normal.dot(ray);
-    if (denom == 0) continue;
+    // A ray along the plane (denom +-0) gives t = +-inf or NaN, which this test rejects too.
     const double t = r.normal_dot_corner / denom;
-    if (t <= 0 || t >= best_t) continue;
+    if (!(t > 0 && t < best_t)) continue;
     const double u = t * r.axis_u.dot(ray) - r.corner_u;
     if (u < 0 || u > r.extent_u) continue;
     const double v = t * r.axis_v.dot(ray) - r.corner_v;

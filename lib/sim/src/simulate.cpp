@@ -40,12 +40,17 @@ float median(std::vector<float> values) {
 
 }  // namespace
 
+std::uint8_t round_to_8bit(double value) {
+  if (value >= 255.5) return 255;
+  if (!(value > 0)) return 0;  // NaN too
+  // value - trunc(value) is exact below 2^52; halves round up (away from zero).
+  const int whole = static_cast<int>(value);
+  return static_cast<std::uint8_t>(whole + (value - whole >= 0.5 ? 1 : 0));
+}
+
 std::vector<std::uint8_t> log_to_8bit(const std::vector<float>& log_image, float reference_log) {
   std::vector<std::uint8_t> out(log_image.size());
-  for (std::size_t i = 0; i < log_image.size(); ++i) {
-    const double value = 128.0 * std::exp((log_image[i] - reference_log) / 2.2);
-    out[i] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
-  }
+  for (std::size_t i = 0; i < log_image.size(); ++i) out[i] = round_to_8bit(128.0 * std::exp((log_image[i] - reference_log) / 2.2));
   return out;
 }
 

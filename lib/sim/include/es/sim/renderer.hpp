@@ -51,6 +51,8 @@ class Renderer {
   struct Frame {
     std::vector<CameraRect> rects;
     RectBounds bounds;
+    std::vector<Eigen::Matrix3d> body_R;  ///< the moving bodies in the camera frame: cam_R_body
+    std::vector<Eigen::Vector3d> body_p;  ///< cam_p_body
   };
   /// The moving bodies are placed at t_s seconds of the motion's time.
   void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s = 0) const;

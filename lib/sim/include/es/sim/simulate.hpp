@@ -46,5 +46,7 @@ SimResult render_sequence(const SimConfig& config, const std::filesystem::path& 
 
 /// An 8-bit frame from log intensity: gamma 1/2.2 around the reference log level (mid grey).
 std::vector<std::uint8_t> log_to_8bit(const std::vector<float>& log_image, float reference_log);
+/// Nearest of 0 ... 255, halves up: std::clamp(std::lround(value), 0L, 255L), without the libm call.
+std::uint8_t round_to_8bit(double value);
 
 }  // namespace es::sim
