@@ -3,6 +3,10 @@
 #include <cstdint>
 #include <cstring>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <opencv2/imgproc.hpp>
 
 #include "es/sim/scene.hpp"
@@ -49,9 +53,39 @@ float Texture::sample(double u, double v, double footprint_m) const {
   // cv::pyrDown centres texel i of level k on texel 2^k i of level 0 (integer-centred), so a
   // point at level-0 coordinate c = u / texel - 0.5 lies at c / 2^k on level k.
   const float x0 = static_cast<float>(u) * mip.inverse_texel - mip.half, y0 = static_cast<float>(v) * mip.inverse_texel - mip.half;
-  const float a = bilinear(mip, x0, y0);
-  if (blend <= 0.0f) return a;
-  const float b = bilinear(mips[static_cast<std::size_t>(k + 1)], x0 * 0.5f, y0 * 0.5f);
+  if (blend <= 0.0f) return bilinear(mip, x0, y0);
+  const Mip& next = mips[static_cast<std::size_t>(k + 1)];
+#ifdef __SSE2__
+  // Both levels' bilinear at once, lanes (x_k, y_k, x_k+1, y_k+1): the same float operations as
+  // bilinear() lane by lane, so the same bits. Levels on either side of a blend are >= 4 texels
+  // wide and high (make_texture), so a texel's right neighbour is the next float.
+  __m128 at = _mm_set_ps(y0 * 0.5f, x0 * 0.5f, y0, x0);
+  at = _mm_max_ps(_mm_setzero_ps(), at);                                      // 0 > x ? 0 : x
+  at = _mm_min_ps(_mm_set_ps(next.max_y, next.max_x, mip.max_y, mip.max_x), at);  // max < x ? max : x
+  __m128i cell = _mm_cvttps_epi32(at);
+  const __m128i last = _mm_set_epi32(next.last_y0, next.last_x0, mip.last_y0, mip.last_x0);
+  const __m128i over = _mm_cmpgt_epi32(cell, last);
+  cell = _mm_or_si128(_mm_and_si128(over, last), _mm_andnot_si128(over, cell));  // min(cell, last)
+  const __m128 f = _mm_sub_ps(at, _mm_cvtepi32_ps(cell));                         // (fx, fy) per level
+  const int cx0 = _mm_cvtsi128_si32(cell), cy0 = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 1));
+  const int cx1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 2)), cy1 = _mm_cvtsi128_si32(_mm_shuffle_epi32(cell, 3));
+  const float* r0 = mip.data + static_cast<std::ptrdiff_t>(cy0) * mip.row + cx0;
+  const float* s0 = next.data + static_cast<std::ptrdiff_t>(cy1) * next.row + cx1;
+  // (r0[0], r0[1], r1[0], r1[1]) per level, r1 the row below.
+  const __m128 quad0 = _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r0))), reinterpret_cast<const __m64*>(r0 + mip.row));
+  const __m128 quad1 = _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(s0))), reinterpret_cast<const __m64*>(s0 + next.row));
+  const __m128 left = _mm_shuffle_ps(quad0, quad1, _MM_SHUFFLE(2, 0, 2, 0));   // r0[0], r1[0] per level
+  const __m128 right = _mm_shuffle_ps(quad0, quad1, _MM_SHUFFLE(3, 1, 3, 1));  // r0[1], r1[1]
+  const __m128 fx = _mm_shuffle_ps(f, f, _MM_SHUFFLE(2, 2, 0, 0));
+  const __m128 rows = _mm_add_ps(left, _mm_mul_ps(fx, _mm_sub_ps(right, left)));  // top, bottom per level
+  const __m128 upper = _mm_shuffle_ps(rows, rows, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 lower = _mm_shuffle_ps(rows, rows, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m128 fy = _mm_shuffle_ps(f, f, _MM_SHUFFLE(3, 1, 3, 1));
+  const __m128 ab = _mm_add_ps(upper, _mm_mul_ps(fy, _mm_sub_ps(lower, upper)));
+  const float a = _mm_cvtss_f32(ab), b = _mm_cvtss_f32(_mm_shuffle_ps(ab, ab, _MM_SHUFFLE(1, 1, 1, 1)));
+#else
+  const float a = bilinear(mip, x0, y0), b = bilinear(next, x0 * 0.5f, y0 * 0.5f);
+#endif
   return a + blend * (b - a);
 }
 
@@ -59,6 +93,8 @@ Texture make_texture(cv::Mat1f level0, double texel_m) {
   Texture texture;
   texture.texel_m = texel_m;
   texture.levels.push_back(level0);
+  // Every level but a lone level 0 is >= 4 texels wide and high (halving levels of >= 8), which
+  // sample() relies on where it blends two levels.
   while (texture.levels.back().cols >= 8 && texture.levels.back().rows >= 8) {
     cv::Mat1f next;
     cv::pyrDown(texture.levels.back(), next);
