@@ -124,6 +124,59 @@ TEST(Render, TileMasksSkipOnlyRectanglesThatCannotBeHit) {
   EXPECT_GT(hits, 1000);  // the person is in view
 }
 
+TEST(Render, ShadeSeesTheNearestRectangleAndTheLowerIndexOnATie) {
+  // Rectangle 0 and 1 share a plane and a corner (equal t wherever both are hit: 0 must win),
+  // rectangle 2 is nearer and covers part of both.
+  es::sim::Scene scene;
+  auto flat = [&](float value) {
+    scene.textures.push_back(es::sim::make_texture(cv::Mat1f(16, 16, value), 0.01));
+    return static_cast<int>(scene.textures.size()) - 1;
+  };
+  auto add = [&](Eigen::Vector3d corner, double extent_u, double extent_v, float value) {
+    es::sim::Rect rect;
+    rect.corner = corner;
+    rect.axis_u = Eigen::Vector3d::UnitX();
+    rect.axis_v = Eigen::Vector3d::UnitZ();
+    rect.normal = -Eigen::Vector3d::UnitY();
+    rect.extent_u = extent_u;
+    rect.extent_v = extent_v;
+    rect.texture = flat(value);
+    scene.rects.push_back(rect);
+  };
+  add({-1, 2, -1}, 1, 1, 0.0f);
+  add({-1, 2, -1}, 2, 2, 1.0f);
+  add({-0.2, 1.5, -0.2}, 0.5, 0.5, 2.0f);
+  const es::PinholeRadtan camera = davis();
+  const es::sim::Renderer renderer(camera, scene);
+  const Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  const Eigen::Matrix3d R = es::sim::look_at_rotation(p, Eigen::Vector3d(0.1, 2, 0.05));
+  es::sim::Renderer::Frame frame;
+  renderer.prepare(R, p, frame);
+  int counts[3] = {0, 0, 0};
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      const Eigen::Vector2d m = camera.pixel_to_normalized(Eigen::Vector2d(x, y));
+      const Eigen::Vector3d d = R * Eigen::Vector3d(m.x(), m.y(), 1.0);
+      // Where the ray meets each plane, and how far inside the rectangle (negative: outside).
+      auto inside = [&](double plane_y, double x0, double z0, double extent) {
+        const Eigen::Vector3d q = d * (plane_y / d.y());
+        return std::min({q.x() - x0, x0 + extent - q.x(), q.z() - z0, z0 + extent - q.z()});
+      };
+      const double in2 = inside(1.5, -0.2, -0.2, 0.5), in0 = inside(2, -1, -1, 1), in1 = inside(2, -1, -1, 2);
+      if (std::abs(in2) < 1e-3 || std::abs(in0) < 1e-3 || std::abs(in1) < 1e-3) continue;  // too near an edge to tell
+      const int expected = in2 > 0 ? 2 : in0 > 0 ? 0 : in1 > 0 ? 1 : es::sim::Renderer::kNoSurface;
+      std::uint8_t surface = 0;
+      const float value = renderer.shade(frame, renderer.tile_mask(frame, renderer.tile_of(x, y)), x, y, surface);
+      ASSERT_EQ(surface, expected) << "pixel " << x << ", " << y;
+      if (expected != es::sim::Renderer::kNoSurface) {
+        EXPECT_FLOAT_EQ(value, static_cast<float>(expected));
+        ++counts[expected];
+      }
+    }
+  }
+  for (const int count : counts) EXPECT_GT(count, 500);
+}
+
 TEST(Render, ScenesAreSeededAndDeterministic) {
   es::sim::SceneSettings settings;
   settings.type = "poster";

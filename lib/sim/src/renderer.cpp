@@ -164,16 +164,21 @@ std::uint64_t Renderer::tile_mask(const RectBounds& bounds, int tile, std::uint6
 float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std::uint8_t& surface) const {
   const std::size_t i = static_cast<std::size_t>(y * width_ + x);
   const Eigen::Vector3d& ray = rays_[i];
-  double best_t = std::numeric_limits<double>::max(), best_u = 0, best_v = 0, best_denom = 1;
+  // The nearest hit with t below the largest double, the lowest scene index among equal t. The
+  // rectangles are tried from the highest index down: scenes are built back to front (walls and
+  // desk first, boxes and the person on them), so the nearest tends to come first and the ones it
+  // hides stop at the t test. Hence t <= best_t (a tie goes to the lower index, tried later) and
+  // best_t starting just below the largest double.
+  double best_t = std::nextafter(std::numeric_limits<double>::max(), 0.0), best_u = 0, best_v = 0, best_denom = 1;
   const CameraRect* best = nullptr;
   while (mask != 0) {
-    const int k = __builtin_ctzll(mask);
-    mask &= mask - 1;
+    const int k = 63 - __builtin_clzll(mask);
+    mask ^= std::uint64_t{1} << k;
     const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
     const double denom = r.normal.dot(ray);
     // A ray along the plane (denom +-0) gives t = +-inf or NaN, which this test rejects too.
     const double t = r.normal_dot_corner / denom;
-    if (!(t > 0 && t < best_t)) continue;
+    if (!(t > 0 && t <= best_t)) continue;
     const double u = t * r.axis_u.dot(ray) - r.corner_u;
     if (u < 0 || u > r.extent_u) continue;
     const double v = t * r.axis_v.dot(ray) - r.corner_v;
