@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstddef>
 #include <cstring>
 
 #ifdef __SSE2__
@@ -13,6 +14,10 @@
 
 namespace es::sim {
 namespace {
+
+static_assert(offsetof(Texture::Mip, max_y) == offsetof(Texture::Mip, max_x) + sizeof(float) &&
+                  offsetof(Texture::Mip, last_y0) == offsetof(Texture::Mip, last_x0) + sizeof(int),
+              "sample() reads (max_x, max_y) and (last_x0, last_y0) in pairs");
 
 // log2 with a piecewise-linear mantissa: continuous and monotone, which is all the mip level
 // needs (a jump in the level would flicker into spurious events).
@@ -59,11 +64,17 @@ float Texture::sample(double u, double v, double footprint_m) const {
   // Both levels' bilinear at once, lanes (x_k, y_k, x_k+1, y_k+1): the same float operations as
   // bilinear() lane by lane, so the same bits. Levels on either side of a blend are >= 4 texels
   // wide and high (make_texture), so a texel's right neighbour is the next float.
-  __m128 at = _mm_set_ps(y0 * 0.5f, x0 * 0.5f, y0, x0);
-  at = _mm_max_ps(_mm_setzero_ps(), at);                                      // 0 > x ? 0 : x
-  at = _mm_min_ps(_mm_set_ps(next.max_y, next.max_x, mip.max_y, mip.max_x), at);  // max < x ? max : x
+  // (__m64 and __m128i may alias floats and ints: a Mip's (max_x, max_y) and (last_x0, last_y0)
+  // are read in pairs.)
+  const __m128 xy = _mm_unpacklo_ps(_mm_set_ss(x0), _mm_set_ss(y0));
+  __m128 at = _mm_mul_ps(_mm_movelh_ps(xy, xy), _mm_set_ps(0.5f, 0.5f, 1.0f, 1.0f));  // x * 1 is x
+  at = _mm_max_ps(_mm_setzero_ps(), at);  // 0 > x ? 0 : x
+  const __m128 max = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(&mip.max_x)),
+                                  reinterpret_cast<const __m64*>(&next.max_x));
+  at = _mm_min_ps(max, at);  // max < x ? max : x
   __m128i cell = _mm_cvttps_epi32(at);
-  const __m128i last = _mm_set_epi32(next.last_y0, next.last_x0, mip.last_y0, mip.last_x0);
+  const __m128i last = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(&mip.last_x0)),
+                                          _mm_loadl_epi64(reinterpret_cast<const __m128i*>(&next.last_x0)));
   const __m128i over = _mm_cmpgt_epi32(cell, last);
   cell = _mm_or_si128(_mm_and_si128(over, last), _mm_andnot_si128(over, cell));  // min(cell, last)
   const __m128 f = _mm_sub_ps(at, _mm_cvtepi32_ps(cell));                         // (fx, fy) per level
@@ -72,8 +83,10 @@ float Texture::sample(double u, double v, double footprint_m) const {
   const float* r0 = mip.data + static_cast<std::ptrdiff_t>(cy0) * mip.row + cx0;
   const float* s0 = next.data + static_cast<std::ptrdiff_t>(cy1) * next.row + cx1;
   // (r0[0], r0[1], r1[0], r1[1]) per level, r1 the row below.
-  const __m128 quad0 = _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(r0))), reinterpret_cast<const __m64*>(r0 + mip.row));
-  const __m128 quad1 = _mm_loadh_pi(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(s0))), reinterpret_cast<const __m64*>(s0 + next.row));
+  auto quad = [](const float* r, std::ptrdiff_t row) {
+    return _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(r)), reinterpret_cast<const __m64*>(r + row));
+  };
+  const __m128 quad0 = quad(r0, mip.row), quad1 = quad(s0, next.row);
   const __m128 left = _mm_shuffle_ps(quad0, quad1, _MM_SHUFFLE(2, 0, 2, 0));   // r0[0], r1[0] per level
   const __m128 right = _mm_shuffle_ps(quad0, quad1, _MM_SHUFFLE(3, 1, 3, 1));  // r0[1], r1[1]
   const __m128 fx = _mm_shuffle_ps(f, f, _MM_SHUFFLE(2, 2, 0, 0));

@@ -24,8 +24,8 @@ struct Texture {
   struct Mip {
     const float* data;
     std::ptrdiff_t row;      ///< floats from one row to the next
-    float max_x, max_y;      ///< cols - 1, rows - 1
-    int last_x0, last_y0;    ///< the last texel a bilinear cell starts at (cols - 2, rows - 2, >= 0)
+    float max_x, max_y;      ///< cols - 1, rows - 1 (adjacent: sample() reads them as a pair)
+    int last_x0, last_y0;    ///< the last texel a bilinear cell starts at (cols - 2, rows - 2, >= 0; a pair too)
     int next_x;              ///< 1, or 0 for a level one texel wide
     std::ptrdiff_t next_y;   ///< row, or 0 for a level one texel high
     float inverse_texel;     ///< inverse_texel[k]
