@@ -172,7 +172,7 @@ float Renderer::shade(const Frame& frame, std::uint64_t mask, int x, int y, std:
   double best_t = std::nextafter(std::numeric_limits<double>::max(), 0.0), best_u = 0, best_v = 0, best_denom = 1;
   const CameraRect* best = nullptr;
   while (mask != 0) {
-    const int k = 63 - __builtin_clzll(mask);
+    const int k = __builtin_clzll(mask) ^ 63;  // 63 - clz, which GCC reads as one bsr
     mask ^= std::uint64_t{1} << k;
     const CameraRect& r = frame.rects[static_cast<std::size_t>(k)];
     const double denom = r.normal.dot(ray);
