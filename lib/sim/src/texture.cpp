@@ -49,10 +49,9 @@ inline float bilinear(const Texture::Mip& mip, float x, float y) {
 }  // namespace
 
 float Texture::sample(double u, double v, double footprint_m) const {
-  const int top = static_cast<int>(mips.size()) - 1;
   float level = smooth_log2(static_cast<float>(std::max(footprint_m / texel_m, 1e-6)));
-  level = std::clamp(level, 0.0f, static_cast<float>(top));
-  const int k = std::min(static_cast<int>(level), std::max(top - 1, 0));
+  level = std::clamp(level, 0.0f, top_f);
+  const int k = std::min(static_cast<int>(level), last_k);
   const float blend = top == 0 ? 0.0f : level - static_cast<float>(k);
   const Mip& mip = mips[static_cast<std::size_t>(k)];
   // cv::pyrDown centres texel i of level k on texel 2^k i of level 0 (integer-centred), so a
@@ -129,6 +128,9 @@ Texture make_texture(cv::Mat1f level0, double texel_m) {
     mip.half = std::ldexp(0.5f, -static_cast<int>(k));  // exact
     texture.mips.push_back(mip);
   }
+  texture.top = static_cast<int>(texture.levels.size()) - 1;
+  texture.last_k = std::max(texture.top - 1, 0);
+  texture.top_f = static_cast<float>(texture.top);
   return texture;
 }
 

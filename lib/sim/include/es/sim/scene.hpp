@@ -32,6 +32,9 @@ struct Texture {
     float half;              ///< 0.5 / 2^k
   };
   std::vector<Mip> mips;
+  int top = 0;          ///< the last level: levels.size() - 1
+  int last_k = 0;       ///< the last level a blend starts at: max(top - 1, 0)
+  float top_f = 0.0f;   ///< top as a float
   /// Log intensity at (u, v) metres from the rectangle's corner for a pixel footprint in metres.
   float sample(double u, double v, double footprint_m) const;
 };
