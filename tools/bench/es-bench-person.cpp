@@ -52,7 +52,8 @@ bool ray_cast(const es::sim::Renderer::Frame& frame, const Eigen::Vector2d& x, d
   const Eigen::Vector3d ray(x.x(), x.y(), 1.0);
   double best = std::numeric_limits<double>::max();
   bool hit = false;
-  for (std::size_t k = 0; k < frame.rects.size(); ++k) {
+  // From the highest index down, as shade() tries them: of equal hits the lower index wins.
+  for (std::size_t k = frame.rects.size(); k-- > 0;) {
     const auto& b = frame.bounds;
     if (!(x.x() >= b.min_x[k] && x.x() <= b.max_x[k] && x.y() >= b.min_y[k] && x.y() <= b.max_y[k])) continue;
     const auto& r = frame.rects[k];

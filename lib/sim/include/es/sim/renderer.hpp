@@ -51,6 +51,8 @@ class Renderer {
   struct Frame {
     std::vector<CameraRect> rects;
     RectBounds bounds;
+    std::vector<Eigen::Matrix3d> body_R;  ///< the moving bodies in the camera frame: cam_R_body
+    std::vector<Eigen::Vector3d> body_p;  ///< cam_p_body
   };
   /// The moving bodies are placed at t_s seconds of the motion's time.
   void prepare(const Eigen::Matrix3d& world_R_cam, const Eigen::Vector3d& p, Frame& frame, double t_s = 0) const;
@@ -62,14 +64,16 @@ class Renderer {
     return tile_mask(frame.bounds, tile, candidates);
   }
   /// Whether `ray` (camera frame, from the centre) meets rectangle `r` in front of the camera and
-  /// nearer than `nearest` (in units of the ray): the hit is t * ray, at (u, v) on the rectangle;
-  /// denom is the ray's dot product with its normal.
+  /// no farther than `nearest` (in units of the ray; a tie counts, so callers that want the lower
+  /// index of equal hits try the rectangles from the highest index down, as shade() does): the hit
+  /// is t * ray, at (u, v) on the rectangle; denom is the ray's dot product with its normal.
   static bool hit(const CameraRect& r, const Eigen::Vector3d& ray, double nearest, double& t, double& u, double& v,
                   double& denom) {
     denom = r.normal.dot(ray);
-    if (denom == 0) return false;
+    // A ray along the plane (denom +-0) gives t = +-inf or NaN, which this test rejects too, as
+    // long as `nearest` is finite.
     t = r.normal_dot_corner / denom;
-    if (t <= 0 || t >= nearest) return false;
+    if (!(t > 0 && t <= nearest)) return false;
     u = t * r.axis_u.dot(ray) - r.corner_u;
     if (u < 0 || u > r.extent_u) return false;
     v = t * r.axis_v.dot(ray) - r.corner_v;
