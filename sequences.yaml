@@ -87,7 +87,9 @@ estimator:
   # image tracks after one frame; at 0.25 the tracks kept drift 9-16 % less against the twins'
   # ray-cast truth (es-bench-person), and over two full-length draws of the 10 twins the position
   # error was smaller on 6 of 10 (geometric mean x0.90, x0.87; hdr_poster 5.5 -> 3.1 %; poster_6dof
-  # and hdr_boxes worse). Images keep 0.5 (0.25 did not help them). DEVELOPERS.md has the figures.
+  # and hdr_boxes worse); on the twins re-rendered with the measured refractory period, the median
+  # of three draws per twin gave a geometric mean of 0.636 % against 0.688. Images keep 0.5 (0.25
+  # did not help them). DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25}
 
