@@ -65,7 +65,7 @@ float sample_mat(const es::sim::Texture& texture, double u, double v, double foo
   level = std::clamp(level, 0.0f, static_cast<float>(top));
   const int k = std::min(static_cast<int>(level), std::max(top - 1, 0));
   const float blend = top == 0 ? 0.0f : level - static_cast<float>(k);
-  const float scale0 = texture.inverse_texel[static_cast<std::size_t>(k)];
+  const float scale0 = static_cast<float>(1.0 / (texture.texel_m * std::ldexp(1.0, k)));
   const float half = std::ldexp(0.5f, -k);
   const float x0 = static_cast<float>(u) * scale0 - half, y0 = static_cast<float>(v) * scale0 - half;
   const float a = bilinear_mat(texture.levels[static_cast<std::size_t>(k)], x0, y0);

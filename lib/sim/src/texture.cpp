@@ -113,7 +113,6 @@ Texture make_texture(cv::Mat1f level0, double texel_m) {
     texture.levels.push_back(next);
   }
   for (std::size_t k = 0; k < texture.levels.size(); ++k) {
-    texture.inverse_texel.push_back(static_cast<float>(1.0 / (texel_m * std::ldexp(1.0, static_cast<int>(k)))));
     const cv::Mat1f& level = texture.levels[k];
     Texture::Mip mip{};
     mip.data = level.ptr<float>(0);
@@ -124,7 +123,7 @@ Texture make_texture(cv::Mat1f level0, double texel_m) {
     mip.last_y0 = std::max(level.rows - 2, 0);
     mip.next_x = level.cols >= 2 ? 1 : 0;
     mip.next_y = level.rows >= 2 ? mip.row : 0;
-    mip.inverse_texel = texture.inverse_texel.back();
+    mip.inverse_texel = static_cast<float>(1.0 / (texel_m * std::ldexp(1.0, static_cast<int>(k))));
     mip.half = std::ldexp(0.5f, -static_cast<int>(k));  // exact
     texture.mips.push_back(mip);
   }

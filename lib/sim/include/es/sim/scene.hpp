@@ -18,7 +18,6 @@ namespace es::sim {
 struct Texture {
   std::vector<cv::Mat1f> levels;
   double texel_m = 0.002;
-  std::vector<float> inverse_texel;  ///< 1 / (texel size of level k)
   /// What sample() reads of level k, ready to use (make_texture fills it; `levels` must not
   /// change afterwards: `data` points into them).
   struct Mip {
@@ -28,7 +27,7 @@ struct Texture {
     int last_x0, last_y0;    ///< the last texel a bilinear cell starts at (cols - 2, rows - 2, >= 0; a pair too)
     int next_x;              ///< 1, or 0 for a level one texel wide
     std::ptrdiff_t next_y;   ///< row, or 0 for a level one texel high
-    float inverse_texel;     ///< inverse_texel[k]
+    float inverse_texel;     ///< 1 / (texel size of level k)
     float half;              ///< 0.5 / 2^k
   };
   std::vector<Mip> mips;
