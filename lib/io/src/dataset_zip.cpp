@@ -202,9 +202,7 @@ class ZipDataset : public Dataset {
     if (!has(entry)) throw InputError(archive_->name_of(entry), "missing: the archive has no such entry");
     std::shared_ptr<Archive> archive = archive_;
     auto open_text = [archive, entry, width, height, thread = reader_thread_] {
-      std::unique_ptr<ByteSource> bytes = entry_bytes(archive, entry);
-      const bool threaded = use_reader_thread(thread, *bytes);
-      return text_event_stream(byte_blocks(std::move(bytes), threaded), archive->name_of(entry), width, height);
+      return text_event_stream(entry_bytes(archive, entry), thread, archive->name_of(entry), width, height);
     };
     if (cache_dir.empty()) return open_text();
     return cached_event_stream(cache_dir, event_cache_key(path(), entry, width, height), path(), open_text);

@@ -58,10 +58,10 @@ bool use_reader_thread(ReaderThread option, const ByteSource& source);
 /// events.txt as a file; throws InputError when it cannot be opened or is not a regular file.
 std::unique_ptr<ByteSource> file_bytes(const std::filesystem::path& path);
 
-/// Events parsed from events.txt text, batch by batch (one block's lines each); `name` names the
-/// file in errors.
-std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteBlocks> blocks, std::string name, int width,
-                                               int height);
+/// Events parsed from events.txt text, batch by batch (one block's lines each), its bytes made in a
+/// reader thread where `thread` says so (use_reader_thread); `name` names the file in errors.
+std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteSource> bytes, ReaderThread thread,
+                                               std::string name, int width, int height);
 
 /// events.txt as a file, behind the binary cache in `cache_dir` (none if empty).
 std::unique_ptr<EventStream> events_txt_stream(const std::filesystem::path& file, int width, int height,

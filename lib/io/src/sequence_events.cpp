@@ -104,19 +104,16 @@ class TextEventStream : public EventStream {
 
 std::unique_ptr<ByteSource> file_bytes(const std::filesystem::path& path) { return std::make_unique<FileBytes>(path); }
 
-std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteBlocks> blocks, std::string name, int width,
-                                               int height) {
-  return std::make_unique<TextEventStream>(std::move(blocks), std::move(name), width, height);
+std::unique_ptr<EventStream> text_event_stream(std::unique_ptr<ByteSource> bytes, ReaderThread thread,
+                                               std::string name, int width, int height) {
+  const bool threaded = use_reader_thread(thread, *bytes);
+  return std::make_unique<TextEventStream>(byte_blocks(std::move(bytes), threaded), std::move(name), width, height);
 }
 
 std::unique_ptr<EventStream> events_txt_stream(const std::filesystem::path& file, int width, int height,
                                                const std::filesystem::path& cache_dir, ReaderThread thread) {
   check_sensor_size(file, width, height);
-  auto open_text = [=] {
-    std::unique_ptr<ByteSource> bytes = file_bytes(file);
-    const bool threaded = use_reader_thread(thread, *bytes);
-    return text_event_stream(byte_blocks(std::move(bytes), threaded), file.string(), width, height);
-  };
+  auto open_text = [=] { return text_event_stream(file_bytes(file), thread, file.string(), width, height); };
   if (cache_dir.empty()) return open_text();
   if (!std::filesystem::exists(file)) throw InputError(file.string(), "cannot open file (missing or unreadable)");
   return cached_event_stream(cache_dir, event_cache_key(file, width, height), file, open_text);
