@@ -1,4 +1,5 @@
-# The twin of the ECD sequence shapes_6dof: simple dark shapes on a white wall, seen along the
+# The twin of the ECD sequence shapes_6dof: twelve dark shapes, one of each kind the recordings show,
+# on a sheet of white paper on a plain white wall (scene.cpp, shapes_scene), seen along the
 # recording's own hand-held motion: its ground truth (shared:ecd_groundtruth/shapes_6dof) re-timed to start at 0,
 # turned about gravity to face the scene and fitted with smoothing splines, over its whole 59.64 s.
 # Needs the shared data; without it the sweep and the scripts take shapes_6dof_analytic.yaml instead.

@@ -1,4 +1,4 @@
-# A few high-contrast shapes on a plain wall ~1.5 m away, hand-held 6-DoF motion, speed rising.
+# Twelve dark shapes (the ECD's kinds) on white paper on a plain wall ~1.5 m away, hand-held 6-DoF motion, speed rising.
 # Analytic stand-in for the ECD sequence shapes_6dof: the fallback twin when the shared data (its ground truth) is absent.
 #   es-sim --config configs/sim/shapes_6dof_analytic.yaml --out DIR [--duration 30] [--seed N]
 name: shapes_6dof_analytic

@@ -1,4 +1,4 @@
-# A few high-contrast shapes on a plain wall ~1.5 m away, mostly translating, speed rising.
+# Twelve dark shapes (the ECD's kinds) on white paper on a plain wall ~1.5 m away, mostly translating, speed rising.
 # Analytic stand-in for the ECD sequence shapes_translation: the fallback twin when the shared data (its ground truth) is absent.
 #   es-sim --config configs/sim/shapes_translation_analytic.yaml --out DIR [--duration 30] [--seed N]
 name: shapes_translation_analytic

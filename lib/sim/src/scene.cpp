@@ -22,6 +22,12 @@ constexpr double kFocalPx = 199.0;
 constexpr double kLensBlurPx = 1.5;
 // Shapes: the spacing of their grid on the wall (metres).
 constexpr double kShapeSpacingM = 0.55;  // at distance_m 1.5, scaling with it
+// The sheet of shapes: one cell for each kind of shape, 2.2 x 1.65 m at distance_m 1.5, a little
+// larger than the view at the recordings' 1.6 m (1.9 x 1.45 m), which shows 11 shapes, none twice.
+constexpr int kShapeColumns = 4, kShapeRows = 3;
+// The shapes' grey (of 1) on paper of kShapePaper: from the real windows' events per active pixel
+// (DEVELOPERS.md, "The realism report's region size").
+constexpr double kShapePaper = 0.85, kShapeGreyLow = 0.35, kShapeGreyHigh = 0.45;
 // Prints: the unsharp mask of the photographs (sigma in texels, amount).
 constexpr double kPrintSharpenSigma = 3.0, kPrintSharpenAmount = 1.5;
 // Photographic prints: their fine detail (sd of the image less its Gaussian blur of
@@ -225,6 +231,41 @@ struct Builder {
     cv::GaussianBlur(image, image, cv::Size(0, 0), std::max(0.8, sigma));
   }
 
+  // The ECD's shapes: one of each kind (draw_ecd_shape), dark on white paper, shuffled over a
+  // jittered grid of kShapeColumns x kShapeRows cells, the sheet centred on the base camera's
+  // target; behind it a plain white wall of the paper's grey, far larger than any view.
+  void shapes_scene(double d, double texel) {
+    const double paper = kShapePaper;
+    const double spacing = kShapeSpacingM * d / 1.5;
+    const int cell = static_cast<int>(spacing / texel);
+    const int w = cell * kShapeColumns, h = cell * kShapeRows;
+    cv::Mat1b image(h, w, static_cast<unsigned char>(paper * 255));
+    static_assert(kShapeColumns * kShapeRows == kEcdShapeKinds, "one cell for each kind");
+    std::vector<int> kinds(kEcdShapeKinds);
+    for (int i = 0; i < kEcdShapeKinds; ++i) kinds[static_cast<std::size_t>(i)] = i;
+    for (int i = kEcdShapeKinds - 1; i > 0; --i) {  // Fisher-Yates with uniform(): std::shuffle's order is the library's
+      const int j = std::min(i, static_cast<int>(uniform(rng, 0, i + 1)));
+      std::swap(kinds[static_cast<std::size_t>(i)], kinds[static_cast<std::size_t>(j)]);
+    }
+    for (int row = 0; row < kShapeRows; ++row) {
+      for (int column = 0; column < kShapeColumns; ++column) {
+        const cv::Point2d centre(cell * (column + uniform(rng, 0.35, 0.65)), cell * (row + uniform(rng, 0.35, 0.65)));
+        const double radius = cell * uniform(rng, 0.2, 0.3), angle = uniform(rng, 0, 2 * kPi);
+        draw_ecd_shape(image, kinds[static_cast<std::size_t>(row * kShapeColumns + column)], centre, radius, angle,
+                       uniform(rng, kShapeGreyLow, kShapeGreyHigh), paper);
+      }
+    }
+    lens_blur(image, d, texel);
+    const double sheet_w = w * texel, sheet_h = h * texel;
+    wall(d, sheet_w, -sheet_h / 2, sheet_h / 2, to_log(image, settings.texture_contrast), texel);
+    // The wall: 2 mm behind the sheet, uniform (one coarse texel grid suffices).
+    const double wall_texel = 0.05, wall_w = 8.0 * d, wall_h = 6.0 * d;
+    int ww = 0, wh = 0;
+    canvas_size(wall_w, wall_h, wall_texel, ww, wh);
+    cv::Mat1b plain(wh, ww, static_cast<unsigned char>(paper * 255));
+    wall(d + 0.002, wall_w, -wall_h / 2, wall_h / 2, to_log(plain, settings.texture_contrast), wall_texel);
+  }
+
   // Photographs side by side (a poster of prints), over a faint paper texture.
   cv::Mat1f poster_texture(int w, int h, double cell_m, double texel) {
     cv::Mat1b image = noise_to_bytes(fractal_noise(w, h, rng, 12, 5, 0.6), 0.6, 0.8);
@@ -339,25 +380,16 @@ struct Builder {
       built.base_target = Eigen::Vector3d(0, d, 0);
       light_centre = Eigen::Vector3d(-0.3 * d, d, 0.2 * d);
       light_sigma = 0.35 * d;
+      if (type == "shapes") {
+        shapes_scene(d, texel);
+        return;
+      }
       const double width = 3.0 * d, height = 2.4 * d;
       int w = 0, h = 0;
       canvas_size(width, height, texel, w, h);
       cv::Mat1f log_texture;
       if (type == "poster") {
         log_texture = poster_texture(w, h, 0.3, texel);
-      } else if (type == "shapes") {
-        // Dark shapes on white paper all over the wall, one in each cell of a jittered grid, as
-        // in the ECD's shapes.
-        cv::Mat1b image(h, w, static_cast<unsigned char>(0.85 * 255));
-        const int cell = static_cast<int>(kShapeSpacingM * d / 1.5 / texel);
-        for (int cy = 0; cy + cell <= h; cy += cell) {
-          for (int cx = 0; cx + cell <= w; cx += cell) {
-            const cv::Rect area(cx + cell / 3, cy + cell / 3, cell / 3, cell / 3);
-            draw_shapes(image, rng, 1, 0.24 * cell, 0.38 * cell, 0.4, 0.5, area);
-          }
-        }
-        lens_blur(image, d, texel);
-        log_texture = to_log(image, settings.texture_contrast);
       } else {
         cv::Mat1b image(h, w, static_cast<unsigned char>(230));
         const Eigen::Vector3d offset = settings.dot_position - Eigen::Vector3d(-width / 2, d, height / 2);
@@ -422,6 +454,70 @@ double harmonic_sum(const std::vector<MovingBody::Harmonic>& terms, double t) {
 }
 
 }  // namespace
+
+void draw_ecd_shape(cv::Mat1b& image, int kind, const cv::Point2d& centre, double radius, double angle, double grey,
+                    double paper) {
+  // Sub-texel vertices, no anti-aliasing: the lens blur (5-6 texels at the wall) smooths the edges,
+  // and fillPoly's filling of the texels an edge touches (~0.5 texel, 1 mm) is far below it.
+  constexpr int kShift = 4;
+  const auto fill = [&](const std::vector<cv::Point2d>& corners, double level) {
+    std::vector<cv::Point> polygon;
+    for (const auto& c : corners) {
+      const double x = c.x * std::cos(angle) - c.y * std::sin(angle), y = c.x * std::sin(angle) + c.y * std::cos(angle);
+      polygon.emplace_back(static_cast<int>(std::lround((centre.x + x * radius) * (1 << kShift))),
+                           static_cast<int>(std::lround((centre.y + y * radius) * (1 << kShift))));
+    }
+    cv::fillPoly(image, std::vector<std::vector<cv::Point>>{polygon}, cv::Scalar(level * 255), cv::LINE_8, kShift);
+  };
+  // Corners on the unit circle (radius 1), alternating with inner ones at `inner` for stars.
+  const auto regular = [](int n, double inner, double scale) {
+    std::vector<cv::Point2d> corners;
+    for (int c = 0; c < n * (inner > 0 ? 2 : 1); ++c) {
+      const double a = 2 * kPi * c / (n * (inner > 0 ? 2 : 1)) - kPi / 2;
+      const double r = (inner > 0 && c % 2 == 1 ? inner : 1.0) * scale;
+      corners.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    return corners;
+  };
+  switch (kind) {
+    case 0:  // ellipse, axes 1 and 0.6
+    case 11: {  // circle, radius 0.85
+      const double a = kind == 0 ? 1.0 : 0.85, b = kind == 0 ? 0.6 : 0.85;
+      std::vector<cv::Point2d> corners;
+      for (int c = 0; c < 64; ++c) corners.emplace_back(a * std::cos(2 * kPi * c / 64), b * std::sin(2 * kPi * c / 64));
+      fill(corners, grey);
+      break;
+    }
+    case 1:  // a bar, 4 : 1.4 (the longest shape of the windows)
+      fill({{-2, -0.7}, {2, -0.7}, {2, 0.7}, {-2, 0.7}}, grey);
+      break;
+    case 2: fill(regular(3, 0, 1), grey); break;
+    case 3:  // a triangle's thick outline
+      fill(regular(3, 0, 1), grey);
+      fill(regular(3, 0, 0.5), paper);
+      break;
+    case 4: fill(regular(6, 0, 0.85), grey); break;
+    case 5: fill(regular(5, 0, 0.85), grey); break;
+    case 6: fill(regular(5, 0.45, 1), grey); break;
+    case 7: fill(regular(6, 0.55, 1), grey); break;
+    case 8:  // chevron
+      fill({{-0.8, -0.8}, {0, 0}, {0.8, -0.8}, {0.8, 0}, {0, 0.8}, {-0.8, 0}}, grey);
+      break;
+    case 9:  // arrow
+      fill({{-1, -0.2}, {0.2, -0.2}, {0.2, -0.6}, {1, 0}, {0.2, 0.6}, {0.2, 0.2}, {-1, 0.2}}, grey);
+      break;
+    case 10: {  // a disc with a wedge of 70 degrees cut out
+      std::vector<cv::Point2d> corners{{0, 0}};
+      for (int c = 0; c <= 48; ++c) {
+        const double a = kPi * 35 / 180 + (2 * kPi - kPi * 70 / 180) * c / 48;
+        corners.emplace_back(0.8 * std::cos(a), 0.8 * std::sin(a));
+      }
+      fill(corners, grey);
+      break;
+    }
+    default: throw std::invalid_argument("draw_ecd_shape: kind " + std::to_string(kind) + " is not one of 0-11");
+  }
+}
 
 void equalize_print_detail(cv::Mat1b& image, double target_sd, double sigma_texels) {
   cv::Mat1f value, soft;

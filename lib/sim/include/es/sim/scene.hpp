@@ -94,6 +94,17 @@ BuiltScene build_scene(const SceneSettings& settings, std::uint64_t seed);
 /// Builds the pyramid of a level-0 log-intensity image.
 Texture make_texture(cv::Mat1f level0, double texel_m);
 
+/// The shapes of the ECD's shapes scene, as its event windows show them (DEVELOPERS.md, "The
+/// realism report's region size"): 0 ellipse (semi-axes 1, 0.6), 1 bar (4 x 1.4), 2 triangle, 3 a
+/// triangle's thick outline (its inside, a triangle of half the size, in `paper`), 4 hexagon and 5
+/// pentagon (circumradius 0.85), 6 five-pointed star (inner radius 0.45), 7 six-pointed star (0.55),
+/// 8 chevron, 9 arrow, 10 a disc (radius 0.8) with a wedge of 70 degrees cut out, 11 circle (0.85);
+/// lengths in units of `radius` texels. Filled in `grey` (0-1) about `centre` (texels), turned by
+/// `angle` radians; not anti-aliased (the lens blur is applied after).
+constexpr int kEcdShapeKinds = 12;
+void draw_ecd_shape(cv::Mat1b& image, int kind, const cv::Point2d& centre, double radius, double angle, double grey,
+                    double paper);
+
 /// Scales the grey levels of a print about their mean so that its fine detail (the image less its
 /// Gaussian blur of sigma_texels; its sd) becomes target_sd, the gain held to [0.4, 2.5]; rounded
 /// and saturated to 8 bits.
