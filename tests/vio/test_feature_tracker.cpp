@@ -583,3 +583,79 @@ TEST(FeatureTracker, TheStaticSceneCheckKeepsAStaticSceneWhenTheTranslationIsKno
   // Corners on the planes' occluding edge see two motions and may go; no more than those.
   EXPECT_LE(rejected, checked / 100) << rejected << " of " << checked;
 }
+
+namespace {
+
+/// Median distance, after `frames` frames of a texture drifting by `step` px a frame with fresh
+/// noise of sd `noise` grey levels in every frame, between where the features found in the first
+/// frame are and where the shift puts them (the truth, exactly), over those still tracked.
+double median_drift_after(const TrackerOptions& options, int frames, cv::Point2d step, double noise, int& tracked) {
+  const Texture texture(11);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> grain(0.0, noise);
+  const auto noisy = [&](cv::Point2d shift) {
+    cv::Mat image = shifted(texture, shift);
+    for (int y = 0; y < image.rows; ++y)
+      for (int x = 0; x < image.cols; ++x)
+        image.at<unsigned char>(y, x) = to_byte(image.at<unsigned char>(y, x) + grain(rng));
+    return image;
+  };
+  FeatureTracker tracker(test_camera(), options);
+  const FeatureFrame first = tracker.track(frame_time(0), noisy({0, 0}));
+  FeatureFrame last;
+  for (int k = 1; k <= frames; ++k) last = tracker.track(frame_time(k), noisy(step * k));
+  std::vector<double> drift;
+  for (const FeatureObservation& f : last.features) {
+    const FeatureObservation* start = find_id(first, f.id);
+    if (!start) continue;
+    const Eigen::Vector2d truth = start->pixel + Eigen::Vector2d(step.x, step.y) * frames;
+    drift.push_back((f.pixel - truth).norm());
+  }
+  tracked = static_cast<int>(drift.size());
+  if (drift.empty()) return 0;
+  std::nth_element(drift.begin(), drift.begin() + drift.size() / 2, drift.end());
+  return drift[drift.size() / 2];
+}
+
+}  // namespace
+
+// Frame to frame, each frame's noise moves a track a little and the next frame starts from there: a
+// random walk. Against the first frame's patch the error stays that of one frame.
+TEST(FeatureTracker, AnchoredRefinementKeepsTheDriftOfALongTrackToOneFramesError) {
+  TrackerOptions plain;
+  plain.max_cnt = 80;
+  plain.F_threshold = 3.0;
+  TrackerOptions anchored = plain;
+  anchored.anchor_refine_max_px = 2.0;
+  const cv::Point2d step(0.83, -0.41);
+  int tracked_plain = 0, tracked_anchored = 0;
+  const double drift_plain = median_drift_after(plain, 24, step, 25.0, tracked_plain);
+  const double drift_anchored = median_drift_after(anchored, 24, step, 25.0, tracked_anchored);
+  std::cout << "median drift after 24 frames: frame to frame " << drift_plain << " px (" << tracked_plain
+            << " tracks), anchored " << drift_anchored << " px (" << tracked_anchored << ")\n";
+  ASSERT_GT(tracked_plain, 20);
+  ASSERT_GT(tracked_anchored, 20);
+  EXPECT_LT(drift_anchored, 0.6 * drift_plain);  // measured: 0.352 -> 0.171 px
+  // One frame's error: the same tracker over a single frame.
+  int tracked_one = 0;
+  const double one_frame = median_drift_after(anchored, 1, step, 25.0, tracked_one);
+  EXPECT_LT(drift_anchored, 2.0 * one_frame + 0.02) << "one frame " << one_frame;
+}
+
+TEST(FeatureTracker, AnchoredRefinementOffLeavesTheTracksAsTheyWere) {
+  // 0 is off; a bound of any size with no track older than one frame changes nothing either.
+  TrackerOptions plain;
+  TrackerOptions anchored;
+  anchored.anchor_refine_max_px = 2.0;
+  const Texture texture(3);
+  FeatureTracker a(test_camera(), plain), b(test_camera(), anchored);
+  const FeatureFrame a0 = a.track(frame_time(0), shifted(texture, {0, 0}));
+  const FeatureFrame b0 = b.track(frame_time(0), shifted(texture, {0, 0}));
+  const FeatureFrame a1 = a.track(frame_time(1), shifted(texture, {1.3, 0.4}));
+  const FeatureFrame b1 = b.track(frame_time(1), shifted(texture, {1.3, 0.4}));
+  ASSERT_EQ(a1.features.size(), b1.features.size());
+  for (std::size_t i = 0; i < a1.features.size(); ++i) EXPECT_EQ(a1.features[i].pixel, b1.features[i].pixel);
+  TrackerOptions negative;
+  negative.anchor_refine_max_px = -1;
+  EXPECT_THROW(FeatureTracker(test_camera(), negative), std::invalid_argument);
+}

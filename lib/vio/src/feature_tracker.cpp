@@ -55,6 +55,12 @@ struct FeatureTracker::State {
   std::vector<int> track_lengths;
   std::vector<Eigen::Vector2d> normalized;
   std::vector<Eigen::Vector2d> velocities;
+  // Per track the frame (a count of calls) and the pixel of its first observation, and the
+  // pyramids of the frames some live track started in (anchored refinement).
+  std::vector<int> anchor_frames;
+  std::vector<cv::Point2f> anchor_pixels;
+  std::map<int, std::vector<cv::Mat>> anchor_pyramids;
+  int frame_index = 0;
   // Per track its normalized points over the last frames, newest last (static-scene check).
   std::vector<std::deque<Eigen::Vector2d>> histories;
   // The camera's motion between consecutive frames, newest last, as far back as it is known
@@ -80,6 +86,8 @@ struct FeatureTracker::State {
     keep_where(normalized, mask);
     keep_where(velocities, mask);
     keep_where(histories, mask);
+    keep_where(anchor_frames, mask);
+    keep_where(anchor_pixels, mask);
   }
 };
 
@@ -88,7 +96,8 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
   if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
       options_.flow_back_pyramid_levels < 0 ||
       options_.window_px < 3 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
-      options_.block_size < 1 || options_.blur_sigma_px < 0 || options_.static_check_frames < 0 ||
+      options_.block_size < 1 || options_.blur_sigma_px < 0 || !(options_.anchor_refine_max_px >= 0) ||
+      options_.static_check_frames < 0 ||
       options_.static_check_px <= 0)
     throw std::invalid_argument("FeatureTracker: invalid TrackerOptions");
   // Single-threaded numerics: results must not depend on how OpenCV splits its work.
@@ -235,6 +244,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
         status[i] = status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
     }
     for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && in_border(tracked[i], image.size(), 1.0f);
+    if (options_.anchor_refine_max_px > 0 && !repeated) refine_against_anchors(pyramid, tracked, status);
     s.pixels = tracked;
     std::vector<Eigen::Vector2d> previous_normalized = s.normalized;
     s.keep(status);
@@ -272,6 +282,16 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   std::sort(frame.features.begin(), frame.features.end(),
             [](const FeatureObservation& a, const FeatureObservation& b) { return a.id < b.id; });
 
+  if (options_.anchor_refine_max_px > 0) {
+    // Keep the pyramids that live tracks started in, and this frame's if a track starts here.
+    for (auto it = s.anchor_pyramids.begin(); it != s.anchor_pyramids.end();)
+      it = std::find(s.anchor_frames.begin(), s.anchor_frames.end(), it->first) == s.anchor_frames.end()
+               ? s.anchor_pyramids.erase(it)
+               : std::next(it);
+    if (std::find(s.anchor_frames.begin(), s.anchor_frames.end(), s.frame_index) != s.anchor_frames.end())
+      s.anchor_pyramids[s.frame_index] = pyramid;
+  }
+  ++s.frame_index;
   s.previous_image = image;
   s.previous_pyramid = std::move(pyramid);
   s.previous_t = t;
@@ -408,6 +428,39 @@ void FeatureTracker::add_new_corners(const cv::Mat& image) {
     s.normalized.push_back(camera_.pixel_to_normalized(Eigen::Vector2d(corner.x, corner.y)));
     s.velocities.push_back(Eigen::Vector2d::Zero());
     s.histories.push_back({s.normalized.back()});
+    s.anchor_frames.push_back(s.frame_index);
+    s.anchor_pixels.push_back(corner);
+  }
+}
+
+void FeatureTracker::refine_against_anchors(const std::vector<cv::Mat>& pyramid, std::vector<cv::Point2f>& tracked,
+                                            const std::vector<unsigned char>& status) const {
+  const State& s = *state_;
+  const cv::Size window(options_.window_px, options_.window_px);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  const double max_sq = options_.anchor_refine_max_px * options_.anchor_refine_max_px;
+  // One KLT call per anchor frame, over the live tracks that started there (not in the previous
+  // frame: frame to frame is already against their first patch), in map order (deterministic).
+  for (const auto& [frame, anchor_pyramid] : s.anchor_pyramids) {
+    if (frame == s.frame_index - 1) continue;
+    std::vector<std::size_t> members;
+    std::vector<cv::Point2f> from, to;
+    for (std::size_t i = 0; i < s.anchor_frames.size(); ++i) {
+      if (s.anchor_frames[i] != frame || !status[i]) continue;
+      members.push_back(i);
+      from.push_back(s.anchor_pixels[i]);
+      to.push_back(tracked[i]);
+    }
+    if (members.empty()) continue;
+    std::vector<unsigned char> found;
+    std::vector<float> error;
+    cv::calcOpticalFlowPyrLK(anchor_pyramid, pyramid, from, to, found, error, window, 0, criteria,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+    for (std::size_t j = 0; j < members.size(); ++j) {
+      const cv::Point2f d = to[j] - tracked[members[j]];
+      if (found[j] && static_cast<double>(d.dot(d)) <= max_sq && in_border(to[j], pyramid[0].size(), 1.0f))
+        tracked[members[j]] = to[j];
+    }
   }
 }
 

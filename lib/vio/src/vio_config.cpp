@@ -12,7 +12,8 @@ const std::set<std::string>& vio_setting_keys() {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
-      "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px"};
+      "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
+      "anchor_refine_max_px"};
   return keys;
 }
 
@@ -63,6 +64,11 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   if (map["blur_sigma_px"]) {
     c.blur_sigma_px = io::yaml_get<double>(file, map, "blur_sigma_px");
     if (!(c.blur_sigma_px >= 0)) io::yaml_fail(file, map["blur_sigma_px"], "blur_sigma_px", "a number >= 0");
+  }
+  if (map["anchor_refine_max_px"]) {
+    c.anchor_refine_max_px = io::yaml_get<double>(file, map, "anchor_refine_max_px");
+    if (!(c.anchor_refine_max_px >= 0))
+      io::yaml_fail(file, map["anchor_refine_max_px"], "anchor_refine_max_px", "a number >= 0");
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
   c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
@@ -149,6 +155,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["quality_level"] = c.quality_level;
   n["block_size"] = c.block_size;
   n["blur_sigma_px"] = c.blur_sigma_px;
+  n["anchor_refine_max_px"] = c.anchor_refine_max_px;
   return n;
 }
 

@@ -50,6 +50,12 @@ struct TrackerOptions {
   /// see this when the moving body is the majority, or when the camera barely translates (every
   /// track then fits any translation).
   int static_check_frames = 10;
+  /// Anchored refinement (0 = off): after the frame-to-frame KLT, each track older than one frame
+  /// is tracked again, on the base level only, from its first frame's patch to this frame starting
+  /// at the frame-to-frame result, and takes that place when the two agree within this many px.
+  /// Frame-to-frame tracking adds each frame's error to the last (a random walk: event tracks
+  /// drift about linearly with their age); against the first patch the error stays one frame's.
+  double anchor_refine_max_px = 0;
   /// ~ F_threshold x sqrt(static_check_frames): the epipolar check's 1 px per frame pair, as a
   /// random walk over the horizon.
   double static_check_px = 3.0;
@@ -108,6 +114,10 @@ class FeatureTracker {
   /// Keeps tracks at least min_dist apart, longest first, and leaves the free area in mask_.
   void keep_longest_tracks_apart(const cv::Size& size);
   bool far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const;
+  /// Anchored refinement (TrackerOptions::anchor_refine_max_px) of the `tracked` places whose
+  /// status is set, against their tracks' first patches, in this frame's `pyramid`.
+  void refine_against_anchors(const std::vector<cv::Mat>& pyramid, std::vector<cv::Point2f>& tracked,
+                              const std::vector<unsigned char>& status) const;
   /// Tops the tracks up to max_cnt with Shi-Tomasi corners inside mask_.
   void add_new_corners(const cv::Mat& image);
 

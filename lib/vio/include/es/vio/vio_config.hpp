@@ -44,6 +44,7 @@ struct VioConfig {
   double quality_level = 0.01;
   int block_size = 3;
   double blur_sigma_px = 0;
+  double anchor_refine_max_px = 0;  ///< TrackerOptions::anchor_refine_max_px (0 = off)
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
