@@ -5,8 +5,6 @@
 // PNG per case (real frame | twin frame). Exit 1 when --check is given and a case misses its target.
 #include <cstdio>
 #include <iostream>
-#include <set>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -29,14 +27,9 @@ int main(int argc, char** argv) {
     app.add_flag("--check", check, "exit 1 when a case with targets misses them");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::realism::RealismCases cases = es::realism::load_realism_cases(cases_path);
-    std::set<std::string> wanted;
-    std::stringstream list(only);
-    for (std::string item; std::getline(list, item, ',');)
-      if (!item.empty()) wanted.insert(item);
     std::vector<es::realism::RealismResult> results;
     bool pass = true;
-    for (const auto& which : cases.cases) {
-      if (!wanted.empty() && wanted.count(which.sample) == 0) continue;
+    for (const auto& which : es::realism::selected_cases(cases, only)) {
       results.push_back(es::realism::run_realism_case(cases, which));
       pass = pass && results.back().pass;
       if (!out_dir.empty()) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -22,16 +23,6 @@ namespace es::realism {
 namespace {
 
 constexpr int kWidth = 240, kHeight = 180;
-
-// The accumulator's frame of the events [begin, end): the Table 2 frame at the window's end.
-cv::Mat frame_of(const accumulator::AccumulatorSettings& settings, const Event* begin, const Event* end) {
-  accumulator::Accumulator acc(settings, kWidth, kHeight);
-  acc.reset();
-  acc.accumulate(begin, end);
-  cv::Mat image;
-  acc.render(image);
-  return image;
-}
 
 cv::Mat labelled(const cv::Mat& frame, const std::string& label, int scale) {
   cv::Mat big;
@@ -75,6 +66,57 @@ RealismCases load_realism_cases(const std::filesystem::path& path) {
   return c;
 }
 
+cv::Mat accumulated_frame(const accumulator::AccumulatorSettings& settings, const Event* begin, const Event* end) {
+  accumulator::Accumulator acc(settings, kWidth, kHeight);
+  acc.reset();
+  acc.accumulate(begin, end);
+  cv::Mat image;
+  acc.render(image);
+  return image;
+}
+
+Events load_real_sample(const RealismCases& cases, const RealismCase& which) {
+  const auto shared = shared_dir();
+  if (!shared) throw InputError(cases.file.string(), "the realism report needs the shared data (../shared or $ES_SHARED_DIR)");
+  const std::filesystem::path sample_dir = *shared / "ecd_event_samples" / which.sample;
+  io::ReadOptions read;
+  read.use_cache = false;
+  read.require_events = true;
+  Events real = io::read_events(sample_dir / "events.txt", read);
+  const std::size_t n = static_cast<std::size_t>(cases.window_events);
+  if (real.size() < n) {
+    throw InputError((sample_dir / "events.txt").string(), "a window of at least " + std::to_string(n) + " events");
+  }
+  return real;
+}
+
+TwinSpan render_twin_span(const RealismCases& cases, const RealismCase& which, double twin_time_s) {
+  // Only [t - span, t] of the twin, in memory; its time 0 is the motion's t - span.
+  TwinSpan twin{sim::load_sim_config(which.twin_config, std::nullopt, cases.span_s), {}};
+  twin.config.start_s = std::max(0.0, twin_time_s - cases.span_s);
+  twin.config.duration_s = twin_time_s - twin.config.start_s;
+  if (!(twin.config.duration_s > 0)) throw InputError(cases.file.string(), "case " + which.sample + ": a twin time after 0 s");
+  sim::simulate(twin.config, twin.events);
+  const std::size_t n = static_cast<std::size_t>(cases.window_events);
+  if (twin.events.size() < n) {
+    throw InputError(which.twin_config.string(), "the twin gives only " + std::to_string(twin.events.size()) + " events in " +
+                                                     std::to_string(twin.config.duration_s) + " s before " +
+                                                     std::to_string(twin_time_s) + " s; the window needs " + std::to_string(n));
+  }
+  return twin;
+}
+
+std::vector<RealismCase> selected_cases(const RealismCases& cases, const std::string& only) {
+  std::set<std::string> wanted;
+  std::stringstream list(only);
+  for (std::string item; std::getline(list, item, ',');)
+    if (!item.empty()) wanted.insert(item);
+  std::vector<RealismCase> selected;
+  for (const RealismCase& c : cases.cases)
+    if (wanted.empty() || wanted.count(c.sample) > 0) selected.push_back(c);
+  return selected;
+}
+
 std::vector<FigureRow> figure_rows(const WindowFigures& real, const WindowFigures& twin) {
   return {{"event rate (ev/s)", real.event_rate_hz, twin.event_rate_hz},
           {"events per active pixel", real.events_per_active_pixel, twin.events_per_active_pixel},
@@ -84,35 +126,17 @@ std::vector<FigureRow> figure_rows(const WindowFigures& real, const WindowFigure
 }
 
 RealismResult run_realism_case(const RealismCases& cases, const RealismCase& which) {
-  const auto shared = shared_dir();
-  if (!shared) throw InputError(cases.file.string(), "the realism report needs the shared data (../shared or $ES_SHARED_DIR)");
-  const std::filesystem::path sample_dir = *shared / "ecd_event_samples" / which.sample;
-  io::ReadOptions read;
-  read.use_cache = false;
-  read.require_events = true;
-  const Events real = io::read_events(sample_dir / "events.txt", read);
+  const Events real = load_real_sample(cases, which);
   const std::size_t n = static_cast<std::size_t>(cases.window_events);
-  if (real.size() < n) {
-    throw InputError((sample_dir / "events.txt").string(), "a window of at least " + std::to_string(n) + " events");
-  }
   RealismResult result;
   result.which = which;
   result.recording_time_s = to_seconds(real.back().t);
   result.twin_time_s = result.recording_time_s + which.recording_to_twin_s;
 
-  // The twin: only [t - span, t] of it, in memory; its time 0 is the motion's t - span.
-  sim::SimConfig config = sim::load_sim_config(which.twin_config, std::nullopt, cases.span_s);
-  config.start_s = std::max(0.0, result.twin_time_s - cases.span_s);
-  config.duration_s = result.twin_time_s - config.start_s;
-  if (!(config.duration_s > 0)) throw InputError(cases.file.string(), "case " + which.sample + ": a twin time after 0 s");
+  const TwinSpan twin_span = render_twin_span(cases, which, result.twin_time_s);
+  const sim::SimConfig& config = twin_span.config;
+  const Events& twin = twin_span.events;
   result.twin_motion = config.motion_type;
-  Events twin;
-  sim::simulate(config, twin);
-  if (twin.size() < n) {
-    throw InputError(which.twin_config.string(), "the twin gives only " + std::to_string(twin.size()) + " events in " +
-                                                     std::to_string(config.duration_s) + " s before " +
-                                                     std::to_string(result.twin_time_s) + " s; the window needs " + std::to_string(n));
-  }
   const Event* real_begin = real.data() + (real.size() - n);
   const Event* twin_begin = twin.data() + (twin.size() - n);
   result.real = window_figures(real_begin, real.data() + real.size(), kWidth, kHeight);
@@ -131,8 +155,8 @@ RealismResult run_realism_case(const RealismCases& cases, const RealismCase& whi
   std::snprintf(real_label, sizeof real_label, "real %s, %.3f s", which.sample.c_str(), result.recording_time_s);
   std::snprintf(twin_label, sizeof twin_label, "twin %s (%s), %.3f s", config.name.c_str(), config.motion_type.c_str(),
                 result.twin_time_s);
-  const cv::Mat left = labelled(frame_of(settings, real_begin, real.data() + real.size()), real_label, 2);
-  const cv::Mat right = labelled(frame_of(settings, twin_begin, twin.data() + twin.size()), twin_label, 2);
+  const cv::Mat left = labelled(accumulated_frame(settings, real_begin, real.data() + real.size()), real_label, 2);
+  const cv::Mat right = labelled(accumulated_frame(settings, twin_begin, twin.data() + twin.size()), twin_label, 2);
   const cv::Mat gap(left.rows, 8, CV_8UC1, cv::Scalar(255));
   cv::hconcat(std::vector<cv::Mat>{left, gap, right}, result.picture);
   return result;

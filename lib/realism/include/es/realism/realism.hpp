@@ -18,8 +18,10 @@
 
 #include <opencv2/core.hpp>
 
+#include "es/accumulator/settings.hpp"
 #include "es/core/types.hpp"
 #include "es/realism/frame_statistics.hpp"
+#include "es/sim/config.hpp"
 
 namespace es::realism {
 
@@ -41,6 +43,9 @@ struct RealismCases {
 
 RealismCases load_realism_cases(const std::filesystem::path& file);
 
+/// The cases whose sample is named in `only` (comma-separated), in file order; all when empty.
+std::vector<RealismCase> selected_cases(const RealismCases& cases, const std::string& only);
+
 /// One figure side by side.
 struct FigureRow {
   std::string name;
@@ -59,6 +64,22 @@ struct RealismResult {
   bool pass = true;             ///< every ratio inside the target (when checked)
   cv::Mat picture;              ///< real frame | twin frame (8-bit, labelled)
 };
+
+/// The case's real events (the whole sample, recording time). Needs the shared data; InputError
+/// when absent or when the sample has fewer than window_events events.
+Events load_real_sample(const RealismCases& cases, const RealismCase& which);
+
+/// The twin of the case over [twin_time_s - span_s, twin_time_s], rendered in memory, with the
+/// configuration it was rendered from. InputError when it gives fewer than window_events events.
+struct TwinSpan {
+  sim::SimConfig config;
+  Events events;
+};
+TwinSpan render_twin_span(const RealismCases& cases, const RealismCase& which, double twin_time_s);
+
+/// The accumulator's frame of the events [begin, end) under `settings` (reset, then all of them):
+/// the event frame es-vio's frame generator makes of that slice.
+cv::Mat accumulated_frame(const accumulator::AccumulatorSettings& settings, const Event* begin, const Event* end);
 
 /// The rows of two windows' figures.
 std::vector<FigureRow> figure_rows(const WindowFigures& real, const WindowFigures& twin);
