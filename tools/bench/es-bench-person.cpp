@@ -26,6 +26,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
 
+#include "bench_quantile.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
@@ -297,11 +298,7 @@ int main(int argc, char** argv) {
       all.frames_body_majority += b.frames_body_majority, all.speed += b.speed, all.turn += b.turn;
     }
     row("all", all);
-    auto quantile = [](std::vector<double> v, double q) {
-      if (v.empty()) return 0.0;
-      std::sort(v.begin(), v.end());
-      return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-    };
+    using es::bench::quantile;
     for (int k_body = 0; k_body < 2; ++k_body) {
       std::cout << std::setprecision(2) << (k_body ? "static-scene check, on a body: " : "static-scene check, static:    ")
                 << off[k_body].size() << " checks, off px median " << quantile(off[k_body], 0.5) << ", 90 % "

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,7 @@ struct FeatureTracker::State {
   std::vector<Eigen::Vector2d> epipolar_rejects;  // this call's, raw pixels
   std::vector<Eigen::Vector2d> static_rejects;
   std::vector<StaticCheck> static_checks;
+  std::vector<KltRecord> klt_records;
   std::size_t lost = 0;
   double total_ms = 0;
   std::size_t calls = 0;
@@ -162,9 +164,11 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   // Pyramidal KLT of the points whose `status` is set, from `from` towards `to` (the initial guess
   // with OPTFLOW_USE_INITIAL_FLOW); clears the status of those lost. KLT treats every point on its
   // own, so the points already lost are left out: the others' results are the same.
+  // `errors`, if given, receives each live point's KLT error.
   const auto track_points = [&](const std::vector<cv::Mat>& from_pyramid, const std::vector<cv::Mat>& to_pyramid,
                                 const std::vector<cv::Point2f>& from, std::vector<cv::Point2f>& to,
-                                std::vector<unsigned char>& status, int levels, int flags) {
+                                std::vector<unsigned char>& status, int levels, int flags,
+                                std::vector<float>* errors) {
     std::vector<std::size_t> live;
     for (std::size_t i = 0; i < status.size(); ++i)
       if (status[i]) live.push_back(i);
@@ -181,6 +185,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     for (std::size_t j = 0; j < live.size(); ++j) {
       to[live[j]] = live_to[j];
       status[live[j]] = live_status[j];
+      if (errors) (*errors)[live[j]] = error[j];
     }
   };
 
@@ -190,6 +195,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   s.epipolar_rejects.clear();
   s.static_rejects.clear();
   s.static_checks.clear();
+  s.klt_records.clear();
   if (s.has_previous && !s.pixels.empty()) {
     std::vector<cv::Point2f> tracked = s.pixels;
     std::vector<unsigned char> status;
@@ -225,14 +231,23 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     }
     // Those the turn takes out are not tracked; the backward check runs on those found forward.
     status = predicted_inside;
-    track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags);
+    std::vector<float> klt_errors(s.pixels.size(), std::numeric_limits<float>::quiet_NaN());
+    track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags, &klt_errors);
+    for (std::size_t i = 0; i < status.size(); ++i) {
+      s.klt_records.push_back({s.ids[i], Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y),
+                               Eigen::Vector2d(tracked[i].x, tracked[i].y), status[i] != 0, klt_errors[i],
+                               std::numeric_limits<double>::quiet_NaN(), false});
+    }
     if (options_.flow_back) {
       // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
       std::vector<cv::Point2f> back = s.pixels;
       track_points(pyramid, s.previous_pyramid, tracked, back, status,
-                   std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), cv::OPTFLOW_USE_INITIAL_FLOW);
-      for (std::size_t i = 0; i < status.size(); ++i)
+                   std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), cv::OPTFLOW_USE_INITIAL_FLOW,
+                   nullptr);
+      for (std::size_t i = 0; i < status.size(); ++i) {
+        if (status[i]) s.klt_records[i].backward_px = cv::norm(back[i] - s.pixels[i]);
         status[i] = status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
+      }
     }
     for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && in_border(tracked[i], image.size(), 1.0f);
     s.pixels = tracked;
@@ -271,6 +286,12 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   }
   std::sort(frame.features.begin(), frame.features.end(),
             [](const FeatureObservation& a, const FeatureObservation& b) { return a.id < b.id; });
+  if (!s.klt_records.empty()) {
+    std::vector<int> kept_ids(s.ids);
+    std::sort(kept_ids.begin(), kept_ids.end());
+    for (KltRecord& record : s.klt_records)
+      record.kept = std::binary_search(kept_ids.begin(), kept_ids.end(), record.id);
+  }
 
   s.previous_image = image;
   s.previous_pyramid = std::move(pyramid);
@@ -437,6 +458,7 @@ const std::vector<Eigen::Vector2d>& FeatureTracker::last_static_rejects() const 
 const std::vector<FeatureTracker::StaticCheck>& FeatureTracker::last_static_checks() const {
   return state_->static_checks;
 }
+const std::vector<FeatureTracker::KltRecord>& FeatureTracker::last_klt_records() const { return state_->klt_records; }
 
 double FeatureTracker::mean_ms() const {
   return state_->calls == 0 ? 0.0 : state_->total_ms / static_cast<double>(state_->calls);

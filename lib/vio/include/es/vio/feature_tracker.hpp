@@ -97,6 +97,19 @@ class FeatureTracker {
     double off_px, allowed_px;
   };
   const std::vector<StaticCheck>& last_static_checks() const;
+  /// Every track the last call's KLT started from (the previous frame's features, in order): where
+  /// it was and where forward KLT put it (raw pixels), whether KLT found it, its KLT error, the
+  /// distance the backward pass came home at (px; NaN when not found either way), and whether it
+  /// is in the returned frame. For the truth-free yardstick (es-bench-track).
+  struct KltRecord {
+    int id;
+    Eigen::Vector2d from, to;
+    bool found;
+    double klt_error;
+    double backward_px;
+    bool kept;
+  };
+  const std::vector<KltRecord>& last_klt_records() const;
 
  private:
   cv::Mat preprocess(const cv::Mat& gray) const;

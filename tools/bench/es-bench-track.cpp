@@ -1,0 +1,139 @@
+// es-bench-track: the truth-free yardstick of the front end on event frames. For each case of
+// configs/realism.yaml (a real ECD window of the shared data and the twin of the same scene at the
+// same recording time, as es-realism builds them), consecutive event frames of N events each (the
+// sequence's Table 2 event_window_size, Table 2's accumulator) are built from the real events and
+// from the twin's, and es-vio's own FeatureTracker (the --vio settings over the catalog's `events:`
+// map) detects corners in the first frame of each pair and KLT-tracks them into the second:
+//   forward        the share of corners forward KLT finds
+//   backward px    how far the backward pass comes home (median, 90 %), of those found both ways
+//   pass check     the share of corners within the backward check's bound (flow_back_max_px)
+//   KLT error      forward KLT's `err` (mean absolute window difference, 0-255; median, 90 %)
+//   kept           the share of corners in the tracker's output (every check passed), and the
+//                  backward distance of those (90 %)
+//   flow px        median forward displacement: how far the scene moves between the two frames
+// The samples span 5-106 ms, less than es-vio's 33 ms frame period allows for more than a pair or
+// two, so frames are consecutive by number: the pair ending at event e is [e - 2N, e - N) and
+// [e - N, e), for e from the window's end back to 2N in steps of --step events (default N / 4:
+// pairs overlap one another, each pair's two frames do not). The twin's window is its last
+// (sample size) events before the real window's end in twin time. No IMU: KLT starts from the
+// corners' own places. The last two rows pool every window's tracks. Usage: es-bench-track [--cases FILE] [--only a,b] [--vio FILE] [--step N]
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "bench_quantile.hpp"
+#include "es/core/cli.hpp"
+#include "es/core/tool.hpp"
+#include "es/core/paths.hpp"
+#include "es/io/catalog.hpp"
+#include "es/io/sequence.hpp"
+#include "es/realism/realism.hpp"
+#include "es/vio/feature_tracker.hpp"
+#include "es/vio/run.hpp"
+
+namespace {
+
+struct TrackFigures {
+  int pairs = 0;
+  std::size_t corners = 0, forward = 0, pass_check = 0, kept = 0;
+  std::vector<double> backward_px, kept_backward_px, klt_error, flow_px, frame_ms;
+
+  void add(const TrackFigures& o) {
+    pairs += o.pairs, corners += o.corners, forward += o.forward, pass_check += o.pass_check, kept += o.kept;
+    for (auto [to, from] : {std::pair{&backward_px, &o.backward_px}, {&kept_backward_px, &o.kept_backward_px},
+                            {&klt_error, &o.klt_error}, {&flow_px, &o.flow_px}, {&frame_ms, &o.frame_ms}})
+      to->insert(to->end(), from->begin(), from->end());
+  }
+};
+
+// The pairs of consecutive N-event frames of `events` (time order), tracked with a fresh tracker each.
+TrackFigures track_pairs(const es::Events& events, std::size_t n, std::size_t step,
+                         const es::accumulator::AccumulatorSettings& settings, const es::PinholeRadtan& camera,
+                         const es::vio::TrackerOptions& options) {
+  TrackFigures f;
+  for (std::size_t end = events.size(); end >= 2 * n; end -= step) {
+    const es::Event* a = events.data() + (end - 2 * n);
+    const es::Event* b = a + n;
+    es::vio::FeatureTracker tracker(camera, options);
+    tracker.track(b[-1].t, es::realism::accumulated_frame(settings, a, b));
+    tracker.track(b[n - 1].t, es::realism::accumulated_frame(settings, b, b + n));
+    ++f.pairs;
+    f.frame_ms.push_back(1e-6 * static_cast<double>(b[-1].t - a[0].t));
+    f.frame_ms.push_back(1e-6 * static_cast<double>(b[n - 1].t - b[0].t));
+    for (const auto& r : tracker.last_klt_records()) {
+      ++f.corners;
+      if (!r.found) continue;
+      ++f.forward;
+      f.klt_error.push_back(r.klt_error);
+      f.flow_px.push_back((r.to - r.from).norm());
+      if (std::isfinite(r.backward_px)) f.backward_px.push_back(r.backward_px);
+      f.pass_check += std::isfinite(r.backward_px) && r.backward_px <= options.flow_back_max_px;
+      f.kept += r.kept;
+      if (r.kept && std::isfinite(r.backward_px)) f.kept_backward_px.push_back(r.backward_px);
+    }
+    if (end < 2 * n + step) break;
+  }
+  return f;
+}
+
+void print_row(const char* which, const TrackFigures& f) {
+  using es::bench::quantile;
+  const double c = f.corners > 0 ? 100.0 / static_cast<double>(f.corners) : 0.0;
+  std::printf("| %s | %d | %.2f | %zu | %.1f | %.3f | %.3f | %.1f | %.2f | %.2f | %.1f | %.3f | %.2f |\n", which, f.pairs,
+              quantile(f.frame_ms, 0.5), f.corners, c * static_cast<double>(f.forward), quantile(f.backward_px, 0.5),
+              quantile(f.backward_px, 0.9), c * static_cast<double>(f.pass_check), quantile(f.klt_error, 0.5),
+              quantile(f.klt_error, 0.9), c * static_cast<double>(f.kept), quantile(f.kept_backward_px, 0.9),
+              quantile(f.flow_px, 0.5));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return es::run_tool("es-bench-track", [&] {
+    CLI::App app{"Forward-backward KLT error of es-vio's tracker on consecutive event frames, real beside twin"};
+    std::string cases_path = (es::configs_dir() / "realism.yaml").string(), only, vio_file;
+    std::size_t step = 0;
+    app.add_option("--cases", cases_path, "cases file (default configs/realism.yaml)");
+    app.add_option("--only", only, "comma-separated samples to run (default: all)");
+    app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names) over the events: map");
+    app.add_option("--step", step, "events between the ends of successive pairs (default N / 4)");
+    if (const auto code = es::parse_flags(app, argc, argv)) return *code;
+    const es::realism::RealismCases cases = es::realism::load_realism_cases(cases_path);
+    const es::io::Catalog catalog = es::io::Catalog::load_default();
+    std::printf("| window | pairs | frame ms | corners | forward %% | backward px median | 90 %% | pass check %% | "
+                "KLT error median | 90 %% | kept %% | kept backward 90 %% | flow px |\n"
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+    TrackFigures all_real, all_twin;
+    for (const auto& which : es::realism::selected_cases(cases, only)) {
+      const es::vio::RunSettings settings = es::vio::resolve(
+          catalog, which.sequence, es::vio::overrides_from_files(es::vio::FrameKind::events, "", vio_file));
+      const es::vio::TrackerOptions options = es::vio::tracker_options_for(settings.vio);
+      const std::size_t n = static_cast<std::size_t>(settings.accumulator.event_window_size);
+      const std::size_t pair_step = step > 0 ? step : std::max<std::size_t>(1, n / 4);
+      const es::Events real = es::realism::load_real_sample(cases, which);
+      const double twin_time_s = es::to_seconds(real.back().t) + which.recording_to_twin_s;
+      const es::realism::TwinSpan twin = es::realism::render_twin_span(cases, which, twin_time_s);
+      const std::size_t m = std::min(real.size(), twin.events.size());
+      const es::Events twin_window(twin.events.end() - static_cast<std::ptrdiff_t>(m), twin.events.end());
+      // Each through its own camera: the sample's calib.txt, the twin's configuration.
+      const es::PinholeRadtan real_camera =
+          es::io::read_calib(*es::shared_dir() / "ecd_event_samples" / which.sample / "calib.txt", 240, 180);
+      const TrackFigures r = track_pairs(real, n, pair_step, settings.accumulator, real_camera, options);
+      const TrackFigures t = track_pairs(twin_window, n, pair_step, settings.accumulator, twin.config.camera, options);
+      char label[160];
+      std::snprintf(label, sizeof label, "real %s (N %zu, %s)", which.sample.c_str(), n, which.sequence.c_str());
+      print_row(label, r);
+      std::snprintf(label, sizeof label, "twin %s at %.3f s", twin.config.name.c_str(), twin_time_s);
+      print_row(label, t);
+      all_real.add(r);
+      all_twin.add(t);
+    }
+    print_row("real, all windows", all_real);
+    print_row("twin, all windows", all_twin);
+    return 0;
+  });
+}
