@@ -149,6 +149,7 @@ bool Estimator::is_keyframe(const FeatureFrame& frame) const {
 }
 
 void Estimator::add_features(const FeatureFrame& frame) {
+  removed_outliers_.clear();
   Nanoseconds t_imu = frame.t + from_seconds(td_[0]);
   std::unique_ptr<ImuPreintegration> pre;
   {
@@ -211,6 +212,10 @@ void Estimator::add_features(const FeatureFrame& frame) {
     features_.triangulate(window_poses());
   }
   optimize();
+  // VINS-Fusion's outliersRejection: a track the solve cannot bring within the threshold on average
+  // is a bad track (an event track drifts with its age), not noise for the loss to absorb.
+  if (config_.outlier_reprojection_px > 0)
+    removed_outliers_ = features_.remove_outliers(window_poses(), config_.outlier_reprojection_px / kVirtualFocal);
   std::string reason;
   if (detect_failure(reason)) {
     reset(reason, frame.t);

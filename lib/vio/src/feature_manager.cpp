@@ -147,6 +147,34 @@ void FeatureManager::discard_implausible_depths() {
     if (track.inv_depth <= 0 || track.inv_depth > 1.0 / kMinDepth) track.inv_depth = -1;
 }
 
+double FeatureManager::mean_reprojection_error(const Track& track, const WindowPoses& poses) const {
+  const TrackObservation& anchor = track.observations.front();
+  const Eigen::Vector3d world =
+      poses.R[anchor.frame] * (R_bc_ * (anchor.point / track.inv_depth) + p_bc_) + poses.P[anchor.frame];
+  double sum = 0;
+  for (std::size_t i = 1; i < track.observations.size(); ++i) {
+    const TrackObservation& o = track.observations[i];
+    const Eigen::Vector3d cam = R_bc_.transpose() * (poses.R[o.frame].transpose() * (world - poses.P[o.frame]) - p_bc_);
+    sum += (cam.head<2>() / cam.z() - o.point.head<2>() / o.point.z()).norm();
+  }
+  return sum / static_cast<double>(track.observations.size() - 1);
+}
+
+std::vector<int> FeatureManager::remove_outliers(const WindowPoses& poses, double max_error) {
+  std::vector<int> removed;
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    // Not `>` alone: a point behind a camera gives a finite error, one at its centre a NaN.
+    const double error = solvable(it->second) ? mean_reprojection_error(it->second, poses) : 0.0;
+    if (error > max_error || std::isnan(error)) {
+      removed.push_back(it->first);
+      it = tracks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return removed;
+}
+
 std::vector<Track*> FeatureManager::solvable() {
   std::vector<Track*> out;
   for (auto& [id, track] : tracks_)

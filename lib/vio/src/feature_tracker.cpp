@@ -411,6 +411,13 @@ void FeatureTracker::add_new_corners(const cv::Mat& image) {
   }
 }
 
+void FeatureTracker::remove_tracks(const std::vector<int>& ids) {
+  State& s = *state_;
+  std::vector<unsigned char> keep(s.ids.size(), 1);
+  for (std::size_t i = 0; i < s.ids.size(); ++i) keep[i] = std::find(ids.begin(), ids.end(), s.ids[i]) == ids.end();
+  s.keep(keep);
+}
+
 double FeatureTracker::lost_per_frame() const {
   return state_->calls == 0 ? 0.0 : static_cast<double>(state_->lost) / static_cast<double>(state_->calls);
 }

@@ -154,6 +154,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
     last_t = frame.t;
     if (options.track_observer) options.track_observer(features, tracker);
     feed_frame(estimator, features, imu, next_imu);
+    tracker.remove_tracks(estimator.removed_outliers());
     const bool go_on = !options.observer || options.observer(estimator);
     if (estimator.initialized()) {
       if (result.stats.initialized_at_s < 0) result.stats.initialized_at_s = to_seconds(frame.t - first_t);

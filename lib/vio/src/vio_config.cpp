@@ -12,7 +12,8 @@ const std::set<std::string>& vio_setting_keys() {
       "max_cnt", "min_dist", "F_threshold", "flow_back", "keyframe_parallax", "max_num_iterations", "window_size",
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
-      "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px"};
+      "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
+      "outlier_reprojection_px"};
   return keys;
 }
 
@@ -60,9 +61,12 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   }
   if (map["block_size"])
     c.block_size = static_cast<int>(positive("block_size", io::yaml_get<int>(file, map, "block_size")));
-  if (map["blur_sigma_px"]) {
-    c.blur_sigma_px = io::yaml_get<double>(file, map, "blur_sigma_px");
-    if (!(c.blur_sigma_px >= 0)) io::yaml_fail(file, map["blur_sigma_px"], "blur_sigma_px", "a number >= 0");
+  // 0 turns these off.
+  for (auto [key, field] : {std::pair<const char*, double*>{"blur_sigma_px", &c.blur_sigma_px},
+                            {"outlier_reprojection_px", &c.outlier_reprojection_px}}) {
+    if (!map[key]) continue;
+    *field = io::yaml_get<double>(file, map, key);
+    if (!(*field >= 0)) io::yaml_fail(file, map[key], key, "a number >= 0");
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
   c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
@@ -149,6 +153,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["quality_level"] = c.quality_level;
   n["block_size"] = c.block_size;
   n["blur_sigma_px"] = c.blur_sigma_px;
+  n["outlier_reprojection_px"] = c.outlier_reprojection_px;
   return n;
 }
 

@@ -76,6 +76,10 @@ class Estimator {
 
   int keyframes() const { return keyframes_; }
   const FeatureManager& feature_manager() const { return features_; }
+  /// The ids of the tracks the latest frame's solve rejected (VioConfig::outlier_reprojection_px),
+  /// in order: they left the window, and the front end is to end them too (VINS-Fusion's
+  /// featureTracker.removeOutliers), so that it detects anew where they were.
+  const std::vector<int>& removed_outliers() const { return removed_outliers_; }
   int reinitializations() const { return reinitializations_; }
   /// One line per detected failure: time (s) and reason.
   const std::vector<std::string>& failures() const { return failures_; }
@@ -161,6 +165,7 @@ class Estimator {
     std::vector<std::unique_ptr<ReprojectionFactor>> factors;
   };
   std::vector<TrackFactors> factor_cache_;
+  std::vector<int> removed_outliers_;
 
   bool initialized_ = false;
   Nanoseconds newest_t_ = 0;

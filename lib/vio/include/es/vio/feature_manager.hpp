@@ -62,6 +62,13 @@ class FeatureManager {
   void triangulate(const WindowPoses& poses);
   /// Tracks behind the camera or nearer than kMinDepth lose their depth.
   void discard_implausible_depths();
+  /// VINS-Fusion's `reprojectionError`, averaged: the mean over the track's non-anchor observations
+  /// of the distance on the normalized plane between the observation and where its depth and
+  /// `poses` put it. The track must have a depth and at least two observations.
+  double mean_reprojection_error(const Track& track, const WindowPoses& poses) const;
+  /// VINS-Fusion's `outliersRejection` and `removeOutlier`: erases the solvable tracks whose
+  /// mean_reprojection_error exceeds `max_error` (normalized plane) and returns their ids, in order.
+  std::vector<int> remove_outliers(const WindowPoses& poses, double max_error);
   /// Tracks with a depth and enough observations for the window solve, in id order.
   std::vector<Track*> solvable();
   static bool solvable(const Track& track) {

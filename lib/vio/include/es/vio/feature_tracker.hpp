@@ -82,6 +82,10 @@ class FeatureTracker {
   FeatureFrame track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur = nullptr,
                      const StaticScenePrior* prior = nullptr);
 
+  /// Ends the tracks with these ids (the back end's outliers, VINS-Fusion's removeOutliers): the
+  /// next call does not track them, and its corners may fill their place.
+  void remove_tracks(const std::vector<int>& ids);
+
   /// Mean milliseconds per call of track(), for run statistics.
   double mean_ms() const;
   /// Tracks of the previous frame lost per call (KLT, backward check, border, RANSAC, spacing).

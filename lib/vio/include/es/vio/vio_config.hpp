@@ -44,6 +44,11 @@ struct VioConfig {
   double quality_level = 0.01;
   int block_size = 3;
   double blur_sigma_px = 0;
+  /// VINS-Fusion's post-solve outlier rejection (its `outliersRejection`), in px of its 460 px
+  /// virtual camera: after every solve a track with a depth and at least 4 observations whose mean
+  /// reprojection error over its non-anchor observations exceeds this leaves the window and the
+  /// front end (VINS-Fusion: 3). 0 = off.
+  double outlier_reprojection_px = 0;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
