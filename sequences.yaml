@@ -90,8 +90,14 @@ estimator:
   # and hdr_boxes worse); on the twins re-rendered with the measured refractory period, the median
   # of three draws per twin gave a geometric mean of 0.636 % against 0.688. Images keep 0.5 (0.25
   # did not help them). DEVELOPERS.md has the figures.
+  # Ours: event tracks are refined against their first frame's patch where the frame-to-frame
+  # place is within 1 px of it (anchor_refine_max_px; frame-to-frame KLT random-walks on event
+  # frames: drift against the twins' truth 1.59 -> 1.30 px over all observations, 5.67 -> 4.09 px at
+  # 16+ frames; over three draws of the 10 twins the geometric mean of the medians 0.636 -> 0.531 %,
+  # better on 6 of 10; 2 px drifts less but one hdr_poster draw did not initialize before 16 s).
+  # DEVELOPERS.md has the figures. Images are not screened with it.
   # Over the keys above for one frame kind.
-  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25}
+  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1}
 
 evaluation:
   align: se3
