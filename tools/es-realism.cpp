@@ -21,8 +21,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Compare es-sim twins with real ECD event windows (figures and pictures side by side)"};
     std::string cases_path = (es::configs_dir() / "realism.yaml").string(), out_dir, only;
     bool check = false;
-    app.add_option("--cases", cases_path, "cases file (default configs/realism.yaml)");
-    app.add_option("--only", only, "comma-separated samples to run (default: all)");
+    es::add_realism_case_flags(app, cases_path, only);
     app.add_option("--out", out_dir, "directory for realism.md, realism.json and the pictures");
     app.add_flag("--check", check, "exit 1 when a case with targets misses them");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;

@@ -97,8 +97,7 @@ int main(int argc, char** argv) {
     CLI::App app{"Forward-backward KLT error of es-vio's tracker on consecutive event frames, real beside twin"};
     std::string cases_path = (es::configs_dir() / "realism.yaml").string(), only, vio_file;
     std::size_t step = 0;
-    app.add_option("--cases", cases_path, "cases file (default configs/realism.yaml)");
-    app.add_option("--only", only, "comma-separated samples to run (default: all)");
+    es::add_realism_case_flags(app, cases_path, only);
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names) over the events: map");
     app.add_option("--step", step, "events between the ends of successive pairs (default N / 4)");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
