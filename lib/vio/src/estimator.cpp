@@ -496,8 +496,7 @@ bool Estimator::detect_failure(std::string& reason) const {
     max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
     if (!newest_imu || track.inv_depth <= 0) continue;
     const int a = obs.front().frame;
-    const Eigen::Vector3d world = R(a) * (R_bc_ * (obs.front().point / track.inv_depth) + p_bc_) + P(a);
-    const Eigen::Vector3d cam = R_bc_.transpose() * (R_imu.transpose() * (world - p_imu) - p_bc_);
+    const Eigen::Vector3d cam = features_.in_camera(features_.world_point(track, R(a), P(a)), R_imu, p_imu);
     if (cam.z() <= kMinDepth) continue;
     predicted_sum_px += (cam.head<2>() / cam.z() - previous.point.head<2>()).norm() * kVirtualFocal;
     ++predicted;

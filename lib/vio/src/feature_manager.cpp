@@ -78,10 +78,9 @@ void FeatureManager::remove_frame(int index, const WindowPoses& poses) {
       auto& obs = track.observations;
       if (obs.empty() || obs.front().frame != 0) continue;
       if (obs.size() >= 2 && track.inv_depth > 0) {
-        const Eigen::Vector3d x0 = obs.front().point / track.inv_depth;
-        const Eigen::Vector3d world = poses.R[0] * (R_bc_ * x0 + p_bc_) + poses.P[0];
+        const Eigen::Vector3d world = world_point(track, poses.R[0], poses.P[0]);
         const int f1 = obs[1].frame;
-        const Eigen::Vector3d cam1 = R_bc_.transpose() * (poses.R[f1].transpose() * (world - poses.P[f1]) - p_bc_);
+        const Eigen::Vector3d cam1 = in_camera(world, poses.R[f1], poses.P[f1]);
         track.inv_depth = cam1.z() > kMinDepth ? 1.0 / cam1.z() : -1;
       } else {
         track.inv_depth = -1;
@@ -148,13 +147,12 @@ void FeatureManager::discard_implausible_depths() {
 }
 
 double FeatureManager::mean_reprojection_error(const Track& track, const WindowPoses& poses) const {
-  const TrackObservation& anchor = track.observations.front();
-  const Eigen::Vector3d world =
-      poses.R[anchor.frame] * (R_bc_ * (anchor.point / track.inv_depth) + p_bc_) + poses.P[anchor.frame];
+  const int a = track.observations.front().frame;
+  const Eigen::Vector3d world = world_point(track, poses.R[a], poses.P[a]);
   double sum = 0;
   for (std::size_t i = 1; i < track.observations.size(); ++i) {
     const TrackObservation& o = track.observations[i];
-    const Eigen::Vector3d cam = R_bc_.transpose() * (poses.R[o.frame].transpose() * (world - poses.P[o.frame]) - p_bc_);
+    const Eigen::Vector3d cam = in_camera(world, poses.R[o.frame], poses.P[o.frame]);
     sum += (cam.head<2>() / cam.z() - o.point.head<2>() / o.point.z()).norm();
   }
   return sum / static_cast<double>(track.observations.size() - 1);

@@ -62,6 +62,15 @@ class FeatureManager {
   void triangulate(const WindowPoses& poses);
   /// Tracks behind the camera or nearer than kMinDepth lose their depth.
   void discard_implausible_depths();
+  /// The track's point in the world: its anchor observation at its depth, seen from the anchor
+  /// frame's body pose (R_wb, p_wb) through the camera extrinsic. The track must have a depth.
+  Eigen::Vector3d world_point(const Track& track, const Eigen::Matrix3d& R_wb, const Eigen::Vector3d& p_wb) const {
+    return R_wb * (R_bc_ * (track.observations.front().point / track.inv_depth) + p_bc_) + p_wb;
+  }
+  /// `world` in the camera of the body pose (R_wb, p_wb).
+  Eigen::Vector3d in_camera(const Eigen::Vector3d& world, const Eigen::Matrix3d& R_wb, const Eigen::Vector3d& p_wb) const {
+    return R_bc_.transpose() * (R_wb.transpose() * (world - p_wb) - p_bc_);
+  }
   /// VINS-Fusion's `reprojectionError`, averaged: the mean over the track's non-anchor observations
   /// of the distance on the normalized plane between the observation and where its depth and
   /// `poses` put it. The track must have a depth and at least two observations.
