@@ -73,7 +73,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
 
   // Events: every pixel has its own render samples, placed adaptively so that its log intensity
   // moves by at most max_log_change thresholds between two of them (a step that would is retried
-  // shorter). Busy pixels (edges in motion) are sampled densely, flat ones rarely. Samples fall on
+  // shorter, its sample kept for later). Busy pixels (edges in motion) are sampled densely, flat ones rarely. Samples fall on
   // a grid of min_dt_s, so the poses (and the scene moved into the camera frame) are shared by all
   // pixels sampled at one grid time. Pixels meet at chunk boundaries (max_dt_s), where the chunk's
   // events are sorted and appended.
@@ -149,31 +149,52 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
         for (int x = x0; x < x1; ++x) {
           PixelClock& c = clocks[static_cast<std::size_t>(y * width + x)];
           std::int64_t slot = 0;
+          // A rejected step's sample is kept: a later step that would pass it stops there and
+          // takes it as rendered (a shorter step never breaks the bound), and the step after it
+          // grows from the step taken, whose change it measured. ~40 % fewer steps retried,
+          // and at max_log_change 0.6 as close to a 4x finer render as without it at 0.5
+          // (DEVELOPERS.md, "es-sim: the sampling controller").
+          std::int64_t kept_slot = -1;
+          float kept_value = 0;
+          std::uint8_t kept_surface = 0;
           while (slot < last_slot) {
             const std::int64_t steps = std::max<std::int64_t>(1, static_cast<std::int64_t>(c.dt_ns / static_cast<double>(grid)));
-            const std::int64_t next = std::min(last_slot, slot + steps);
-            const std::size_t n = static_cast<std::size_t>(next);
-            if (!frame_ready[n]) prepare_slot(next);
-            if (mask_owner[n] != owner) {
-              masks[n] = renderer.tile_mask(frames[n], tile, tile_candidates);
-              mask_owner[n] = owner;
-            }
+            std::int64_t next = std::min(last_slot, slot + steps);
             std::uint8_t surface = 0;
-            const float value = renderer.shade(frames[n], masks[n], x, y, surface);
-            ++samples;
+            float value = 0;
+            const bool reused = kept_slot > slot && next >= kept_slot;
+            if (reused) {
+              next = kept_slot;
+              value = kept_value;
+              surface = kept_surface;
+            } else {
+              const std::size_t n = static_cast<std::size_t>(next);
+              if (!frame_ready[n]) prepare_slot(next);
+              if (mask_owner[n] != owner) {
+                masks[n] = renderer.tile_mask(frames[n], tile, tile_candidates);
+                mask_owner[n] = owner;
+              }
+              value = renderer.shade(frames[n], masks[n], x, y, surface);
+              ++samples;
+            }
             const double change = std::abs(static_cast<double>(value - c.previous));
             // A pixel whose visible surface changed (an occluding edge passed its centre) jumps
             // however short the step: it is not held to the bound.
             if (change > bound && surface == c.surface && next - slot > 1) {
-              c.dt_ns = std::max(static_cast<double>(grid), c.dt_ns * 0.9 * bound / change);
+              const double taken = static_cast<double>((next - slot) * grid);
+              c.dt_ns = std::max(static_cast<double>(grid), std::min(c.dt_ns, taken) * 0.9 * bound / change);
+              kept_slot = next;
+              kept_value = value;
+              kept_surface = surface;
               ++result.retried_renders;
               continue;
             }
             pixels.step_pixel(x, y, value, slot_time(slot), slot_time(next), pending);
             c.previous = value;
             c.surface = surface;
+            const double base = reused ? static_cast<double>((next - slot) * grid) : c.dt_ns;
             slot = next;
-            c.dt_ns = std::clamp(c.dt_ns * std::min(2.0, 0.8 * bound / std::max(change, 1e-9)), static_cast<double>(grid),
+            c.dt_ns = std::clamp(base * std::min(2.0, 0.8 * bound / std::max(change, 1e-9)), static_cast<double>(grid),
                                  static_cast<double>(chunk));
           }
         }

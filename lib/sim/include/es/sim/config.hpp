@@ -54,7 +54,7 @@ struct SimConfig {
   double replay_knot_spacing_s = 0.05;
   double replay_smoothing = 1e-3;
   EventSettings events;
-  double max_log_change = 0.5;  ///< per render step, as a fraction of min(contrast_on, contrast_off)
+  double max_log_change = 0.6;  ///< per render step, as a fraction of min(contrast_on, contrast_off)
   double min_dt_s = 2e-5, max_dt_s = 1e-2;
   double image_rate_hz = 24;
   double image_exposure_s = 0.01;  ///< APS exposure, centred on each frame's stamp (motion blur)

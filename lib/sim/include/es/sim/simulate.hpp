@@ -24,7 +24,7 @@ struct SimResult {
   Trajectory groundtruth;
   std::vector<Nanoseconds> image_times;
   std::vector<std::vector<std::uint8_t>> images;  ///< 8-bit frames, row-major
-  std::size_t retried_renders = 0;  ///< of which thrown away because a pixel moved too far
+  std::size_t retried_renders = 0;  ///< steps retried shorter because a pixel moved too far (their samples kept for a later step)
   std::size_t renders = 0;  ///< pixel samples rendered for the event model
   std::size_t image_renders = 0;  ///< whole-frame renders for the APS frames (exposure samples)
   Eigen::Vector3d acc_bias_start = Eigen::Vector3d::Zero(), gyr_bias_start = Eigen::Vector3d::Zero();
