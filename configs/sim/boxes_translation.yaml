@@ -6,7 +6,7 @@
 name: boxes_translation
 seed: 302
 duration_s: 59.77
-scene: {type: boxes, distance_m: 1.5, texture_contrast: 0.7}
+scene: {type: boxes, distance_m: 1.5, texture_contrast: 0.84}
 motion: {type: replay, file: "shared:ecd_groundtruth/boxes_translation/stamped_groundtruth.txt", knot_spacing_s: 0.05, smoothing: 0.001}
 events: {contrast_on: 0.2, contrast_off: 0.2, contrast_sigma: 0.02, refractory_s: 0.0018, refractory_sigma_s: 0.00015, noise_rate_hz: 0.05}
 sampling: {max_log_change: 0.6, min_dt_s: 2.0e-5, max_dt_s: 0.01}

@@ -40,6 +40,14 @@ constexpr double kPrintSharpenSigma = 3.0, kPrintSharpenAmount = 1.5;
 constexpr double kPrintDetailGrey = 30.0, kPrintDetailSigma = 4.0;
 // Boxes: the size of the prints that cover their faces (metres).
 constexpr double kBoxPrintM = 0.5;
+// The boxes scene (ECD boxes_*): the blur of the lens as focused there (Gaussian sigma, pixels),
+// and the contrast of the room's wall behind the boxes relative to the prints' (texture_contrast,
+// 0.84 in configs/sim/boxes_*.yaml). The real boxes_translation window is active in lines on the
+// boxes and the floor and sparse in the top quarter of the view (active share by image quarter,
+// top row 17 5 11 2 %, bottom row 21 27 31 49 %); with the shared 1.5 px lens and a wall as
+// contrasted as the prints the twin was active evenly (13-29 % in every quarter), too spread to
+// connect into the real's networks of lines (DEVELOPERS.md, "The realism report's region size").
+constexpr double kBoxesLensBlurPx = 0.8, kBoxesWallContrast = 0.5;
 using Rng = std::mt19937_64;
 
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -227,7 +235,8 @@ struct Builder {
   // The lens: a Gaussian blur of kLensBlurPx pixels at the distance a surface is seen from,
   // applied in texture space (texels of `texel` metres).
   void lens_blur(cv::Mat1b& image, double distance, double texel) const {
-    const double sigma = kLensBlurPx * distance / kFocalPx / texel;
+    const double blur_px = settings.type == "boxes" ? kBoxesLensBlurPx : kLensBlurPx;
+    const double sigma = blur_px * distance / kFocalPx / texel;
     cv::GaussianBlur(image, image, cv::Size(0, 0), std::max(0.8, sigma));
   }
 
@@ -428,7 +437,8 @@ struct Builder {
       cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.4, 0.8);
       photo_collage(wall_image, rng, static_cast<int>(0.4 / texel_floor), 0.1, 0.9, false);
       lens_blur(wall_image, wall_y, texel_floor);
-      wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, settings.texture_contrast), texel_floor);
+      const double wall_contrast = settings.texture_contrast * (desk ? 1.0 : kBoxesWallContrast);
+      wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, wall_contrast), texel_floor);
       if (desk) {
         // A desk top with office objects: monitor, books, boxes.
         const double desk_w = 1.8, desk_d = 0.9;
