@@ -1,8 +1,6 @@
 // The realism report on the shared data's real windows (skips without it): the twins of
 // boxes_translation and shapes_translation within the target (0.75-1.33 of the real figure) on
-// every figure, except boxes_translation's region size, which does not reach it yet (0.39 of the
-// real one, see DEVELOPERS.md): it is held to at least 0.35 so that it does not slip back, until the
-// boxes scene gets there. Label `long`.
+// every figure. Label `long`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -22,8 +20,7 @@ TEST(RealismReport, TranslationTwinsMeetTheTargets) {
     ++checked;
     EXPECT_EQ(result.twin_motion, "replay") << which.sample;
     for (const auto& row : result.rows) {
-      const bool short_region = row.name.rfind("region size", 0) == 0 && which.sample == "boxes_translation";
-      EXPECT_GE(row.ratio(), short_region ? 0.35 : cases.target_low) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
+      EXPECT_GE(row.ratio(), cases.target_low) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
       EXPECT_LE(row.ratio(), cases.target_high) << which.sample << ": " << row.name << " real " << row.real << " twin " << row.twin;
     }
     EXPECT_EQ(result.picture.cols, 2 * 2 * 240 + 8);
