@@ -1,8 +1,11 @@
 // The binary event cache: hits, invalidation when events.txt changes, a read-only dataset
-// directory, and recovery from damaged cache files.
+// directory, recovery from damaged cache files, and its bound (least recently used removed first).
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <thread>
 
 #include "es/io/event_cache.hpp"
@@ -133,6 +136,89 @@ TEST_F(EventCache, BadTextIsReportedNotCached) {
   testing::expect_input_error([&] { read_events(events_txt_, options_); }, 2, "polarity");
   EXPECT_FALSE(std::filesystem::exists(cache_file()));
   testing::expect_input_error([&] { read_events(events_txt_, options_); }, 2, "polarity");
+}
+
+// Sets an environment variable for one test.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+
+ private:
+  const char* name_;
+};
+
+// A cache file of `bytes` bytes last written `age_s` seconds ago.
+void cache_entry(const std::filesystem::path& file, std::size_t bytes, int age_s) {
+  std::ofstream(file, std::ios::binary) << std::string(bytes, 'x');
+  std::filesystem::last_write_time(file, std::filesystem::file_time_type::clock::now() - std::chrono::seconds(age_s));
+}
+
+TEST_F(EventCache, PruneRemovesTheLeastRecentlyUsedUntilUnderTheBound) {
+  const std::filesystem::path cache = options_.cache_dir;
+  std::filesystem::create_directories(cache);
+  cache_entry(cache / "a.events", 100, 40);  // the oldest, but the one kept
+  cache_entry(cache / "b.events", 100, 30);
+  cache_entry(cache / "c.events", 100, 20);
+  cache_entry(cache / "d.events", 100, 10);
+  cache_entry(cache / "notes.txt", 1000, 50);  // not a cache file: neither counted nor removed
+  // 400 bytes of cache files against a bound of 250: b then c go (oldest first, a is kept).
+  EXPECT_EQ(prune_event_cache(cache, 250, cache / "a.events"), 2u);
+  EXPECT_TRUE(std::filesystem::exists(cache / "a.events"));
+  EXPECT_FALSE(std::filesystem::exists(cache / "b.events"));
+  EXPECT_FALSE(std::filesystem::exists(cache / "c.events"));
+  EXPECT_TRUE(std::filesystem::exists(cache / "d.events"));
+  EXPECT_TRUE(std::filesystem::exists(cache / "notes.txt"));
+  EXPECT_EQ(prune_event_cache(cache, 250, cache / "a.events"), 0u);  // already under it
+  EXPECT_EQ(prune_event_cache(cache, 0, cache / "a.events"), 1u);    // never the kept one
+  EXPECT_TRUE(std::filesystem::exists(cache / "a.events"));
+  EXPECT_EQ(prune_event_cache(dir() / "absent", 0, {}), 0u);
+}
+
+TEST_F(EventCache, ReadingKeepsTheCacheWithinItsBoundAndAHitRefreshesAFile) {
+  write("seq/events.txt", "0.1 1 2 1\n0.2 3 4 0\n");
+  std::filesystem::create_directories(dir() / "seq2");
+  write("seq2/events.txt", "0.1 5 6 1\n");
+  std::filesystem::create_directories(dir() / "seq3");
+  write("seq3/events.txt", "0.3 7 8 0\n");
+  auto file_of = [&](const std::string& seq) {
+    return event_cache_file(options_.cache_dir, event_cache_key(dir() / seq / "events.txt", options_.width, options_.height));
+  };
+  read_events(dir() / "seq/events.txt", options_);
+  read_events(dir() / "seq2/events.txt", options_);
+  ASSERT_TRUE(std::filesystem::exists(file_of("seq")));
+  ASSERT_TRUE(std::filesystem::exists(file_of("seq2")));
+  // Both made old, then seq read again: the hit makes its file the newest.
+  for (const char* seq : {"seq", "seq2"}) {
+    std::filesystem::last_write_time(file_of(seq), std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+  }
+  read_events(dir() / "seq/events.txt", options_);
+  // A bound that holds two of the three files: publishing seq3's removes seq2's, the least recently used.
+  const std::uintmax_t two = std::filesystem::file_size(file_of("seq")) + std::filesystem::file_size(file_of("seq2"));
+  char gib[64];
+  std::snprintf(gib, sizeof gib, "%.17g", static_cast<double>(two) / (1024.0 * 1024.0 * 1024.0));
+  const ScopedEnv bound("ES_EVENT_CACHE_MAX_GB", gib);
+  ASSERT_LE(event_cache_max_bytes(), two);
+  ASSERT_GT(event_cache_max_bytes(), two - 16);
+  const Events third = read_events(dir() / "seq3/events.txt", options_);
+  EXPECT_EQ(third.size(), 1u);
+  EXPECT_TRUE(std::filesystem::exists(file_of("seq3")));
+  EXPECT_TRUE(std::filesystem::exists(file_of("seq")));
+  EXPECT_FALSE(std::filesystem::exists(file_of("seq2")));
+}
+
+TEST(EventCacheBound, ReadFromTheEnvironment) {
+  constexpr std::uint64_t kGiB = 1024ull * 1024ull * 1024ull;
+  ::unsetenv("ES_EVENT_CACHE_MAX_GB");
+  EXPECT_EQ(event_cache_max_bytes(), 16 * kGiB);
+  {
+    const ScopedEnv env("ES_EVENT_CACHE_MAX_GB", "2.5");
+    EXPECT_EQ(event_cache_max_bytes(), 5 * kGiB / 2);
+  }
+  for (const char* bad : {"abc", "0", "-1", "2GB", "nan"}) {
+    const ScopedEnv env("ES_EVENT_CACHE_MAX_GB", bad);
+    EXPECT_THROW(event_cache_max_bytes(), InputError) << bad;
+  }
 }
 
 }  // namespace

@@ -5,8 +5,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <system_error>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -174,6 +178,7 @@ class TeeStream : public EventStream {
     if (after.size != key_.size || after.mtime_ns != key_.mtime_ns) return;
     try {
       writer->commit();
+      prune_event_cache(cache_file_.parent_path(), event_cache_max_bytes(), cache_file_);
     } catch (const std::exception& e) {
       warn(e.what());
     }
@@ -284,12 +289,63 @@ void write_event_cache(const std::filesystem::path& cache_file, const EventCache
   writer.commit();
 }
 
+std::uint64_t event_cache_max_bytes() {
+  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+  const char* value = std::getenv("ES_EVENT_CACHE_MAX_GB");
+  if (value == nullptr || *value == '\0') return static_cast<std::uint64_t>(16 * kGiB);
+  char* end = nullptr;
+  errno = 0;
+  const double gib = std::strtod(value, &end);
+  if (errno != 0 || end == value || *end != '\0' || !(gib > 0) || gib > 1e6) {
+    throw InputError("ES_EVENT_CACHE_MAX_GB", std::string("expected a positive number of GiB, got '") + value + "'");
+  }
+  return static_cast<std::uint64_t>(gib * kGiB);
+}
+
+std::size_t prune_event_cache(const std::filesystem::path& cache_dir, std::uint64_t max_bytes, const std::filesystem::path& keep) {
+  struct Entry {
+    std::filesystem::file_time_type time;
+    std::string name;  // the tie-break, so that the order never depends on the directory's
+    std::uint64_t size;
+  };
+  std::vector<Entry> entries;
+  std::uint64_t total = 0;
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(cache_dir, error), end; !error && it != end; it.increment(error)) {
+    const std::filesystem::path& file = it->path();
+    if (file.extension() != ".events") continue;
+    std::error_code stat_error;
+    const std::uint64_t size = std::filesystem::file_size(file, stat_error);
+    if (stat_error) continue;
+    const auto time = std::filesystem::last_write_time(file, stat_error);
+    if (stat_error) continue;
+    total += size;
+    if (file != keep) entries.push_back({time, file.filename().string(), size});
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return std::tie(a.time, a.name) < std::tie(b.time, b.name); });
+  std::size_t removed = 0;
+  for (const Entry& e : entries) {
+    if (total <= max_bytes) break;
+    std::error_code remove_error;
+    if (std::filesystem::remove(cache_dir / e.name, remove_error)) {
+      total -= e.size;
+      ++removed;
+    }
+  }
+  return removed;
+}
+
 std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& cache_dir, const EventCacheKey& key,
                                                  const std::filesystem::path& stat_file,
                                                  const std::function<std::unique_ptr<EventStream>()>& open_source) {
   if (cache_dir.empty()) return open_source();
   const std::filesystem::path cache_file = event_cache_file(cache_dir, key);
-  if (auto cached = open_event_cache(cache_file, key)) return cached;
+  if (auto cached = open_event_cache(cache_file, key)) {
+    // A hit makes the file the most recently used (prune_event_cache removes the oldest first).
+    std::error_code ignored;
+    std::filesystem::last_write_time(cache_file, std::filesystem::file_time_type::clock::now(), ignored);
+    return cached;
+  }
   return std::make_unique<TeeStream>(open_source(), cache_file, key, stat_file);
 }
 

@@ -57,9 +57,19 @@ class EventCacheWriter {
   std::unique_ptr<State> state_;
 };
 
+/// The cache directory's bound, bytes: $ES_EVENT_CACHE_MAX_GB (GiB, a positive number), else 16 GiB
+/// (a 60 s twin's cache is ~1.3 GB). Throws InputError for a value that is not a positive number.
+std::uint64_t event_cache_max_bytes();
+
+/// Removes the least recently used cache files (`*.events`, oldest modification time first; a hit
+/// refreshes it) of `cache_dir` until they take at most `max_bytes`, never `keep`. Returns how many
+/// it removed. Files it cannot stat or remove are left (another process may be using the cache).
+std::size_t prune_event_cache(const std::filesystem::path& cache_dir, std::uint64_t max_bytes, const std::filesystem::path& keep);
+
 /// `source` with the cache in front: the cache file's events when it is valid for `key`, else the
 /// source's, written to the cache as they pass and published when the stream ends and the source
-/// file (`key.source`'s file, `stat_file`) is unchanged. An empty `cache_dir` is no cache.
+/// file (`key.source`'s file, `stat_file`) is unchanged; publishing prunes the directory to
+/// event_cache_max_bytes(). An empty `cache_dir` is no cache.
 std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& cache_dir, const EventCacheKey& key,
                                                  const std::filesystem::path& stat_file,
                                                  const std::function<std::unique_ptr<EventStream>()>& open_source);
