@@ -96,8 +96,15 @@ estimator:
   # 16+ frames; over three draws of the 10 twins the geometric mean of the medians 0.636 -> 0.531 %,
   # better on 6 of 10; 2 px drifts less but one hdr_poster draw did not initialize before 16 s).
   # DEVELOPERS.md has the figures. Images are not screened with it.
+  # Ours, on images only: VINS-Fusion's post-solve outlier rejection (outliersRejection) at 5 px (x 460
+  # on the normalized plane; VINS-Fusion's is 3). Two screens of three draws of the 10 twins, median
+  # per twin: geometric mean 0.154 -> 0.133 % (session 8) and 0.158 -> 0.132 % (session 9, the twins
+  # of the new sampler), position better on 7 and 8 of 10, dynamic_translation 0.575 -> 0.209, no
+  # restart. On event frames it did not help (0.636 -> 0.607, position better on 4 of 10).
+  # DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1}
+  images: {outlier_reprojection_px: 5}
 
 evaluation:
   align: se3
