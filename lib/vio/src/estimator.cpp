@@ -102,6 +102,39 @@ StampedPose Estimator::camera_pose() const {
   return {newest_t_ + from_seconds(td_[0]), P(k) + R(k) * p_bc_, Eigen::Quaterniond(R(k) * R_bc_)};
 }
 
+std::vector<TrackPrediction> Estimator::predict_tracks(const ImuSamples& imu, Nanoseconds t_imu) const {
+  std::vector<TrackPrediction> out;
+  if (!initialized_ || frames_.empty()) return out;
+  const Nanoseconds t0 = newest_t_ + from_seconds(td_[0]);
+  if (imu.empty() || t_imu <= t0 || imu.front().t > t0 || imu.back().t < t_imu) return out;
+  const auto later = [](Nanoseconds t, const ImuSample& s) { return t < s.t; };
+  const auto not_before = [](const ImuSample& s, Nanoseconds t) { return s.t < t; };
+  // The readings at t0 and t_imu interpolated, and every reading strictly between them.
+  auto it = std::upper_bound(imu.begin(), imu.end(), t0, later);  // after t0; imu.back().t > t0
+  const ImuSample start = interpolate(*(it - 1), *it, t0);
+  const int k = newest();
+  const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
+  ImuPreintegration interval(start.acc, start.gyr, ba, bg, noise_);
+  Nanoseconds t = t0;
+  for (; it != imu.end() && it->t < t_imu; ++it) {
+    interval.push_back(to_seconds(it->t - t), it->acc, it->gyr);
+    t = it->t;
+  }
+  const auto end_it = std::lower_bound(imu.begin(), imu.end(), t_imu, not_before);  // not the first: t_imu > t0
+  const ImuSample end = end_it->t == t_imu ? *end_it : interpolate(*(end_it - 1), *end_it, t_imu);
+  interval.push_back(to_seconds(t_imu - t), end.acc, end.gyr);
+  const ImuPreintegration::Prediction next = predict_from(k, interval);
+  if (!next.q.coeffs().allFinite() || !next.p.allFinite()) return out;
+  const Eigen::Matrix3d R_next = next.q.toRotationMatrix();
+  for (const auto& [id, track] : features_.tracks()) {
+    const auto& obs = track.observations;
+    if (track.inv_depth <= 0 || obs.size() < 2 || obs.back().frame != k) continue;
+    const int a = obs.front().frame;
+    out.push_back({id, features_.in_camera(features_.world_point(track, R(a), P(a)), R_next, next.p)});
+  }
+  return out;
+}
+
 // With no frame yet (or just after a reset) the states are the zeros the first slot holds.
 const double* Estimator::newest_speed_bias() const { return speed_bias_[std::max(newest(), 0)].data(); }
 Eigen::Vector3d Estimator::velocity() const { return Eigen::Map<const Eigen::Vector3d>(newest_speed_bias()); }

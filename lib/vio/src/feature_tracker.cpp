@@ -25,6 +25,9 @@ namespace {
 // function of the input alone.
 constexpr std::uint64_t kRansacSeed = 0x5eed'f00d'1234'5678ULL;
 
+// A predicted point nearer than this (m; FeatureManager::kMinDepth) is no guess: the turn's is taken.
+constexpr double kMinPredictedDepth = 0.1;
+
 bool in_border(const cv::Point2f& p, const cv::Size& size, float border) {
   return p.x >= border && p.y >= border && p.x < size.width - border && p.y < size.height - border;
 }
@@ -154,7 +157,7 @@ cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
 }
 
 FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur,
-                                   const StaticScenePrior* prior) {
+                                   const StaticScenePrior* prior, const std::vector<TrackPrediction>* predicted) {
   const auto start = std::chrono::steady_clock::now();
   if (gray.empty() || gray.type() != CV_8UC1)
     throw std::invalid_argument("FeatureTracker::track: expected a non-empty CV_8UC1 image");
@@ -224,10 +227,20 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     } else {
       s.steps.clear();
     }
-    if (R_prev_cur && !repeated) {
-      // Where the turn alone moves each bearing; the full pyramid still searches around it.
+    if ((R_prev_cur || predicted) && !repeated) {
+      // Where the back end expects a track with a depth (its point in this camera), else where the
+      // turn alone moves its bearing; the full pyramid still searches around it. Both lists are in
+      // id order (ids grow as tracks are added, and removals keep the order).
+      std::size_t next_prediction = 0;
       for (std::size_t i = 0; i < s.pixels.size(); ++i) {
-        const Eigen::Vector3d b = R_prev_cur->transpose() * Eigen::Vector3d(s.normalized[i].x(), s.normalized[i].y(), 1.0);
+        const Eigen::Vector3d bearing(s.normalized[i].x(), s.normalized[i].y(), 1.0);
+        Eigen::Vector3d b = R_prev_cur ? Eigen::Vector3d(R_prev_cur->transpose() * bearing) : bearing;
+        if (predicted) {
+          while (next_prediction < predicted->size() && (*predicted)[next_prediction].id < s.ids[i]) ++next_prediction;
+          if (next_prediction < predicted->size() && (*predicted)[next_prediction].id == s.ids[i] &&
+              (*predicted)[next_prediction].point.z() > kMinPredictedDepth)
+            b = (*predicted)[next_prediction].point;
+        }
         const Eigen::Vector2d p = b.z() > 0.1 ? camera_.project(b) : Eigen::Vector2d(-1, -1);
         const cv::Point2f guess(static_cast<float>(p.x()), static_cast<float>(p.y()));
         if (p.allFinite() && in_border(guess, image.size(), 0.0f)) {

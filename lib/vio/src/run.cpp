@@ -149,8 +149,11 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
                            to_seconds(frame.t - last_t);
         prior.near_depth_m = near_depth;
       }
+      // VINS-Fusion's predictPtsInNextFrame: the tracks with a depth where the IMU puts them.
+      std::vector<TrackPrediction> predicted;
+      if (config.predict_with_depth && result.stats.frames > 1) predicted = estimator.predict_tracks(imu, frame.t + td);
       features = tracker.track(frame.t, frame.gray, result.stats.frames > 1 ? &turn : nullptr,
-                               near_depth > 0 ? &prior : nullptr);
+                               near_depth > 0 ? &prior : nullptr, predicted.empty() ? nullptr : &predicted);
     }
     last_t = frame.t;
     if (options.track_observer) options.track_observer(features, tracker);

@@ -13,7 +13,7 @@ const std::set<std::string>& vio_setting_keys() {
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
-      "anchor_refine_max_px", "outlier_reprojection_px"};
+      "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth"};
   return keys;
 }
 
@@ -71,6 +71,7 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   }
   c.estimate_td = io::yaml_get_or<bool>(file, map, "estimate_td", c.estimate_td);
   c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
+  c.predict_with_depth = io::yaml_get_or<bool>(file, map, "predict_with_depth", c.predict_with_depth);
   c.td = io::yaml_get_or<double>(file, map, "td", c.td);
   if (map["body_T_cam"]) {
     const std::vector<double> v = io::yaml_get<std::vector<double>>(file, map, "body_T_cam");
@@ -156,6 +157,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["blur_sigma_px"] = c.blur_sigma_px;
   n["anchor_refine_max_px"] = c.anchor_refine_max_px;
   n["outlier_reprojection_px"] = c.outlier_reprojection_px;
+  n["predict_with_depth"] = c.predict_with_depth;
   return n;
 }
 

@@ -74,6 +74,13 @@ class Estimator {
   Eigen::Vector3d gyr_bias() const;
   double td() const { return td_[0]; }
 
+  /// VINS-Fusion's predictPtsInNextFrame, with the IMU's pose for its constant-velocity one: the
+  /// readings `imu` (time order) carry the newest state to physical time `t_imu` (the next frame's
+  /// stamp + td); each track with a depth, seen at least twice and last in the newest frame, gives
+  /// its world point in the camera there. In id order; empty unless initialized and the readings
+  /// cover [newest frame + td, t_imu].
+  std::vector<TrackPrediction> predict_tracks(const ImuSamples& imu, Nanoseconds t_imu) const;
+
   int keyframes() const { return keyframes_; }
   const FeatureManager& feature_manager() const { return features_; }
   /// The ids of the tracks the latest frame's solve rejected (VioConfig::outlier_reprojection_px),

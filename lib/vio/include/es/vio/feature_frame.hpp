@@ -18,6 +18,13 @@ struct FeatureObservation {
   int track_length = 1;                                ///< frames this id has been seen, this one included
 };
 
+/// Where the back end expects a track in the next frame (VINS-Fusion's predictPtsInNextFrame): its
+/// point in that frame's camera, m (Estimator::predict_tracks; FeatureTracker::track's guess).
+struct TrackPrediction {
+  int id = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::UnitZ();
+};
+
 struct FeatureFrame {
   Nanoseconds t = 0;
   std::vector<FeatureObservation> features;  ///< sorted by id

@@ -84,9 +84,12 @@ class FeatureTracker {
   /// tops up with new corners, and returns this frame's features sorted by id.
   /// `R_prev_cur`, if given, is the camera's rotation from the previous frame to this one
   /// (gyro_camera_rotation): KLT's initial guess for each feature. With it and `prior`, tracks
-  /// that move on their own are dropped (TrackerOptions::static_check_frames).
+  /// that move on their own are dropped (TrackerOptions::static_check_frames). `predicted` (id
+  /// order; Estimator::predict_tracks) overrides that guess for its tracks: KLT starts at the
+  /// projection of the track's point in this frame's camera (one nearer than 0.1 m keeps the
+  /// turn's guess). A repeated image takes neither guess.
   FeatureFrame track(Nanoseconds t, const cv::Mat& gray, const Eigen::Matrix3d* R_prev_cur = nullptr,
-                     const StaticScenePrior* prior = nullptr);
+                     const StaticScenePrior* prior = nullptr, const std::vector<TrackPrediction>* predicted = nullptr);
 
   /// Ends the tracks with these ids (the back end's outliers, VINS-Fusion's removeOutliers): the
   /// next call does not track them, and its corners may fill their place.

@@ -50,6 +50,11 @@ struct VioConfig {
   /// reprojection error over its non-anchor observations exceeds this leaves the window and the
   /// front end (VINS-Fusion: 3). 0 = off.
   double outlier_reprojection_px = 0;
+  /// VINS-Fusion's predictPtsInNextFrame, from the IMU: once the window is initialized, KLT starts
+  /// each track that has a depth (seen at least twice, the last time in the newest frame) at the
+  /// projection of its world point into the camera at the pose the IMU carries the newest state to
+  /// at the new frame; the other tracks keep the gyroscope's turn (false: every track does).
+  bool predict_with_depth = false;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
