@@ -30,6 +30,7 @@
 #include "es/io/catalog.hpp"
 #include "es/vio/feature_frame.hpp"
 #include "es/vio/imu_preintegration.hpp"
+#include "es/vio/vio_config.hpp"
 
 namespace es::vio::testing {
 
@@ -413,5 +414,16 @@ class SyntheticScene {
   std::vector<Eigen::Vector3d> acc_bias_, gyr_bias_;
   std::vector<FeatureFrame> frames_;
 };
+
+/// The estimator's settings for `scene`: its camera, extrinsic and gravity, its td (not estimated).
+inline VioConfig config_for(const SyntheticScene& scene) {
+  VioConfig c;
+  c.camera = scene.camera();
+  c.body_T_cam = scene.body_T_cam();
+  c.estimate_td = false;
+  c.td = scene.options().td_s;
+  c.g_norm = scene.options().g_norm;
+  return c;
+}
 
 }  // namespace es::vio::testing

@@ -18,16 +18,7 @@ namespace {
 
 using testing::SceneOptions;
 using testing::SyntheticScene;
-
-VioConfig config_for(const SyntheticScene& scene) {
-  VioConfig c;
-  c.camera = scene.camera();
-  c.body_T_cam = scene.body_T_cam();
-  c.estimate_td = false;
-  c.td = scene.options().td_s;
-  c.g_norm = scene.options().g_norm;
-  return c;
-}
+using testing::config_for;
 
 struct RunOutput {
   std::vector<StampedPose> estimated;  ///< camera poses after initialization

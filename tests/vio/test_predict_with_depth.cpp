@@ -22,15 +22,14 @@ namespace {
 using testing::CameraState;
 using testing::SceneOptions;
 using testing::SyntheticScene;
+using testing::config_for;
 
-VioConfig config_for(const SyntheticScene& scene) {
-  VioConfig c;
-  c.camera = scene.camera();
-  c.body_T_cam = scene.body_T_cam();
-  c.estimate_td = false;
-  c.td = scene.options().td_s;
-  c.g_norm = scene.options().g_norm;
-  return c;
+/// The noise-free scene of 300 landmarks, `duration_s` long.
+SceneOptions scene_options(double duration_s) {
+  SceneOptions options;
+  options.duration_s = duration_s;
+  options.num_landmarks = 300;
+  return options;
 }
 
 const FeatureObservation* find_id(const FeatureFrame& frame, int id) {
@@ -40,10 +39,7 @@ const FeatureObservation* find_id(const FeatureFrame& frame, int id) {
 }
 
 TEST(PredictWithDepth, ThePredictedPixelIsTheTrueLandmarksProjectionAtTheTruePose) {
-  SceneOptions options;
-  options.duration_s = 2.0;
-  options.num_landmarks = 300;
-  const SyntheticScene scene(options);
+  const SyntheticScene scene(scene_options(2.0));
   Estimator estimator(config_for(scene));
   std::size_t next_imu = 0;
   const std::vector<FeatureFrame>& frames = scene.frames();
@@ -92,10 +88,7 @@ TEST(PredictWithDepth, ThePredictedPixelIsTheTrueLandmarksProjectionAtTheTruePos
 }
 
 TEST(PredictWithDepth, NoPredictionWithoutReadingsOverTheInterval) {
-  SceneOptions options;
-  options.duration_s = 1.5;
-  options.num_landmarks = 300;
-  const SyntheticScene scene(options);
+  const SyntheticScene scene(scene_options(1.5));
   Estimator estimator(config_for(scene));
   std::size_t next_imu = 0;
   std::size_t k = 0;
