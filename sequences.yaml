@@ -101,9 +101,13 @@ estimator:
   # per twin: geometric mean 0.154 -> 0.133 % (session 8) and 0.158 -> 0.132 % (session 9, the twins
   # of the new sampler), position better on 7 and 8 of 10, dynamic_translation 0.575 -> 0.209, no
   # restart. On event frames it did not help (0.636 -> 0.607, position better on 4 of 10).
-  # DEVELOPERS.md has the figures.
+  # VINS-Fusion's predictPtsInNextFrame from the IMU-propagated pose (predict_with_depth) on event
+  # frames: over five draws of the 10 twins (F_threshold 0.98-1.02) the geometric mean of the
+  # medians 0.593 -> 0.547 %, 0.098 -> 0.082 deg/m, better on 7 of 10 in each, no restart (most of
+  # it hdr_poster, 1.02 -> 0.61 %; 0.558 -> 0.540 % without it). Images: no change (0.158 -> 0.156 %,
+  # 5 of 10), so off there. DEVELOPERS.md has the figures of both.
   # Over the keys above for one frame kind.
-  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1}
+  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true}
   images: {outlier_reprojection_px: 5}
 
 evaluation:

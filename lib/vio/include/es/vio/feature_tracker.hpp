@@ -4,7 +4,8 @@
 // RANSAC at F_threshold px on undistorted points, feature ids, track lengths and velocities.
 // Given the gyroscope's rotation since the previous frame, KLT starts from where that rotation
 // moves each feature (VINS-Fusion's predicted initial flow) and still searches the full pyramid,
-// so that fast turns stay within its reach.
+// so that fast turns stay within its reach. Tracks the back end has a depth for may instead start
+// where it predicts them (VINS-Fusion's predictPtsInNextFrame; Estimator::predict_tracks).
 #include <map>
 #include <memory>
 #include <vector>
