@@ -73,10 +73,10 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
 
   // Events: every pixel has its own render samples, placed adaptively so that its log intensity
   // moves by at most max_log_change thresholds between two of them (a step that would is retried
-  // shorter, its sample kept for later). Busy pixels (edges in motion) are sampled densely, flat ones rarely. Samples fall on
-  // a grid of min_dt_s, so the poses (and the scene moved into the camera frame) are shared by all
-  // pixels sampled at one grid time. Pixels meet at chunk boundaries (max_dt_s), where the chunk's
-  // events are sorted and appended.
+  // shorter, its sample kept for later). Busy pixels (edges in motion) are sampled densely, flat
+  // ones rarely. Samples fall on a grid of min_dt_s, so the poses (and the scene moved into the
+  // camera frame) are shared by all pixels sampled at one grid time. Pixels meet at chunk
+  // boundaries (max_dt_s), where the chunk's events are sorted and appended.
   const auto state_at = [&](Nanoseconds t) { return motion.state(to_seconds(t)); };
   // The scene's moving bodies run on the motion's time, so that a span rendered alone (--start)
   // shows them where the whole render does.
