@@ -221,5 +221,15 @@ TEST(EventCacheBound, ReadFromTheEnvironment) {
   }
 }
 
+TEST_F(EventCache, ABadBoundIsAnInputErrorWhenTheStreamOpens) {
+  write("seq/events.txt", "0.1 1 2 1\n");
+  read_events(events_txt_, options_);  // cached
+  const ScopedEnv env("ES_EVENT_CACHE_MAX_GB", "lots");
+  EXPECT_THROW(read_events(events_txt_, options_), InputError);  // a hit too
+  std::filesystem::remove(cache_file());
+  EXPECT_THROW(read_events(events_txt_, options_), InputError);  // a miss
+  EXPECT_FALSE(std::filesystem::exists(cache_file()));
+}
+
 }  // namespace
 }  // namespace es::io

@@ -140,8 +140,12 @@ class CacheStream : public EventStream {
 class TeeStream : public EventStream {
  public:
   TeeStream(std::unique_ptr<EventStream> source, std::filesystem::path cache_file, EventCacheKey key,
-            std::filesystem::path stat_file)
-      : source_(std::move(source)), cache_file_(std::move(cache_file)), key_(std::move(key)), stat_file_(std::move(stat_file)) {
+            std::filesystem::path stat_file, std::uint64_t max_cache_bytes)
+      : source_(std::move(source)),
+        cache_file_(std::move(cache_file)),
+        key_(std::move(key)),
+        stat_file_(std::move(stat_file)),
+        max_cache_bytes_(max_cache_bytes) {
     try {
       writer_ = std::make_unique<EventCacheWriter>(cache_file_, key_);
     } catch (const std::exception& e) {
@@ -178,7 +182,7 @@ class TeeStream : public EventStream {
     if (after.size != key_.size || after.mtime_ns != key_.mtime_ns) return;
     try {
       writer->commit();
-      prune_event_cache(cache_file_.parent_path(), event_cache_max_bytes(), cache_file_);
+      prune_event_cache(cache_file_.parent_path(), max_cache_bytes_, cache_file_);
     } catch (const std::exception& e) {
       warn(e.what());
     }
@@ -188,6 +192,7 @@ class TeeStream : public EventStream {
   std::filesystem::path cache_file_;
   EventCacheKey key_;
   std::filesystem::path stat_file_;
+  std::uint64_t max_cache_bytes_;
   std::unique_ptr<EventCacheWriter> writer_;
 };
 
@@ -339,6 +344,8 @@ std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& ca
                                                  const std::filesystem::path& stat_file,
                                                  const std::function<std::unique_ptr<EventStream>()>& open_source) {
   if (cache_dir.empty()) return open_source();
+  // Read first, so that a bad bound is an input error (exit 2) whether or not the cache is hit.
+  const std::uint64_t max_cache_bytes = event_cache_max_bytes();
   const std::filesystem::path cache_file = event_cache_file(cache_dir, key);
   if (auto cached = open_event_cache(cache_file, key)) {
     // A hit makes the file the most recently used (prune_event_cache removes the oldest first).
@@ -346,7 +353,7 @@ std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& ca
     std::filesystem::last_write_time(cache_file, std::filesystem::file_time_type::clock::now(), ignored);
     return cached;
   }
-  return std::make_unique<TeeStream>(open_source(), cache_file, key, stat_file);
+  return std::make_unique<TeeStream>(open_source(), cache_file, key, stat_file, max_cache_bytes);
 }
 
 }  // namespace es::io

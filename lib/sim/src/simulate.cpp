@@ -178,10 +178,10 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
               ++samples;
             }
             const double change = std::abs(static_cast<double>(value - c.previous));
+            const double taken = static_cast<double>((next - slot) * grid);
             // A pixel whose visible surface changed (an occluding edge passed its centre) jumps
             // however short the step: it is not held to the bound.
             if (change > bound && surface == c.surface && next - slot > 1) {
-              const double taken = static_cast<double>((next - slot) * grid);
               c.dt_ns = std::max(static_cast<double>(grid), std::min(c.dt_ns, taken) * 0.9 * bound / change);
               kept_slot = next;
               kept_value = value;
@@ -192,7 +192,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
             pixels.step_pixel(x, y, value, slot_time(slot), slot_time(next), pending);
             c.previous = value;
             c.surface = surface;
-            const double base = reused ? static_cast<double>((next - slot) * grid) : c.dt_ns;
+            const double base = reused ? taken : c.dt_ns;
             slot = next;
             c.dt_ns = std::clamp(base * std::min(2.0, 0.8 * bound / std::max(change, 1e-9)), static_cast<double>(grid),
                                  static_cast<double>(chunk));

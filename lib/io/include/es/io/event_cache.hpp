@@ -69,7 +69,8 @@ std::size_t prune_event_cache(const std::filesystem::path& cache_dir, std::uint6
 /// `source` with the cache in front: the cache file's events when it is valid for `key`, else the
 /// source's, written to the cache as they pass and published when the stream ends and the source
 /// file (`key.source`'s file, `stat_file`) is unchanged; publishing prunes the directory to
-/// event_cache_max_bytes(). An empty `cache_dir` is no cache.
+/// event_cache_max_bytes(), read (and its InputError thrown) when the stream is opened. An empty
+/// `cache_dir` is no cache.
 std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& cache_dir, const EventCacheKey& key,
                                                  const std::filesystem::path& stat_file,
                                                  const std::function<std::unique_ptr<EventStream>()>& open_source);
