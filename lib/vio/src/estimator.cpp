@@ -60,6 +60,20 @@ ImuSample interpolate(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
   return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
 }
 
+// Continues `pre`, which starts at time `t_start`, over the readings of [first, last) strictly
+// between t_start and finish.t (time order), then to `finish`: the window's intervals and the next
+// frame's prediction alike.
+template <typename It>
+void push_readings(ImuPreintegration& pre, Nanoseconds t_start, It first, It last, const ImuSample& finish) {
+  Nanoseconds t_prev = t_start;
+  for (; first != last; ++first) {
+    if (first->t <= t_prev || first->t >= finish.t) continue;
+    pre.push_back(to_seconds(first->t - t_prev), first->acc, first->gyr);
+    t_prev = first->t;
+  }
+  if (finish.t > t_prev) pre.push_back(to_seconds(finish.t - t_prev), finish.acc, finish.gyr);
+}
+
 }  // namespace
 
 Estimator::Estimator(const VioConfig& config)
@@ -110,19 +124,14 @@ std::vector<TrackPrediction> Estimator::predict_tracks(const ImuSamples& imu, Na
   const auto later = [](Nanoseconds t, const ImuSample& s) { return t < s.t; };
   const auto not_before = [](const ImuSample& s, Nanoseconds t) { return s.t < t; };
   // The readings at t0 and t_imu interpolated, and every reading strictly between them.
-  auto it = std::upper_bound(imu.begin(), imu.end(), t0, later);  // after t0; imu.back().t > t0
+  const auto it = std::upper_bound(imu.begin(), imu.end(), t0, later);  // after t0; imu.back().t > t0
   const ImuSample start = interpolate(*(it - 1), *it, t0);
+  const auto end_it = std::lower_bound(imu.begin(), imu.end(), t_imu, not_before);  // not the first: t_imu > t0
+  const ImuSample end = end_it->t == t_imu ? *end_it : interpolate(*(end_it - 1), *end_it, t_imu);
   const int k = newest();
   const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
   ImuPreintegration interval(start.acc, start.gyr, ba, bg, noise_);
-  Nanoseconds t = t0;
-  for (; it != imu.end() && it->t < t_imu; ++it) {
-    interval.push_back(to_seconds(it->t - t), it->acc, it->gyr);
-    t = it->t;
-  }
-  const auto end_it = std::lower_bound(imu.begin(), imu.end(), t_imu, not_before);  // not the first: t_imu > t0
-  const ImuSample end = end_it->t == t_imu ? *end_it : interpolate(*(end_it - 1), *end_it, t_imu);
-  interval.push_back(to_seconds(t_imu - t), end.acc, end.gyr);
+  push_readings(interval, t0, it, end_it, end);
   const ImuPreintegration::Prediction next = predict_from(k, interval);
   if (!next.q.coeffs().allFinite() || !next.p.allFinite()) return out;
   const Eigen::Matrix3d R_next = next.q.toRotationMatrix();
@@ -159,13 +168,7 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
   const Eigen::Vector3d ba = frames_.empty() ? continuation_->from.ba : acc_bias();
   const Eigen::Vector3d bg = frames_.empty() ? continuation_->from.bg : gyr_bias();
   auto pre = std::make_unique<ImuPreintegration>(last_imu_.acc, last_imu_.gyr, ba, bg, noise_);
-  Nanoseconds t_prev = last_imu_.t;
-  for (std::size_t i = 0; i < used; ++i) {
-    if (imu_[i].t <= t_prev) continue;
-    pre->push_back(to_seconds(imu_[i].t - t_prev), imu_[i].acc, imu_[i].gyr);
-    t_prev = imu_[i].t;
-  }
-  if (end.t > t_prev) pre->push_back(to_seconds(end.t - t_prev), end.acc, end.gyr);
+  push_readings(*pre, last_imu_.t, imu_.begin(), imu_.begin() + static_cast<long>(used), end);
   last_imu_ = end;
   imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(used));
   return pre;
