@@ -85,7 +85,7 @@ TEST(FeatureManager, TriangulatesAKnownPointAndHandsItsDepthOnWhenTheAnchorLeave
   EXPECT_TRUE(m.solvable().empty());
   m.triangulate(poses);
   const Track& track = m.tracks().at(4);
-  ASSERT_TRUE(FeatureManager::solvable(track));
+  ASSERT_TRUE(m.solvable(track));
   EXPECT_NEAR(1.0 / track.inv_depth, 2.0, 1e-9);
 
   m.remove_frame(0, poses);
@@ -150,6 +150,43 @@ TEST(FeatureManager, DepthQuantileIsTheOrderStatisticOfTheSolvableTracksDepths) 
   EXPECT_DOUBLE_EQ(m.depth_quantile(0.5, 10), 10.0);  // floor(9.5) = 9
   EXPECT_DOUBLE_EQ(m.depth_quantile(1.0, 10), 20.0);
   EXPECT_EQ(m.depth_quantile(0.1, 21), 0.0) << "fewer solvable tracks than asked for";
+}
+
+TEST(FeatureManager, VinsMonosRuleAdmitsAShortEndedTrackAndNotAYoungOne) {
+  // An 11-frame window (window_size 10). Track 1: frames 2-3, ended inside the window. Track 2:
+  // frames 8-10, young. Track 3: frames 1-6. Track 4: frames 7-10.
+  const WindowPoses poses = moving_window(11);
+  const Eigen::Vector3d world = poses.R[0] * (kRbc * Eigen::Vector3d(0.2, -0.1, 2.0) + kPbc) + poses.P[0];
+  const std::vector<std::pair<int, int>> spans = {{2, 3}, {8, 10}, {1, 6}, {7, 10}};
+  const auto build = [&](SolvableTrackRule rule) {
+    FeatureManager m(kRbc, kPbc, rule);
+    for (int k = 0; k <= 10; ++k) {
+      std::vector<FeatureObservation> features;
+      for (std::size_t i = 0; i < spans.size(); ++i) {
+        if (k < spans[i].first || k > spans[i].second) continue;
+        const Eigen::Vector3d c = in_camera(poses, k, world);
+        features.push_back(observation(static_cast<int>(i) + 1, c.x() / c.z(), c.y() / c.z()));
+      }
+      m.add_frame(k, frame_of(features));
+    }
+    m.triangulate(poses);
+    std::vector<int> ids;
+    for (const Track* t : m.solvable())
+      for (const auto& [id, track] : m.tracks())
+        if (&track == t) ids.push_back(id);
+    return ids;
+  };
+  EXPECT_EQ(build({}), (std::vector<int>{3, 4})) << "VINS-Fusion: 4 observations or more";
+  EXPECT_EQ(build({2, 10 - 2}), (std::vector<int>{1, 3, 4})) << "VINS-Mono: 2 or more, first before frame 8";
+  EXPECT_EQ(build({2, 10}), (std::vector<int>{1, 2, 3, 4})) << "2 or more, any start";
+  // Every admitted track got the point's depth from its own first camera.
+  FeatureManager m(kRbc, kPbc, {2, 8});
+  for (int k = 2; k <= 3; ++k) {
+    const Eigen::Vector3d c = in_camera(poses, k, world);
+    m.add_frame(k, frame_of({observation(1, c.x() / c.z(), c.y() / c.z())}));
+  }
+  m.triangulate(poses);
+  EXPECT_NEAR(1.0 / m.tracks().at(1).inv_depth, in_camera(poses, 2, world).z(), 1e-9);
 }
 
 }  // namespace

@@ -131,5 +131,22 @@ TEST(VioConfig, BadTrackerKeysAreErrors) {
   }
 }
 
+TEST(VioConfig, TheSolvableTrackRuleKeysAreCheckedAgainstTheWindow) {
+  const VioConfig c = make_vio_config(catalog(), "DAVIS240C", YAML::Load("{track_min_observations: 2, track_start_margin: 2}"),
+                                      "vio.yaml");
+  EXPECT_EQ(c.track_min_observations, 2);
+  EXPECT_EQ(c.track_start_margin, 2);
+  EXPECT_EQ(to_yaml(c)["track_min_observations"].as<int>(), 2);
+  for (const char* bad : {"{track_min_observations: 1}", "{track_start_margin: -1}",
+                          "{window_size: 6, track_start_margin: 5}"}) {
+    const CaughtError e = error_for(bad);
+    ASSERT_TRUE(e.thrown) << bad;
+    EXPECT_EQ(e.file, "vio.yaml") << bad;
+    const std::string key = std::string(bad).find("min_obs") != std::string::npos ? "track_min_observations"
+                                                                                    : "track_start_margin";
+    EXPECT_NE(e.message.find(key), std::string::npos) << e.message;
+  }
+}
+
 }  // namespace
 }  // namespace es::vio

@@ -82,7 +82,8 @@ Estimator::Estimator(const VioConfig& config)
       R_bc_(Eigen::Quaterniond(Eigen::Matrix3d(config.body_T_cam.topLeftCorner<3, 3>())).normalized().toRotationMatrix()),
       p_bc_(config.body_T_cam.topRightCorner<3, 1>()),
       g_world_(0, 0, -config.g_norm),
-      features_(R_bc_, p_bc_),
+      features_(R_bc_, p_bc_,
+                {static_cast<std::size_t>(config.track_min_observations), config.window_size - config.track_start_margin}),
       pose_(config.window_size + 1),
       speed_bias_(config.window_size + 1) {
   noise_.acc_n = config.acc_n;
@@ -352,7 +353,7 @@ void Estimator::update_factor_cache() {
   std::vector<TrackFactors> cache;
   auto old = factor_cache_.begin();
   for (const auto& [id, track] : features_.tracks()) {
-    if (!FeatureManager::solvable(track)) continue;
+    if (!features_.solvable(track)) continue;
     while (old != factor_cache_.end() && old->id < id) ++old;
     std::vector<std::unique_ptr<ReprojectionFactor>> previous;
     if (old != factor_cache_.end() && old->id == id) previous = std::move(old->factors);
@@ -596,7 +597,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
       update_factor_cache();
       std::size_t cached = 0;
       for (auto& [id, track] : features_.tracks()) {
-        if (!FeatureManager::solvable(track)) continue;
+        if (!features_.solvable(track)) continue;
         const TrackFactors& factors = factor_cache_[cached++];
         if (track.observations.front().frame != 0) continue;
         for (std::size_t i = 1; i < track.observations.size(); ++i)

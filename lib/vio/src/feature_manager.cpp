@@ -116,7 +116,7 @@ void FeatureManager::clear_depths() {
 
 void FeatureManager::triangulate(const WindowPoses& poses) {
   for (auto& [id, track] : tracks_) {
-    if (track.inv_depth > 0 || track.observations.size() < kMinObservations) continue;
+    if (track.inv_depth > 0 || !admitted(track)) continue;
     Eigen::MatrixXd A(2 * track.observations.size(), 4);
     const int anchor = track.observations.front().frame;
     const Eigen::Matrix3d R_w_c0 = poses.R[anchor] * R_bc_;

@@ -13,7 +13,8 @@ const std::set<std::string>& vio_setting_keys() {
       "acc_n",   "gyr_n",    "acc_w",       "gyr_w",     "g_norm",            "estimate_td",        "td",
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
-      "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth"};
+      "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth",
+      "track_min_observations", "track_start_margin"};
   return keys;
 }
 
@@ -58,6 +59,16 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
     c.klt_pyramid_levels = io::yaml_get<int>(file, map, "klt_pyramid_levels");
     if (c.klt_pyramid_levels < 0)
       io::yaml_fail(file, map["klt_pyramid_levels"], "klt_pyramid_levels", "a non-negative integer");
+  }
+  if (map["track_min_observations"]) {
+    c.track_min_observations = io::yaml_get<int>(file, map, "track_min_observations");
+    if (c.track_min_observations < 2)
+      io::yaml_fail(file, map["track_min_observations"], "track_min_observations", "an integer of at least 2");
+  }
+  if (map["track_start_margin"]) {
+    c.track_start_margin = io::yaml_get<int>(file, map, "track_start_margin");
+    if (c.track_start_margin < 0)
+      io::yaml_fail(file, map["track_start_margin"], "track_start_margin", "a non-negative integer");
   }
   if (map["block_size"])
     c.block_size = static_cast<int>(positive("block_size", io::yaml_get<int>(file, map, "block_size")));
@@ -114,6 +125,12 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
     }
   });
   io::yaml_guard(overrides_file, [&] { apply_keys(c, overrides, overrides_file); });
+  // Checked once every map has had its say: the margin and the window may come from different ones.
+  if (c.track_start_margin > c.window_size - 2)
+    throw InputError(overrides_file.empty() ? catalog.file().string() : overrides_file,
+                     "track_start_margin " + std::to_string(c.track_start_margin) +
+                         " leaves no window frame a track may start in: expected at most window_size - 2 = " +
+                         std::to_string(c.window_size - 2));
   return c;
 }
 
@@ -158,6 +175,8 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["anchor_refine_max_px"] = c.anchor_refine_max_px;
   n["outlier_reprojection_px"] = c.outlier_reprojection_px;
   n["predict_with_depth"] = c.predict_with_depth;
+  n["track_min_observations"] = c.track_min_observations;
+  n["track_start_margin"] = c.track_start_margin;
   return n;
 }
 

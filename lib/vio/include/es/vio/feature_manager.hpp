@@ -5,6 +5,7 @@
 // window frame (moving depths off a leaving anchor), and triangulates tracks without a depth from
 // the window's body poses. The estimator owns the poses; this class only reads them.
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -31,14 +32,24 @@ struct WindowPoses {
   std::vector<Eigen::Vector3d> P;
 };
 
+/// Which tracks get a depth and enter the window solve. VINS-Fusion's rule (the default): seen in at
+/// least 4 window frames. VINS-Mono's: seen in at least 2, the first of them at least 2 frames
+/// before the window's last index (`used_num >= 2 && start_frame < WINDOW_SIZE - 2`), so that a
+/// short track which ended inside the window still constrains it while a young one, whose
+/// baseline is a frame or two, does not.
+struct SolvableTrackRule {
+  std::size_t min_observations = 4;
+  /// The first observation's window index must be below this; the default admits every index.
+  int first_frame_below = std::numeric_limits<int>::max();
+};
+
 class FeatureManager {
  public:
-  /// Tracks seen in fewer frames have too little baseline for a depth (VINS-Mono's rule).
-  static constexpr std::size_t kMinObservations = 4;
   /// Depths nearer than this (m) are implausible and dropped.
   static constexpr double kMinDepth = 0.1;
 
-  FeatureManager(const Eigen::Matrix3d& R_bc, const Eigen::Vector3d& p_bc) : R_bc_(R_bc), p_bc_(p_bc) {}
+  FeatureManager(const Eigen::Matrix3d& R_bc, const Eigen::Vector3d& p_bc, SolvableTrackRule rule = {})
+      : R_bc_(R_bc), p_bc_(p_bc), rule_(rule) {}
 
   /// Appends the features of window frame k. A track whose id vanished and came back would not be
   /// consecutive: it restarts (its older observations and depth are dropped).
@@ -57,8 +68,8 @@ class FeatureManager {
   void remove_frame(int index, const WindowPoses& poses);
   void clear() { tracks_.clear(); }
   void clear_depths();
-  /// Linear (DLT) triangulation from every observation for tracks without a depth and with at
-  /// least kMinObservations; depths nearer than kMinDepth stay unknown.
+  /// Linear (DLT) triangulation from every observation for the tracks without a depth that the
+  /// rule admits; depths nearer than kMinDepth stay unknown.
   void triangulate(const WindowPoses& poses);
   /// Tracks behind the camera or nearer than kMinDepth lose their depth.
   void discard_implausible_depths();
@@ -78,10 +89,13 @@ class FeatureManager {
   /// VINS-Fusion's `outliersRejection` and `removeOutlier`: erases the solvable tracks whose
   /// mean_reprojection_error exceeds `max_error` (normalized plane) and returns their ids, in order.
   std::vector<int> remove_outliers(const WindowPoses& poses, double max_error);
-  /// Tracks with a depth and enough observations for the window solve, in id order.
+  /// Tracks with a depth that the rule admits to the window solve, in id order.
   std::vector<Track*> solvable();
-  static bool solvable(const Track& track) {
-    return track.inv_depth > 0 && track.observations.size() >= kMinObservations;
+  bool solvable(const Track& track) const { return track.inv_depth > 0 && admitted(track); }
+  /// Whether the rule admits the track (its observations; the depth aside).
+  bool admitted(const Track& track) const {
+    return track.observations.size() >= rule_.min_observations &&
+           track.observations.front().frame < rule_.first_frame_below;
   }
 
   /// The q-quantile (0..1) of the solvable tracks' depths in their first observation's camera, m;
@@ -95,6 +109,7 @@ class FeatureManager {
  private:
   Eigen::Matrix3d R_bc_;
   Eigen::Vector3d p_bc_;
+  SolvableTrackRule rule_;
   std::map<int, Track> tracks_;
 };
 

@@ -46,7 +46,7 @@ struct VioConfig {
   double blur_sigma_px = 0;
   double anchor_refine_max_px = 0;  ///< TrackerOptions::anchor_refine_max_px (0 = off)
   /// VINS-Fusion's post-solve outlier rejection (its `outliersRejection`), in px of its 460 px
-  /// virtual camera: after every solve a track with a depth and at least 4 observations whose mean
+  /// virtual camera: after every solve a solvable track (a depth, admitted by the rule below) whose mean
   /// reprojection error over its non-anchor observations exceeds this leaves the window and the
   /// front end (VINS-Fusion: 3). 0 = off.
   double outlier_reprojection_px = 0;
@@ -55,6 +55,12 @@ struct VioConfig {
   /// projection of its world point into the camera at the pose the IMU carries the newest state to
   /// at the new frame; the other tracks keep the gyroscope's turn (false: every track does).
   bool predict_with_depth = false;
+  /// Which tracks get a depth and enter the solve (SolvableTrackRule): at least
+  /// `track_min_observations` window frames, the first of them at a window index below
+  /// window_size - `track_start_margin` (0: any). VINS-Fusion's rule is 4 and 0 (the default),
+  /// VINS-Mono's 2 and 2.
+  int track_min_observations = 4;
+  int track_start_margin = 0;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
