@@ -190,6 +190,48 @@ TEST(FrameGenerator, ExplicitRangeStartsFramesAtTStart) {
   EXPECT_EQ(frames[0].events_in_slice, 2u);
 }
 
+TEST(FrameGenerator, ASliceWarpDrawsTheMovedEventsAtTheSlicesMeanTime) {
+  AccumulatorSettings s = test::plain_settings(SliceMethod::time_and_number, 0.5);
+  s.frame_rate_hz = 20;  // 50 ms
+  s.event_window_size = 3;
+  const Events events = spread_events(12);  // 5 .. 115 ms, one per pixel along row 0
+  FrameGenerator plain(s, events, 16, 3);
+  const std::vector<Frame> expected = all_frames(plain);
+
+  // The warp sees each slice and its mean time; it moves every event one row down, and drops the
+  // one at x = 0 (as a warp drops what it moves off the sensor).
+  std::vector<Nanoseconds> refs;
+  FrameGenerator warped(s, events, 16, 3);
+  warped.set_slice_warp([&refs](const Event* begin, const Event* end, Nanoseconds t_ref, Events& out) {
+    refs.push_back(t_ref);
+    out.clear();
+    for (const Event* e = begin; e != end; ++e)
+      if (e->x != 0) out.push_back(ev(e->t, e->x, e->y + 1, e->polarity));
+  });
+  const std::vector<Frame> frames = all_frames(warped);
+  ASSERT_EQ(frames.size(), expected.size());
+  ASSERT_EQ(refs.size(), frames.size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    EXPECT_EQ(refs[k], frames[k].content_t) << "frame " << k;
+    EXPECT_EQ(frames[k].content_t, expected[k].content_t);
+    EXPECT_EQ(frames[k].events_in_slice, expected[k].events_in_slice);
+    for (int x = 0; x < 16; ++x) {
+      EXPECT_EQ(px(frames[k], x, 0), 0);
+      EXPECT_EQ(px(frames[k], x, 1), x == 0 ? 0 : px(expected[k], x, 0)) << "frame " << k << " x " << x;
+    }
+  }
+
+  // An identity warp gives the plain frames, byte for byte.
+  FrameGenerator same(s, events, 16, 3);
+  same.set_slice_warp([](const Event* begin, const Event* end, Nanoseconds, Events& out) { out.assign(begin, end); });
+  const std::vector<Frame> again = all_frames(same);
+  for (std::size_t k = 0; k < again.size(); ++k) EXPECT_EQ(cv::norm(again[k].image, expected[k].image, cv::NORM_INF), 0);
+
+  s.decay_function = DecayFunction::linear;
+  FrameGenerator linear(s, events, 16, 3);
+  EXPECT_THROW(linear.set_slice_warp([](const Event*, const Event*, Nanoseconds, Events&) {}), std::invalid_argument);
+}
+
 TEST(FrameGenerator, RejectsEventsItCannotPlace) {
   const AccumulatorSettings s = test::plain_settings(SliceMethod::time, 0.5);
   EXPECT_THROW(FrameGenerator(s, Events{ev(0, 4, 0, 1)}, 4, 1), std::invalid_argument);

@@ -148,5 +148,23 @@ TEST(VioConfig, TheSolvableTrackRuleKeysAreCheckedAgainstTheWindow) {
   }
 }
 
+TEST(VioConfig, RotationCompensationNeedsStepDecay) {
+  RunOverrides overrides;
+  overrides.vio = YAML::Load("{compensate_rotation: true}");
+  overrides.vio_file = "vio.yaml";
+  EXPECT_TRUE(resolve(catalog(), "poster_6dof", overrides).vio.compensate_rotation);
+  overrides.accumulator = YAML::Load("{decay_function: exponential, decay_param: 0.05}");
+  overrides.accumulator_file = "settings.yaml";
+  try {
+    resolve(catalog(), "poster_6dof", overrides);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "settings.yaml");
+    EXPECT_NE(std::string(e.what()).find("compensate_rotation"), std::string::npos) << e.what();
+  }
+  overrides.frames = FrameKind::images;  // images are not drawn from events: nothing to compensate
+  EXPECT_NO_THROW(resolve(catalog(), "poster_6dof", overrides));
+}
+
 }  // namespace
 }  // namespace es::vio

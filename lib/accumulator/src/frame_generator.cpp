@@ -135,6 +135,12 @@ Nanoseconds mean_time(const Event* begin, const Event* end, Nanoseconds none) {
 
 }  // namespace
 
+void FrameGenerator::set_slice_warp(SliceWarp warp) {
+  if (warp && settings_.decay_function != DecayFunction::step)
+    throw std::invalid_argument("motion compensation needs step decay: the other decays keep older slices' events");
+  warp_ = std::move(warp);
+}
+
 bool FrameGenerator::next(Frame& out) {
   const std::size_t window = static_cast<std::size_t>(settings_.event_window_size);
   Nanoseconds t = 0;
@@ -170,9 +176,15 @@ bool FrameGenerator::next(Frame& out) {
     return true;
   }
 
+  out.content_t = mean_time(at(slice_begin), at(slice_end), t);
   if (settings_.decay_function == DecayFunction::step) {
     accumulator_.reset();
-    accumulator_.accumulate(at(slice_begin), at(slice_end));
+    if (warp_) {
+      warp_(at(slice_begin), at(slice_end), out.content_t, warped_);
+      accumulator_.accumulate(warped_.data(), warped_.data() + warped_.size());
+    } else {
+      accumulator_.accumulate(at(slice_begin), at(slice_end));
+    }
   } else {
     const std::size_t add_begin = std::max(slice_begin, added_end_);
     if (add_begin < slice_end) accumulator_.accumulate(at(add_begin), at(slice_end));
@@ -184,7 +196,6 @@ bool FrameGenerator::next(Frame& out) {
   used_end_ = std::max(used_end_, slice_end);
 
   out.events_in_slice = slice_end - slice_begin;
-  out.content_t = mean_time(at(slice_begin), at(slice_end), t);
   previous_content_t_ = out.content_t;
   accumulator_.render(out.image);
   if (settings_.no_motion_threshold > 0) previous_image_ = out.image.clone();  // the caller may draw on its copy

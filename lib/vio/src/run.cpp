@@ -9,6 +9,7 @@
 #include "es/accumulator/frame_generator.hpp"
 #include "es/vio/estimator.hpp"
 #include "es/vio/feature_tracker.hpp"
+#include "es/vio/motion_compensation.hpp"
 #include "es/vio/stage_clock.hpp"
 
 namespace es::vio {
@@ -57,6 +58,13 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
         dataset.events(sequence.width, sequence.height, input.event_cache_dir), reading_ms);
     accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height);
     if (generator.events_read() == 0) throw InputError(dataset.where(dataset.events_name()), "no events");
+    const VioConfig& config = input.settings.vio;
+    RotationCompensation compensation(config.camera, config.body_T_cam.topLeftCorner<3, 3>(), sequence.imu, config.td);
+    if (config.compensate_rotation) {  // resolve() has checked the decay
+      generator.set_slice_warp([&compensation](const Event* begin, const Event* end, Nanoseconds t_ref, Events& out) {
+        compensation.warp(begin, end, t_ref, out);
+      });
+    }
     reading_ms = 0;  // the first batch was read before run_vio's clock starts: keep the stages summing to cpu_s
     VioRunResult result = run_vio(input.settings.vio, first_seconds(event_frame_source(generator), options.max_seconds),
                                   sequence.imu, options);

@@ -45,6 +45,15 @@ RunSettings resolve(const io::Catalog& catalog, const std::string& sequence, con
                              ? accumulator::settings_from_yaml(overrides.accumulator, overrides.accumulator_file, base)
                              : base;
   settings.vio = make_vio_config(catalog, settings.sensor.name, overrides.vio, overrides.vio_file, to_string(settings.frames));
+  // Compensation moves a slice's events before they are drawn; the other decays draw older slices
+  // too, which a slice's own turn does not fit.
+  if (settings.frames == FrameKind::events && settings.vio.compensate_rotation &&
+      settings.accumulator.decay_function != accumulator::DecayFunction::step) {
+    const std::string& file = !overrides.accumulator_file.empty() ? overrides.accumulator_file
+                              : !overrides.vio_file.empty()       ? overrides.vio_file
+                                                                  : catalog.file().string();
+    throw InputError(file, "compensate_rotation: true needs decay_function: step (the frame shows its slice alone)");
+  }
   return settings;
 }
 

@@ -19,6 +19,7 @@
 // feed the estimator straight from the file. The estimator pulls frames through its FrameSource
 // (es/vio/frame_sources.hpp: event_frame_source).
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -58,6 +59,16 @@ class FrameGenerator {
   FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
                  Nanoseconds t_start, Nanoseconds t_end);
   FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height);
+
+  /// Moves each event of a slice to where it would have been seen at `t_ref` (its x, y; the
+  /// others kept), writing those still inside the sensor to `out` in order (out is cleared first).
+  using SliceWarp = std::function<void(const Event* begin, const Event* end, Nanoseconds t_ref, Events& out)>;
+  /// Frames drawn from warped slices: each slice's events are moved to its content_t before they
+  /// are accumulated (motion compensation), so an edge is drawn where it was at that instant
+  /// instead of smeared along its path. Step decay only, whose frames show just their slice
+  /// (std::invalid_argument otherwise: the potentials of the other decays hold older slices).
+  /// Events a warp moves off the sensor are not drawn; events_in_slice still counts them.
+  void set_slice_warp(SliceWarp warp);
 
   /// The next frame; false once there are no more.
   bool next(Frame& out);
@@ -101,6 +112,8 @@ class FrameGenerator {
   std::size_t added_end_ = 0;       ///< events before this index are in the potentials (non-step)
   std::size_t used_end_ = 0;        ///< events before this index were counted in events_used_
   std::size_t events_used_ = 0;
+  SliceWarp warp_;
+  Events warped_;  ///< the current slice, warped
   cv::Mat previous_image_;
   Nanoseconds previous_content_t_ = 0;
 };

@@ -61,6 +61,9 @@ struct VioConfig {
   /// VINS-Mono's 2 and 2.
   int track_min_observations = 4;
   int track_start_margin = 0;
+  /// Ours, beyond the paper's accumulator: event frames drawn from slices whose events the
+  /// gyroscope's turn has moved to the slice's mean time (RotationCompensation; step decay only).
+  bool compensate_rotation = false;
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
