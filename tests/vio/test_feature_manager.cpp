@@ -179,7 +179,7 @@ TEST(FeatureManager, VinsMonosRuleAdmitsAShortEndedTrackAndNotAYoungOne) {
   EXPECT_EQ(build({}), (std::vector<int>{3, 4})) << "VINS-Fusion: 4 observations or more";
   EXPECT_EQ(build({2, 10 - 2}), (std::vector<int>{1, 3, 4})) << "VINS-Mono: 2 or more, first before frame 8";
   EXPECT_EQ(build({2, 10}), (std::vector<int>{1, 2, 3, 4})) << "2 or more, any start";
-  // Every admitted track got the point's depth from its own first camera.
+  // The short track gets the point's depth in its own first camera.
   FeatureManager m(kRbc, kPbc, {2, 8});
   for (int k = 2; k <= 3; ++k) {
     const Eigen::Vector3d c = in_camera(poses, k, world);

@@ -1,6 +1,7 @@
 #include "es/vio/run.hpp"
 
 #include <chrono>
+#include <optional>
 #include <sstream>
 
 #include "es/core/atomic_file.hpp"
@@ -59,10 +60,11 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
     accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height);
     if (generator.events_read() == 0) throw InputError(dataset.where(dataset.events_name()), "no events");
     const VioConfig& config = input.settings.vio;
-    RotationCompensation compensation(config.camera, config.body_T_cam.topLeftCorner<3, 3>(), sequence.imu, config.td);
+    std::optional<RotationCompensation> compensation;
     if (config.compensate_rotation) {  // resolve() has checked the decay
+      compensation.emplace(config.camera, config.body_T_cam.topLeftCorner<3, 3>(), sequence.imu, config.td);
       generator.set_slice_warp([&compensation](const Event* begin, const Event* end, Nanoseconds t_ref, Events& out) {
-        compensation.warp(begin, end, t_ref, out);
+        compensation->warp(begin, end, t_ref, out);
       });
     }
     reading_ms = 0;  // the first batch was read before run_vio's clock starts: keep the stages summing to cpu_s

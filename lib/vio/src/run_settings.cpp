@@ -49,7 +49,7 @@ RunSettings resolve(const io::Catalog& catalog, const std::string& sequence, con
   // too, which a slice's own turn does not fit.
   if (settings.frames == FrameKind::events && settings.vio.compensate_rotation &&
       settings.accumulator.decay_function != accumulator::DecayFunction::step) {
-    const std::string& file = !overrides.accumulator_file.empty() ? overrides.accumulator_file
+    const std::string file = !overrides.accumulator_file.empty() ? overrides.accumulator_file
                               : !overrides.vio_file.empty()       ? overrides.vio_file
                                                                   : catalog.file().string();
     throw InputError(file, "compensate_rotation: true needs decay_function: step (the frame shows its slice alone)");

@@ -1,7 +1,7 @@
 #pragma once
 // Rotation compensation of event slices by the gyroscope (as Rebecq et al., BMVC 2017, and
-// Ultimate SLAM draw their event frames): a slice of N events spans 10-140 ms on the replay
-// twins, over which the camera's turn smears an edge by 3-13 px. Each event is moved along the
+// Ultimate SLAM draw their event frames): a slice of N events spans 7.6-140 ms on the poster_6dof
+// twin, over which the camera's turn smears an edge by 2-13 px. Each event is moved along the
 // turn to where the same ray would fall at the slice's reference time, so the frame pictures the
 // edges at that instant. Translation is left as it is (it needs depths); the gyroscope's bias is
 // not taken out (the front end runs before the estimator, and 0.01 rad/s over 0.1 s is 0.2 px).
@@ -31,8 +31,8 @@ class RotationCompensation {
   const ImuSamples& imu_;
   Nanoseconds td_;
   std::vector<Eigen::Vector3d> bearing_;  ///< per pixel (row-major): its undistorted ray, z = 1
-  /// Per reading i from first_reading_ on: the camera rotation from its time to t_ref's camera,
-  /// R_ref_i, and the reading's rate in the camera frame.
+  /// For the slice being warped, per reading from the last one at or before its first event: the
+  /// camera rotation from the reading's time to the camera at t_ref, and its rate in the camera frame.
   std::vector<Eigen::Matrix3d> R_ref_;
   std::vector<Eigen::Vector3d> rate_;
 };
