@@ -1,0 +1,121 @@
+#!/usr/bin/env bash
+# Screens estimator settings over rendered twins, as DEVELOPERS.md's screens were run: es-vio and
+# es-eval (its defaults: SE3 on 3-8 s) on every twin at several draws, then per twin the draws'
+# figures, their medians and the geometric mean of the medians. A draw is the same run with
+# F_threshold moved by 1 %, which has no meaning of its own: single runs of the estimator on event
+# frames move by ~2x under it, so a setting is judged by the medians, never by one run.
+#   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
+#                         [--draws 0.99,1.00,1.01] [--out DIR] [-j N]
+#     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/vio-acceptance.sh --twins)
+#     --vio FILE        estimator settings (VINS names, top level) put under each draw's F_threshold
+#     --frames          events (default) or images
+#     --sequences a,b   default: the 10 of sequences.yaml
+#     --draws a,b,c     F_threshold of each draw (default 0.99,1.00,1.01)
+#     --out DIR         default build/screen; summary.md and summary.json land there
+# Finished runs are kept: a second call with the same settings and out dir reruns nothing.
+# ES_BUILD_DIR (default build) holds the binaries. Exit 2 on bad arguments, 1 if a run gave no result.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
+twins="" vio="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
+sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
+fail() { echo "vio-screen.sh: $*" >&2; exit 2; }
+while (($#)); do
+  case $1 in
+    --twins) twins=${2:?--twins needs a directory}; shift 2 ;;
+    --vio) vio=${2:?--vio needs a file}; shift 2 ;;
+    --frames) frames=${2:?--frames needs events or images}; shift 2 ;;
+    --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
+    --draws) draws=${2:?--draws needs F_threshold values}; shift 2 ;;
+    --out) out=${2:?--out needs a directory}; shift 2 ;;
+    -j) jobs=${2:?-j needs a number}; shift 2 ;;
+    -h|--help) usage; exit 0 ;;
+    *) usage >&2; fail "unknown argument '$1'" ;;
+  esac
+done
+[[ -n $twins ]] || fail "--twins DIR is required"
+[[ $frames == events || $frames == images ]] || fail "--frames: expected events or images, got '$frames'"
+[[ -z $vio || -f $vio ]] || fail "--vio: no file '$vio'"
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || fail "-j: expected a positive integer, got '$jobs'"
+build=${ES_BUILD_DIR:-build}
+for tool in es-vio es-eval; do
+  [[ -x $build/bin/$tool ]] || fail "$build/bin/$tool is not built (cmake --build $build -j2)"
+done
+out=${out:-$build/screen}
+mkdir -p "$out"
+IFS=, read -r -a seq_list <<< "$sequences"
+IFS=, read -r -a draw_list <<< "$draws"
+for s in "${seq_list[@]}"; do
+  [[ -f $twins/$s/groundtruth.txt ]] || fail "no twin $twins/$s (its groundtruth.txt)"
+done
+
+# One run: es-vio, then es-eval; the eval file appears only once both succeeded.
+run_one() {
+  local s=$1 f=$2 run=$out/$1.$2
+  if "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" --json \
+       > "$run.json" 2> "$run.log" &&
+     "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --json > "$run.eval.tmp" 2>> "$run.log"; then
+    mv "$run.eval.tmp" "$run.eval.json"
+  else
+    echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
+    rm -f "$run.eval.tmp"
+  fi
+}
+export -f run_one
+export build twins frames out
+pending=()
+for f in "${draw_list[@]}"; do
+  [[ $f =~ ^[0-9]*\.?[0-9]+$ ]] || fail "--draws: '$f' is not a number"
+  yaml=$out/vio_$f.yaml
+  { [[ -n $vio ]] && grep -v '^ *F_threshold *:' "$vio"; echo "F_threshold: $f"; } > "$yaml.new"
+  # Settings that changed make this draw's finished runs stale.
+  if [[ -f $yaml ]] && cmp -s "$yaml" "$yaml.new"; then rm "$yaml.new"; else mv "$yaml.new" "$yaml"; rm -f "$out"/*."$f".eval.json; fi
+  for s in "${seq_list[@]}"; do
+    [[ -s $out/$s.$f.eval.json ]] || pending+=("$s $f")
+  done
+done
+if ((${#pending[@]})); then
+  printf '%s\n' "${pending[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
+fi
+python3 - "$out" "$sequences" "$draws" "$frames" "${vio:-}" <<'PY'
+import json, math, statistics, sys
+out, seqs, draws, frames, vio = sys.argv[1], sys.argv[2].split(','), sys.argv[3].split(','), sys.argv[4], sys.argv[5]
+rows, logs, ylogs = [], [], []
+for s in seqs:
+    pos, yaw, reinit = [], [], []
+    for f in draws:
+        try:
+            e = json.load(open(f'{out}/{s}.{f}.eval.json'))
+            pos.append(e['mean_position_error_pct']); yaw.append(e['mean_yaw_error_deg_per_m'])
+        except (OSError, ValueError, KeyError):
+            pos.append(None); yaw.append(None)  # failed, or no pose in the alignment window
+        try:
+            reinit.append(json.load(open(f'{out}/{s}.{f}.json'))['reinitializations'])
+        except (OSError, ValueError, KeyError):
+            reinit.append(None)
+    # A draw without a result counts as the worst.
+    mp = statistics.median([math.inf if p is None else p for p in pos])
+    my = statistics.median([math.inf if y is None else y for y in yaw])
+    logs.append(math.log(mp) if 0 < mp < math.inf else math.inf)
+    ylogs.append(math.log(my) if 0 < my < math.inf else math.inf)
+    rows.append({'sequence': s, 'position_pct': pos, 'yaw_deg_per_m': yaw, 'reinitializations': reinit,
+                 'median_position_pct': mp, 'median_yaw_deg_per_m': my})
+gm = math.exp(sum(logs) / len(logs)) if all(l < math.inf for l in logs) else math.inf
+gy = math.exp(sum(ylogs) / len(ylogs)) if all(l < math.inf for l in ylogs) else math.inf
+fmt = lambda x: '-' if x is None else ('inf' if x == math.inf else f'{x:.3f}')
+md = [f'# vio-screen: {frames}, draws F_threshold {", ".join(draws)}' + (f', settings {vio}' if vio else ''), '',
+      '| sequence | position % per draw | median | yaw deg/m median | reinitializations |', '|---|---|---|---|---|']
+for r in rows:
+    md.append(f"| {r['sequence']} | {' '.join(fmt(p) for p in r['position_pct'])} | {fmt(r['median_position_pct'])} | "
+              f"{fmt(r['median_yaw_deg_per_m'])} | {' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
+md += ['', f'Geometric mean of the medians: position {fmt(gm)} %, yaw {fmt(gy)} deg/m.',
+       '("-": the run failed or gave no pose in the alignment window; counted as the worst draw.)']
+open(f'{out}/summary.md', 'w').write('\n'.join(md) + '\n')
+json.dump({'frames': frames, 'draws': draws, 'settings': vio, 'sequences': rows,
+           'geometric_mean_position_pct': gm if gm < math.inf else None,
+           'geometric_mean_yaw_deg_per_m': gy if gy < math.inf else None},
+          open(f'{out}/summary.json', 'w'), indent=1)
+print('\n'.join(md))
+PY
+# Exit 1 when a run gave no result (its figures are counted as the worst, and the log says why).
+for s in "${seq_list[@]}"; do for f in "${draw_list[@]}"; do [[ -s $out/$s.$f.eval.json ]] || exit 1; done; done
