@@ -67,8 +67,11 @@ pending=()
 for f in "${draw_list[@]}"; do
   [[ $f =~ ^[0-9]*\.?[0-9]+$ ]] || fail "--draws: '$f' is not a number"
   yaml=$out/vio_$f.yaml
-  { [[ -n $vio ]] && grep -v '^ *F_threshold *:' "$vio"; echo "F_threshold: $f"; } > "$yaml.new"
-  # Settings that changed make this draw's finished runs stale.
+  # The frame kind and the twins stand in the file as a comment, so that a change of either, like
+  # one of the settings, makes this draw's finished runs stale. (grep finds no line in a file that
+  # holds only F_threshold.)
+  { echo "# frames: $frames, twins: $twins"; [[ -z $vio ]] || grep -v '^ *F_threshold *:' "$vio" || true
+    echo "F_threshold: $f"; } > "$yaml.new"
   if [[ -f $yaml ]] && cmp -s "$yaml" "$yaml.new"; then rm "$yaml.new"; else mv "$yaml.new" "$yaml"; rm -f "$out"/*."$f".eval.json; fi
   for s in "${seq_list[@]}"; do
     [[ -s $out/$s.$f.eval.json ]] || pending+=("$s $f")
