@@ -5,6 +5,7 @@
 
 #include "es/core/error.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/yaml.hpp"
 
 TEST(Catalog, HoldsThePapersTenSequencesWithTable1And2) {
   const auto catalog = es::io::Catalog::load_default();
@@ -39,6 +40,24 @@ TEST(Catalog, SyntaxErrorNamesFileAndLine) {
     EXPECT_EQ(e.file(), path.string());
     EXPECT_GT(e.line(), 0u);
   }
+}
+
+// yaml-cpp reads "{}" and the keys after it as two documents; the keys must not vanish unread.
+TEST(Yaml, ASecondDocumentIsAnErrorAtItsLineNotDroppedKeys) {
+  const auto path = std::filesystem::temp_directory_path() / "es_test_two_documents.yaml";
+  std::ofstream(path) << "# settings\n{}\nF_threshold: 0.5\n";
+  try {
+    es::io::load_yaml_file(path);
+    FAIL() << "a file of two documents was read as its first";
+  } catch (const es::InputError& e) {
+    EXPECT_EQ(e.file(), path.string());
+    EXPECT_EQ(e.line(), 3u);
+    EXPECT_NE(std::string(e.what()).find("one document"), std::string::npos) << e.what();
+  }
+  std::ofstream(path) << "---\nF_threshold: 0.5\n";
+  EXPECT_DOUBLE_EQ(es::io::load_yaml_file(path)["F_threshold"].as<double>(), 0.5);
+  std::ofstream(path) << "# only a comment\n";
+  EXPECT_TRUE(es::io::load_yaml_file(path).IsNull());
 }
 
 TEST(Catalog, DeviceImuNoiseDefaultsToTheEstimatorsWhenAbsent) {

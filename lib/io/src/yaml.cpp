@@ -1,6 +1,7 @@
 #include "es/io/yaml.hpp"
 
 #include <fstream>
+#include <vector>
 
 #include "es/core/error.hpp"
 
@@ -10,7 +11,16 @@ YAML::Node load_yaml_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path.string(), "cannot open file (missing or unreadable)");
   try {
-    return YAML::Load(in);
+    // yaml-cpp ends a document where a flow collection closes: "{}" with keys on the lines after
+    // it is two documents, and YAML::Load returned the first alone, the keys silently dropped.
+    // Every es file is one document, so a second one is an error at its line.
+    std::vector<YAML::Node> documents = YAML::LoadAll(in);
+    if (documents.empty()) return YAML::Node();
+    if (documents.size() > 1) {
+      throw InputError(path.string(), static_cast<std::size_t>(documents[1].Mark().line + 1),
+                       "a second YAML document", "one document (nothing after the first one's end)");
+    }
+    return documents.front();
   } catch (const YAML::Exception& e) {
     throw InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1), e.msg, "valid YAML");
   }

@@ -8,7 +8,8 @@
 
 namespace es::io {
 
-/// Loads a YAML file; a missing file or a syntax error becomes an InputError with file and line.
+/// Loads a YAML file; a missing file, a syntax error or a second document ("{}" then keys) becomes
+/// an InputError with file and line.
 YAML::Node load_yaml_file(const std::filesystem::path& path);
 
 /// Throws InputError at the node's line: "FILE:LINE: expected EXPECTED, got "TEXT"".
