@@ -1,6 +1,7 @@
 // The realism report on the shared data's real windows (skips without it): the twins of
 // boxes_translation and shapes_translation within the target (0.75-1.33 of the real figure) on
-// every figure. Label `long`.
+// every figure; the poster twin beside the real poster_rotation window on the figures that tell how
+// densely its prints fire. Label `long`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,11 +9,19 @@
 #include "es/core/paths.hpp"
 #include "es/realism/realism.hpp"
 
-TEST(RealismReport, TranslationTwinsMeetTheTargets) {
-  if (!es::shared_dir() || !std::filesystem::exists(*es::shared_dir() / "ecd_event_samples")) {
-    GTEST_SKIP() << "the shared ECD data (ecd_event_samples) is absent";
+// The cases of configs/realism.yaml, or a skip naming what is absent.
+class RealismReport : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!es::shared_dir() || !std::filesystem::exists(*es::shared_dir() / "ecd_event_samples")) {
+      GTEST_SKIP() << "the shared ECD data (ecd_event_samples) is absent";
+    }
+    cases = es::realism::load_realism_cases(std::filesystem::path(ES_TEST_SOURCE_DIR) / "configs" / "realism.yaml");
   }
-  const auto cases = es::realism::load_realism_cases(std::filesystem::path(ES_TEST_SOURCE_DIR) / "configs" / "realism.yaml");
+  es::realism::RealismCases cases;
+};
+
+TEST_F(RealismReport, TranslationTwinsMeetTheTargets) {
   int checked = 0;
   for (const auto& which : cases.cases) {
     if (!which.targets) continue;
@@ -26,4 +35,24 @@ TEST(RealismReport, TranslationTwinsMeetTheTargets) {
     EXPECT_EQ(result.picture.cols, 2 * 2 * 240 + 8);
   }
   EXPECT_EQ(checked, 2);
+}
+
+// The rotation recording has no ground truth here, so its twin moves otherwise (poster_6dof's motion
+// at the same instant) and no case target holds. Yet at 51.2 s both move fast enough that 10,000
+// events span 1.8-1.9 ms: at the prints' contrast of 0.5 the twin fired 0.39 of the real rate, its
+// 10,000 events spanning 8 px of image motion against the real's 2 (es-bench-track), a smear that
+// event tracks do not survive. The ON share (1.19-1.24 on every rotation twin) is not checked.
+TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
+  int checked = 0;
+  for (const auto& which : cases.cases) {
+    if (which.sample != "poster_rotation") continue;
+    const auto result = es::realism::run_realism_case(cases, which);
+    for (const auto& row : result.rows) {
+      if (row.name.rfind("ON share", 0) == 0) continue;
+      ++checked;
+      EXPECT_GE(row.ratio(), cases.target_low) << row.name << " real " << row.real << " twin " << row.twin;
+      EXPECT_LE(row.ratio(), cases.target_high) << row.name << " real " << row.real << " twin " << row.twin;
+    }
+  }
+  EXPECT_EQ(checked, 4);
 }
