@@ -121,6 +121,16 @@ TEST(VioConfig, NonPositiveToleranceIsAnError) {
   EXPECT_NE(e.message.find("positive"), std::string::npos) << e.message;
 }
 
+// The reprojection weight is 460 / pixel_sigma_px; VINS-Mono's 1.5 unless set, and positive.
+TEST(VioConfig, ThePixelSigmaIsVinsMonosUnlessSetAndPositive) {
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").pixel_sigma_px, 1.5);
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Load("{pixel_sigma_px: 3}"), "vio.yaml").pixel_sigma_px, 3.0);
+  const CaughtError e = error_for("{pixel_sigma_px: 0}");
+  ASSERT_TRUE(e.thrown) << "no error";
+  EXPECT_NE(e.message.find("pixel_sigma_px"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("positive"), std::string::npos) << e.message;
+}
+
 TEST(VioConfig, BadTrackerKeysAreErrors) {
   for (const char* bad : {"{klt_window_px: 2}", "{klt_pyramid_levels: -1}", "{flow_back_max_px: 0}",
                           "{quality_level: -0.1}", "{block_size: 0}", "{blur_sigma_px: -1}"}) {

@@ -19,8 +19,6 @@ namespace {
 
 // VINS-Mono measures parallax and weighs reprojections in pixels of a virtual 460 px camera.
 constexpr double kVirtualFocal = 460.0;
-constexpr double kPixelSigma = 1.5;
-constexpr double kReprojectionSqrtInfo = kVirtualFocal / kPixelSigma;
 constexpr int kMinTrackedForParallax = 20;
 constexpr double kMinDepth = FeatureManager::kMinDepth;
 // A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
@@ -369,7 +367,7 @@ void Estimator::update_factor_cache() {
         entry.factors.push_back(std::move(previous[c]));
         next = c + 1;
       } else {
-        entry.factors.push_back(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, kReprojectionSqrtInfo));
+        entry.factors.push_back(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, kVirtualFocal / config_.pixel_sigma_px));
       }
     }
     cache.push_back(std::move(entry));

@@ -14,7 +14,7 @@ const std::set<std::string>& vio_setting_keys() {
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
       "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth",
-      "track_min_observations", "track_start_margin", "compensate_rotation"};
+      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px"};
   return keys;
 }
 
@@ -35,6 +35,8 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   c.flow_back = io::yaml_get_or<bool>(file, map, "flow_back", c.flow_back);
   if (map["keyframe_parallax"])
     c.keyframe_parallax = positive("keyframe_parallax", io::yaml_get<double>(file, map, "keyframe_parallax"));
+  if (map["pixel_sigma_px"])
+    c.pixel_sigma_px = positive("pixel_sigma_px", io::yaml_get<double>(file, map, "pixel_sigma_px"));
   if (map["max_num_iterations"])
     c.max_num_iterations =
         static_cast<int>(positive("max_num_iterations", io::yaml_get<int>(file, map, "max_num_iterations")));
@@ -155,6 +157,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["F_threshold"] = c.F_threshold;
   n["flow_back"] = c.flow_back;
   n["keyframe_parallax"] = c.keyframe_parallax;
+  n["pixel_sigma_px"] = c.pixel_sigma_px;
   n["max_num_iterations"] = c.max_num_iterations;
   n["function_tolerance"] = c.function_tolerance;
   n["window_size"] = c.window_size;

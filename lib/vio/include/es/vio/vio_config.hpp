@@ -21,6 +21,10 @@ struct VioConfig {
   double F_threshold = 1.0;
   bool flow_back = true;
   double keyframe_parallax = 10;
+  /// The reprojection factors' noise, px of VINS-Mono's 460 px virtual camera: their weight is
+  /// 460 / pixel_sigma_px (VINS-Mono's FOCAL_LENGTH / 1.5). Ours as a key, so that event frames,
+  /// whose tracks are 4-6x noisier after one frame than image tracks, can weigh less.
+  double pixel_sigma_px = 1.5;
   int max_num_iterations = 10;
   /// Ceres stops a solve when the cost changes by less than this fraction. The window's cost is a
   /// chi-square over ~2000 residuals, whose own spread is ~3 % of it: 1e-3 stops where further
