@@ -42,22 +42,39 @@ TEST(Catalog, SyntaxErrorNamesFileAndLine) {
   }
 }
 
-// yaml-cpp reads "{}" and the keys after it as two documents; the keys must not vanish unread.
-TEST(Yaml, ASecondDocumentIsAnErrorAtItsLineNotDroppedKeys) {
-  const auto path = std::filesystem::temp_directory_path() / "es_test_two_documents.yaml";
-  std::ofstream(path) << "# settings\n{}\nF_threshold: 0.5\n";
+namespace {
+// What load_yaml_file says of a file holding `text`: its InputError (file checked), or a failure.
+es::InputError yaml_error_for(const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / "es_test_yaml_error.yaml";
+  std::ofstream(path) << text;
   try {
     es::io::load_yaml_file(path);
-    FAIL() << "a file of two documents was read as its first";
   } catch (const es::InputError& e) {
     EXPECT_EQ(e.file(), path.string());
-    EXPECT_EQ(e.line(), 3u);
-    EXPECT_NE(std::string(e.what()).find("one document"), std::string::npos) << e.what();
+    return e;
   }
+  ADD_FAILURE() << "no InputError for:\n" << text;
+  return es::InputError("", "none");
+}
+}  // namespace
+
+// yaml-cpp reads "{}" and the keys after it as two documents; the keys must not vanish unread.
+TEST(Yaml, ASecondDocumentIsAnErrorAtItsLineNotDroppedKeys) {
+  const es::InputError e = yaml_error_for("# settings\n{}\nF_threshold: 0.5\n");
+  EXPECT_EQ(e.line(), 3u);
+  EXPECT_NE(std::string(e.what()).find("one document"), std::string::npos) << e.what();
+  const auto path = std::filesystem::temp_directory_path() / "es_test_one_document.yaml";
   std::ofstream(path) << "---\nF_threshold: 0.5\n";
   EXPECT_DOUBLE_EQ(es::io::load_yaml_file(path)["F_threshold"].as<double>(), 0.5);
   std::ofstream(path) << "# only a comment\n";
   EXPECT_TRUE(es::io::load_yaml_file(path).IsNull());
+}
+
+// On a line starting with ',' yaml-cpp reads empty documents without end (YAML::Load returned an
+// empty node for it; YAML::LoadAll ran out of memory on a fuzzed settings file).
+TEST(Yaml, AStrayCommaIsAnErrorNotAnEmptyFileNorAHang) {
+  const es::InputError e = yaml_error_for(",accumulator:\n  slice_method: time\n");
+  EXPECT_NE(std::string(e.what()).find("valid YAML"), std::string::npos) << e.what();
 }
 
 TEST(Catalog, DeviceImuNoiseDefaultsToTheEstimatorsWhenAbsent) {

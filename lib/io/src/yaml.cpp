@@ -1,26 +1,67 @@
 #include "es/io/yaml.hpp"
 
 #include <fstream>
-#include <vector>
+#include <iterator>
+#include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
 
 #include "es/core/error.hpp"
 
 namespace es::io {
 
+namespace {
+
+// Counts what one document of a parse holds: whether any event other than a null came, and where.
+class DocumentProbe : public YAML::EventHandler {
+ public:
+  bool has_content = false;
+  YAML::Mark mark;
+  void OnDocumentStart(const YAML::Mark& m) override { mark = m; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { content(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { content(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    content(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    content(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void content(const YAML::Mark& m) {
+    if (!has_content) mark = m;
+    has_content = true;
+  }
+};
+
+}  // namespace
+
 YAML::Node load_yaml_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string(), "cannot open file (missing or unreadable)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   try {
+    std::istringstream first(text);
+    YAML::Node document = YAML::Load(first);
     // yaml-cpp ends a document where a flow collection closes: "{}" with keys on the lines after
-    // it is two documents, and YAML::Load returned the first alone, the keys silently dropped.
-    // Every es file is one document, so a second one is an error at its line.
-    std::vector<YAML::Node> documents = YAML::LoadAll(in);
-    if (documents.empty()) return YAML::Node();
-    if (documents.size() > 1) {
-      throw InputError(path.string(), static_cast<std::size_t>(documents[1].Mark().line + 1),
-                       "a second YAML document", "one document (nothing after the first one's end)");
+    // it is two documents, of which YAML::Load returns the first, the keys silently dropped. And
+    // on a stray token (a line starting with ",") it reads empty documents without end, which
+    // YAML::LoadAll collects until memory runs out. So a second pass looks at one more document
+    // only: every es file is one document.
+    std::istringstream again(text);
+    YAML::Parser parser(again);
+    DocumentProbe skipped, second;
+    if (parser.HandleNextDocument(skipped) && parser.HandleNextDocument(second)) {
+      const auto line = static_cast<std::size_t>(second.mark.line + 1);
+      if (second.has_content)
+        throw InputError(path.string(), line, "a second YAML document", "one document (nothing after the first one's end)");
+      throw InputError(path.string(), line, "text YAML reads as empty documents", "valid YAML (a stray ',' or flow token?)");
     }
-    return documents.front();
+    return document;
   } catch (const YAML::Exception& e) {
     throw InputError(path.string(), static_cast<std::size_t>(e.mark.line + 1), e.msg, "valid YAML");
   }
