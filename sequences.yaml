@@ -106,8 +106,17 @@ estimator:
   # medians 0.593 -> 0.547 %, 0.098 -> 0.082 deg/m, better on 7 of 10 in each, no restart (most of
   # it hdr_poster, 1.02 -> 0.61 %; 0.558 -> 0.540 % without it). Images: no change (0.158 -> 0.156 %,
   # 5 of 10), so off there. DEVELOPERS.md has the figures of both.
+  # Event frames drawn with the gyroscope's turn taken out of each slice (compensate_rotation, step
+  # decay only: with another decay the run takes its frames as they are and says so), blurred by
+  # 1 px before corners and KLT, and VINS-Mono's rule for which tracks enter the solve (2
+  # observations, a start 2 frames before the window's end). On the twins with the poster at the
+  # real poster's density (session 11), five draws of the 10: geometric mean of the medians 0.540
+  # -> 0.454 %, 0.081 -> 0.062 deg/m, better on 7 of 10, no restart in 100 runs (on the earlier
+  # poster twins, whose frames were smeared 4x, 0.547 -> 0.531 and the poster twins doubled).
+  # DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
-  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true}
+  events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
+           compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}
   images: {outlier_reprojection_px: 5}
 
 evaluation:

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
     overrides.sensor = sensor;
     const es::vio::RunSettings settings =
         es::vio::resolve(catalog, es::vio::sequence_for_directory(catalog, sequence_dir), overrides);
+    for (const std::string& note : settings.notes) std::cerr << "es-vio: note: " << note << "\n";
     const es::vio::VioInput input = es::vio::load_run(settings, sequence_dir, !plot_out.empty());
 
     const bool terminal = isatty(STDERR_FILENO);

@@ -176,5 +176,23 @@ TEST(VioConfig, RotationCompensationNeedsStepDecay) {
   EXPECT_NO_THROW(resolve(catalog(), "poster_6dof", overrides));
 }
 
+// The catalog's events: map turns the compensation on for the Table 2 frames (step decay); a sweep
+// over the decay functions then runs the others without it, and says so, instead of failing.
+TEST(VioConfig, TheCatalogsCompensationStandsAsideForOtherDecays) {
+  RunOverrides overrides;
+  const RunSettings table2 = resolve(catalog(), "poster_6dof", overrides);
+  EXPECT_TRUE(table2.vio.compensate_rotation);
+  EXPECT_TRUE(table2.notes.empty());
+  overrides.accumulator = YAML::Load("{decay_function: linear, decay_param: 0.05}");
+  overrides.accumulator_file = "grid.yaml";
+  const RunSettings linear = resolve(catalog(), "poster_6dof", overrides);
+  EXPECT_FALSE(linear.vio.compensate_rotation);
+  ASSERT_EQ(linear.notes.size(), 1u);
+  EXPECT_NE(linear.notes[0].find("linear"), std::string::npos) << linear.notes[0];
+  EXPECT_FALSE(to_yaml(linear)["vio"]["compensate_rotation"].as<bool>());
+  overrides.frames = FrameKind::images;  // the images: map does not turn it on
+  EXPECT_FALSE(resolve(catalog(), "poster_6dof", overrides).vio.compensate_rotation);
+}
+
 }  // namespace
 }  // namespace es::vio

@@ -46,13 +46,19 @@ RunSettings resolve(const io::Catalog& catalog, const std::string& sequence, con
                              : base;
   settings.vio = make_vio_config(catalog, settings.sensor.name, overrides.vio, overrides.vio_file, to_string(settings.frames));
   // Compensation moves a slice's events before they are drawn; the other decays draw older slices
-  // too, which a slice's own turn does not fit.
+  // too, which a slice's own turn does not fit. Asked for in the caller's file, that is an error;
+  // from the catalog's events: map (set for the Table 2 frames, all step decay), a sweep over the
+  // decay functions takes their frames as they are, and the resolved settings and the note say so.
   if (settings.frames == FrameKind::events && settings.vio.compensate_rotation &&
       settings.accumulator.decay_function != accumulator::DecayFunction::step) {
-    const std::string file = !overrides.accumulator_file.empty() ? overrides.accumulator_file
-                              : !overrides.vio_file.empty()       ? overrides.vio_file
-                                                                  : catalog.file().string();
-    throw InputError(file, "compensate_rotation: true needs decay_function: step (the frame shows its slice alone)");
+    const bool asked = overrides.vio && overrides.vio.IsMap() && overrides.vio["compensate_rotation"];
+    if (asked) {
+      const std::string file = !overrides.accumulator_file.empty() ? overrides.accumulator_file : overrides.vio_file;
+      throw InputError(file, "compensate_rotation: true needs decay_function: step (the frame shows its slice alone)");
+    }
+    settings.vio.compensate_rotation = false;
+    settings.notes.push_back("compensate_rotation is off: the catalog turns it on for step decay, and decay_function is " +
+                             accumulator::to_string(settings.accumulator.decay_function));
   }
   return settings;
 }

@@ -5,6 +5,7 @@
 // the sweep (at plan time) all resolve alike, and a bad value is an error before any work.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -26,6 +27,8 @@ struct RunSettings {
   FrameKind frames = FrameKind::events;
   accumulator::AccumulatorSettings accumulator;
   VioConfig vio;  ///< camera from the catalog sensor; load_run() puts the sequence's calib.txt over it
+  /// What resolve() set otherwise than the catalog says, and why (for the tools to print).
+  std::vector<std::string> notes;
 };
 
 /// What a caller sets over the catalog: maps of accumulator keys and of estimator keys (VINS names),
