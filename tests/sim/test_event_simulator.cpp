@@ -95,7 +95,9 @@ TEST(EventSimulator, NoiseRateIsWithinStatisticalBounds) {
   std::size_t on = 0;
   for (std::size_t i = 0; i < events.size(); ++i) {
     on += events[i].polarity;
-    if (i > 0) EXPECT_LE(events[i - 1].t, events[i].t);
+    if (i > 0) {
+      EXPECT_LE(events[i - 1].t, events[i].t);
+    }
     EXPECT_EQ(events[i].t % 1000, 0);
   }
   EXPECT_NEAR(static_cast<double>(on), 0.5 * events.size(), 5 * std::sqrt(0.25 * events.size()));

@@ -32,7 +32,7 @@ Eigen::Vector2d dot_centroid(const std::vector<float>& log_image, int width, con
 TEST(Render, AScenePointAppearsWhereTheCameraModelProjectsIt) {
   const es::PinholeRadtan camera = davis();
   // Dots near the centre and towards the distorted corners; the camera also rolled and moved.
-  for (const Eigen::Vector3d dot : {Eigen::Vector3d(0.05, 1.5, -0.03), Eigen::Vector3d(0.55, 1.5, 0.4), Eigen::Vector3d(-0.45, 1.5, -0.3)}) {
+  for (const Eigen::Vector3d& dot : {Eigen::Vector3d(0.05, 1.5, -0.03), Eigen::Vector3d(0.55, 1.5, 0.4), Eigen::Vector3d(-0.45, 1.5, -0.3)}) {
     es::sim::SceneSettings settings;
     settings.type = "dot";
     settings.dot_position = dot;
