@@ -5,6 +5,9 @@
 # (absolute = recording + 1468940957.429378, first pose 1468940957.454894) and about 0.025 s into
 # shapes_translation (shared/README.md). The rotation recordings have no ground truth here: their
 # windows are compared with the 6-DOF twin of the same scene at the same recording time, without targets.
+# (The poster's is held to rate, events per active pixel, active fraction and region size by
+# RealismReport.PosterTwinFiresAsDenselyAsTheRealPoster: both move fast enough there that 10,000
+# events span under 2 ms, and DEVELOPERS.md, "The poster's contrast", says why that one.)
 window_events: 10000
 span_s: 0.5
 target: [0.75, 1.33]
