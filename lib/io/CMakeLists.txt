@@ -17,7 +17,7 @@ target_link_libraries(es_rosbag_storage INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${RO
   ${ROSTIME_LIBRARY} ${CPP_COMMON_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} Boost::filesystem)
 
 es_add_library(es_io
-  SOURCES src/yaml.cpp src/catalog.cpp src/tum.cpp
+  SOURCES src/yaml.cpp src/cache_bound.cpp src/catalog.cpp src/tum.cpp
           src/events_text.cpp src/byte_blocks.cpp src/event_cache.cpp src/sequence.cpp src/sequence_events.cpp
           src/sequence_writers.cpp src/events_memory.cpp src/sequence_sensor.cpp src/sequence_info.cpp
           src/dataset.cpp src/dataset_zip.cpp src/dataset_bag.cpp src/ros_messages.cpp src/convert_text.cpp

@@ -1,5 +1,7 @@
 #include "es/io/event_cache.hpp"
 
+#include "es/io/cache_bound.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -294,27 +296,10 @@ void write_event_cache(const std::filesystem::path& cache_file, const EventCache
   writer.commit();
 }
 
-std::uint64_t event_cache_max_bytes() {
-  constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
-  const char* value = std::getenv("ES_EVENT_CACHE_MAX_GB");
-  if (value == nullptr || *value == '\0') return static_cast<std::uint64_t>(16 * kGiB);
-  char* end = nullptr;
-  errno = 0;
-  const double gib = std::strtod(value, &end);
-  if (errno != 0 || end == value || *end != '\0' || !(gib > 0) || gib > 1e6) {
-    throw InputError("ES_EVENT_CACHE_MAX_GB", std::string("expected a positive number of GiB, got '") + value + "'");
-  }
-  return static_cast<std::uint64_t>(gib * kGiB);
-}
+std::uint64_t event_cache_max_bytes() { return cache_max_bytes_from_environment("ES_EVENT_CACHE_MAX_GB", 16); }
 
 std::size_t prune_event_cache(const std::filesystem::path& cache_dir, std::uint64_t max_bytes, const std::filesystem::path& keep) {
-  struct Entry {
-    std::filesystem::file_time_type time;
-    std::string name;  // the tie-break, so that the order never depends on the directory's
-    std::uint64_t size;
-  };
-  std::vector<Entry> entries;
-  std::uint64_t total = 0;
+  std::vector<CacheEntry> entries;
   std::error_code error;
   for (std::filesystem::directory_iterator it(cache_dir, error), end; !error && it != end; it.increment(error)) {
     const std::filesystem::path& file = it->path();
@@ -324,20 +309,12 @@ std::size_t prune_event_cache(const std::filesystem::path& cache_dir, std::uint6
     if (stat_error) continue;
     const auto time = std::filesystem::last_write_time(file, stat_error);
     if (stat_error) continue;
-    total += size;
-    if (file != keep) entries.push_back({time, file.filename().string(), size});
+    entries.push_back({file, time, size});
   }
-  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return std::tie(a.time, a.name) < std::tie(b.time, b.name); });
-  std::size_t removed = 0;
-  for (const Entry& e : entries) {
-    if (total <= max_bytes) break;
+  return prune_least_recently_used(std::move(entries), max_bytes, keep, [](const CacheEntry& e) {
     std::error_code remove_error;
-    if (std::filesystem::remove(cache_dir / e.name, remove_error)) {
-      total -= e.size;
-      ++removed;
-    }
-  }
-  return removed;
+    return std::filesystem::remove(e.path, remove_error);
+  });
 }
 
 std::unique_ptr<EventStream> cached_event_stream(const std::filesystem::path& cache_dir, const EventCacheKey& key,

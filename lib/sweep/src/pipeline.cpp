@@ -8,6 +8,7 @@
 
 #include "es/core/atomic_file.hpp"
 #include "es/core/paths.hpp"
+#include "es/io/cache_bound.hpp"
 #include "es/sweep/results.hpp"
 #include "es/sweep/sha256.hpp"
 
@@ -22,12 +23,59 @@ namespace es::sweep {
 
 std::filesystem::path default_sim_cache_dir() { return user_cache_dir() / "sim"; }
 
+namespace {
+
+std::uint64_t directory_bytes(const std::filesystem::path& dir) {
+  std::uint64_t bytes = 0;
+  std::error_code error;
+  for (std::filesystem::recursive_directory_iterator it(dir, error), end; !error && it != end; it.increment(error)) {
+    std::error_code size_error;
+    if (!it->is_regular_file(size_error)) continue;
+    const std::uint64_t size = it->file_size(size_error);
+    if (!size_error) bytes += size;
+  }
+  return bytes;
+}
+
+}  // namespace
+
+std::size_t prune_sim_cache(const std::filesystem::path& cache_dir, const std::filesystem::path& keep, std::uint64_t max_bytes) {
+  std::vector<io::CacheEntry> entries;
+  std::error_code error;
+  for (std::filesystem::directory_iterator it(cache_dir, error), end; !error && it != end; it.increment(error)) {
+    std::error_code time_error;
+    const auto time = std::filesystem::last_write_time(it->path() / "rendered", time_error);
+    if (time_error) continue;  // being rendered, or a render that failed: not a twin yet
+    entries.push_back({it->path(), time, directory_bytes(it->path())});
+  }
+  return io::prune_least_recently_used(std::move(entries), max_bytes, keep, [](const io::CacheEntry& e) {
+    const int fd = ::open((e.path / "lock").c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) return false;
+    bool removed = false;
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      std::error_code remove_error;
+      std::filesystem::remove_all(e.path, remove_error);
+      removed = !remove_error;
+    }
+    ::close(fd);
+    return removed;
+  });
+}
+
+std::uint64_t sim_cache_max_bytes() { return io::cache_max_bytes_from_environment("ES_SIM_CACHE_MAX_GB", 24); }
+
 std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const std::filesystem::path& sim_cache_dir) {
+  // Read first, so that a bad bound is an input error before any render.
+  const std::uint64_t max_bytes = sim_cache_max_bytes();
   // The version is in the name: a change of the simulator renders anew rather than reusing old output.
   const std::filesystem::path dir =
       sim_cache_dir / (sequence.name + "-" + sha256_hex(sequence_identity(sequence).dump() + es_version()).substr(0, 16));
   const std::filesystem::path done = dir / "rendered";
-  if (std::filesystem::exists(done)) return dir;
+  if (std::filesystem::exists(done)) {
+    std::error_code touch_error;  // a read-only cache still serves
+    std::filesystem::last_write_time(done, std::filesystem::file_time_type::clock::now(), touch_error);
+    return dir;
+  }
   std::filesystem::create_directories(dir);
   // Parallel workers wanting the same twin: one renders, the others wait for it.
   const int fd = ::open((dir / "lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
@@ -44,6 +92,9 @@ std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const st
     const sim::SimConfig config = sim::load_sim_config(sequence.path, std::nullopt, duration);
     sim::render_sequence(config, dir);
     write_file_atomic(done, sequence.path.string() + "\n");
+    // A new twin is what makes the cache grow: make room behind it (this one's lock is ours, so the
+    // bound never takes it; it is `keep` anyway).
+    prune_sim_cache(sim_cache_dir, dir, max_bytes);
   }
   return dir;
 }
