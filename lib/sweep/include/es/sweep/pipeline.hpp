@@ -30,7 +30,8 @@ std::size_t prune_sim_cache(const std::filesystem::path& cache_dir, const std::f
 /// Renders the twin of `sequence` (source sim) into the cache if it is not there yet, and returns
 /// its ECD-layout directory. A hit refreshes the twin's time; a render then removes the least
 /// recently used complete twins until the cache fits sim_cache_max_bytes() (never one a worker
-/// holds the lock of).
+/// holds the lock of). A twin being read holds no lock, but its time is the newest: set the bound
+/// above what one sweep's twins take, or an old twin a slow run still reads can go.
 std::filesystem::path materialize_sim_twin(const SequenceRef& sequence, const std::filesystem::path& sim_cache_dir);
 
 }  // namespace es::sweep
