@@ -9,32 +9,26 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "es/core/error.hpp"
 #include "es/io/cache_bound.hpp"
 #include "es/sweep/pipeline.hpp"
+#include "sweep_fixture.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("es_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using es::sweep::testing_support::fresh_dir;
+using es::sweep::testing_support::write_text;
 
 // A twin as materialize_sim_twin leaves it: its lock, `bytes` of output and, once complete, its
 // `rendered` marker dated `age_s` seconds ago.
 void make_twin(const fs::path& dir, int bytes, int age_s, bool complete = true) {
-  fs::create_directories(dir);
-  std::ofstream(dir / "lock");
-  std::ofstream(dir / "events.txt") << std::string(static_cast<std::size_t>(bytes), 'e');
+  write_text(dir / "lock", "");
+  write_text(dir / "events.txt", std::string(static_cast<std::size_t>(bytes), 'e'));
   if (!complete) return;
-  std::ofstream(dir / "rendered") << "config.yaml\n";
+  write_text(dir / "rendered", "config.yaml\n");
   fs::last_write_time(dir / "rendered", fs::file_time_type::clock::now() - std::chrono::seconds(age_s));
 }
 
