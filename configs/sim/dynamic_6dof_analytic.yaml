@@ -1,4 +1,4 @@
-# A static office desk (monitor, books, boxes) before a wall with posters; 6-DoF motion.
+# A static office desk (monitor, books, boxes) before a plain wall; 6-DoF motion.
 # Analytic stand-in for the ECD sequence dynamic_6dof: the fallback twin when the shared data (its ground truth) is absent.
 #   es-sim --config configs/sim/dynamic_6dof_analytic.yaml --out DIR [--duration 30] [--seed N]
 name: dynamic_6dof_analytic

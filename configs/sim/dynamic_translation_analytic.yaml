@@ -1,4 +1,4 @@
-# A static office desk (monitor, books, boxes) before a wall with posters; mostly translating.
+# A static office desk (monitor, books, boxes) before a plain wall; mostly translating.
 # Analytic stand-in for the ECD sequence dynamic_translation: the fallback twin when the shared data (its ground truth) is absent.
 #   es-sim --config configs/sim/dynamic_translation_analytic.yaml --out DIR [--duration 30] [--seed N]
 name: dynamic_translation_analytic

@@ -1,10 +1,12 @@
 // The realism report on the shared data's real windows (skips without it): the twins of
 // boxes_translation and shapes_translation within the target (0.75-1.33 of the real figure) on
 // every figure; the poster twin beside the real poster_rotation window on the figures that tell how
-// densely its prints fire. Label `long`.
+// densely its prints fire; the desk twin beside the real dynamic_rotation window on its plain wall
+// and desk. Label `long`.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
 
 #include "es/core/paths.hpp"
 #include "es/realism/realism.hpp"
@@ -55,4 +57,31 @@ TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
     }
   }
   EXPECT_EQ(checked, 4);
+}
+
+// The real dynamic_rotation window shows a plain wall and a plain desk: the person, the monitor and
+// the desk's edge fire in long continuous outlines (pixel-weighted region size 1,620 px). The
+// desk twin had the boxes' collage wall at full contrast and 150 speckles per square metre on its
+// desk: 156 px (0.10 of the real), its 10,000 events spanning 1.45 px of image motion against the
+// real's 2.75. With the plain wall and a few larger objects it is 0.40 (2.22 px): still short of
+// the target, so the test holds what was gained (at least 0.33) and the two figures that are in
+// target. Rate and ON share are not held: the twin moves as dynamic_6dof does, not as the real.
+TEST_F(RealismReport, DeskTwinShowsTheRealDynamicWindowsPlainWall) {
+  int checked = 0;
+  for (const auto& which : cases.cases) {
+    if (which.sample != "dynamic_rotation") continue;
+    const auto result = es::realism::run_realism_case(cases, which);
+    for (const auto& row : result.rows) {
+      const std::string context = row.name + " real " + std::to_string(row.real) + " twin " + std::to_string(row.twin);
+      if (row.name.rfind("region size", 0) == 0) {
+        ++checked;
+        EXPECT_GE(row.ratio(), 0.33) << context;
+      } else if (row.name.rfind("events per active pixel", 0) == 0 || row.name.rfind("active fraction", 0) == 0) {
+        ++checked;
+        EXPECT_GE(row.ratio(), cases.target_low) << context;
+        EXPECT_LE(row.ratio(), cases.target_high) << context;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 3);
 }

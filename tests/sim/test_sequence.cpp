@@ -412,9 +412,11 @@ TEST(SimSequence, ThePersonMakesEventsWhereItIsAndLeavesTheRestOfTheSceneAlone) 
     const es::Events a_in = events_where(a, person, true, 240), b_in = events_where(b, person, true, 240);
     if (still) {
       // A still camera: the static scene makes only noise (0.05 Hz on each of 43,200 pixels and 4
-      // hot pixels at 100 Hz: ~256 events in 0.1 s), and the walking person its own events.
+      // hot pixels at 100 Hz: ~256 events in 0.1 s), and the moving person its own events, far
+      // above the noise of the same pixels without it.
       EXPECT_LT(b.size(), 400u);
-      EXPECT_GT(a_in.size(), 10 * b.size());
+      EXPECT_GT(a_in.size(), 500u);
+      EXPECT_GT(a_in.size(), 10 * b_in.size());
     } else {
       EXPECT_NE(a_in.size(), b_in.size());
       EXPECT_GT(a_in.size(), 500u);

@@ -48,6 +48,14 @@ constexpr double kBoxPrintM = 0.5;
 // contrasted as the prints the twin was active evenly (13-29 % in every quarter), too spread to
 // connect into the real's networks of lines (DEVELOPERS.md, "The realism report's region size").
 constexpr double kBoxesLensBlurPx = 0.8, kBoxesWallContrast = 0.5;
+// The desk scene (ECD dynamic_*): the contrast of its room's wall relative to the prints', and the
+// objects on the desk top (count per square metre, smallest and largest size in metres). The real
+// dynamic_rotation window shows a plain wall and a plain desk with a few objects, the person, the
+// monitor and the desk's edge as long continuous outlines (pixel-weighted region size 1,620 px);
+// the twin's collage wall and its 150 speckles of 1-4 cm per square metre broke its view into
+// fragments (156 px) and fired 1.9x the real's events per pixel of motion (DEVELOPERS.md, "The
+// desk's wall and top").
+constexpr double kDeskWallContrast = 0.1, kDeskObjectsPerM2 = 8.0, kDeskObjectMinM = 0.03, kDeskObjectMaxM = 0.12;
 using Rng = std::mt19937_64;
 
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -433,18 +441,20 @@ struct Builder {
       // The wall behind, with posters on it.
       const double wall_w = 6.0 * d, wall_h = 2.6;
       canvas_size(wall_w, wall_h, texel_floor, w, h);
-      // A cluttered room: the wall is covered with pictures, shelves and furniture fronts.
+      // A cluttered room: the wall is covered with pictures, shelves and furniture fronts (the desk's
+      // at kDeskWallContrast: a plain wall).
       cv::Mat1b wall_image = noise_to_bytes(fractal_noise(w, h, rng, 20, 5, 0.6), 0.4, 0.8);
       photo_collage(wall_image, rng, static_cast<int>(0.4 / texel_floor), 0.1, 0.9, false);
       lens_blur(wall_image, wall_y, texel_floor);
-      const double wall_contrast = settings.texture_contrast * (desk ? 1.0 : kBoxesWallContrast);
+      const double wall_contrast = settings.texture_contrast * (desk ? kDeskWallContrast : kBoxesWallContrast);
       wall(wall_y, wall_w, 0.0, wall_h, to_log(wall_image, wall_contrast), texel_floor);
       if (desk) {
         // A desk top with office objects: monitor, books, boxes.
         const double desk_w = 1.8, desk_d = 0.9;
         canvas_size(desk_w, desk_d, texel, w, h);
         add(Eigen::Vector3d(-desk_w / 2, d - desk_d / 2, top_z), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), desk_w, desk_d,
-            speckled_texture(w, h, 0.3, 0.8, 120, 150.0 * desk_w * desk_d, 0.01 / texel, 0.04 / texel), texel, 0.1, true);
+            speckled_texture(w, h, 0.3, 0.8, 120, kDeskObjectsPerM2 * desk_w * desk_d, kDeskObjectMinM / texel,
+                             kDeskObjectMaxM / texel), texel, 0.1, true);
         box(Eigen::Vector3d(0.0, d + 0.25, top_z), 0.6, 0.06, 0.4, 0.05, texel);  // monitor
         scatter_boxes(6, top_z, d - 0.1, 0.75, 0.25, 0.08, 0.3, 0.03, 0.25, texel);
         if (settings.person) person(Eigen::Vector3d(-0.5, d - 0.2, 0.0));
