@@ -63,9 +63,10 @@ TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
 // the desk's edge fire in long continuous outlines (pixel-weighted region size 1,620 px). The
 // desk twin had the boxes' collage wall at full contrast and 150 speckles per square metre on its
 // desk: 156 px (0.10 of the real), its 10,000 events spanning 1.45 px of image motion against the
-// real's 2.75. With the plain wall and a few larger objects it is 0.40 (2.22 px): still short of
-// the target, so the test holds what was gained (at least 0.33) and the two figures that are in
-// target. Rate and ON share are not held: the twin moves as dynamic_6dof does, not as the real.
+// real's 2.75. With the plain wall, a few larger objects and the person in plain clothes it is 0.56
+// (2.64 px): still short of the target, so the test holds what was gained (at least 0.5) and the two
+// figures that are in target. Rate and ON share are not held: the twin moves as dynamic_6dof does,
+// not as the real.
 TEST_F(RealismReport, DeskTwinShowsTheRealDynamicWindowsPlainWall) {
   int checked = 0;
   for (const auto& which : cases.cases) {
@@ -75,7 +76,7 @@ TEST_F(RealismReport, DeskTwinShowsTheRealDynamicWindowsPlainWall) {
       const std::string context = row.name + " real " + std::to_string(row.real) + " twin " + std::to_string(row.twin);
       if (row.name.rfind("region size", 0) == 0) {
         ++checked;
-        EXPECT_GE(row.ratio(), 0.33) << context;
+        EXPECT_GE(row.ratio(), 0.5) << context;
       } else if (row.name.rfind("events per active pixel", 0) == 0 || row.name.rfind("active fraction", 0) == 0) {
         ++checked;
         EXPECT_GE(row.ratio(), cases.target_low) << context;

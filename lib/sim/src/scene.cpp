@@ -56,6 +56,11 @@ constexpr double kBoxesLensBlurPx = 0.8, kBoxesWallContrast = 0.5;
 // fragments (156 px) and fired 1.9x the real's events per pixel of motion (DEVELOPERS.md, "The
 // desk's wall and top").
 constexpr double kDeskWallContrast = 0.1, kDeskObjectsPerM2 = 8.0, kDeskObjectMinM = 0.03, kDeskObjectMaxM = 0.12;
+// The person's clothes: plain, one grey per body part with broad folds of +-kClothFoldGrey (of 1).
+// The real dynamic_rotation window shows the seated person as an outline with a few folds inside;
+// dressed in photographs the twin's person fired inside as much as at its outline (DEVELOPERS.md,
+// "The desk's wall and top").
+constexpr double kClothFoldGrey = 0.25;
 using Rng = std::mt19937_64;
 
 double uniform(Rng& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
@@ -309,9 +314,10 @@ struct Builder {
   }
 
   // An upright box on the plane z = base_z, rotated by yaw; top and four sides (and the bottom if
-  // `bottom`: seen from below), each textured. `body` >= 0: in that moving body's frame.
+  // `bottom`: seen from below), each textured: printed, or `cloth` (plain clothes, kClothFoldGrey).
+  // `body` >= 0: in that moving body's frame.
   void box(const Eigen::Vector3d& base_centre, double sx, double sy, double sz, double yaw, double texel, bool bottom = false,
-           int body = -1) {
+           int body = -1, bool cloth = false) {
     const Eigen::Matrix3d R = so3_exp(Eigen::Vector3d::UnitZ() * yaw);
     const Eigen::Vector3d ex = R.col(0), ey = R.col(1), ez = Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d c = base_centre - ex * (sx / 2) - ey * (sy / 2);  // bottom corner
@@ -337,7 +343,12 @@ struct Builder {
       canvas_size(f.eu, f.ev, texel, w, h);
       // Printed boxes: photographs wrapped around them.
       cv::Mat1b image(h, w, static_cast<unsigned char>(base_grey * 255));
-      photo_collage(image, rng, static_cast<int>(kBoxPrintM / texel), std::max(0.03, base_grey - 0.4), std::min(0.97, base_grey + 0.4), false);
+      if (cloth) {
+        image = noise_to_bytes(fractal_noise(w, h, rng, 4, 3, 0.5), base_grey - kClothFoldGrey, base_grey + kClothFoldGrey);
+      } else {
+        photo_collage(image, rng, static_cast<int>(kBoxPrintM / texel), std::max(0.03, base_grey - 0.4),
+                      std::min(0.97, base_grey + 0.4), false);
+      }
       lens_blur(image, settings.distance_m, texel);
       add(f.corner, f.u, f.v, f.eu, f.ev, to_log(image, settings.texture_contrast), texel, f.shade, false, body);
     }
@@ -345,7 +356,7 @@ struct Builder {
 
   // A person seated at the desk's left end, turned towards the monitor, who sways, leans and
   // turns as people at a desk do (the ECD's dynamic_*: someone moving at an office desk): legs,
-  // a torso, the forearms on the desk and a head, dressed in photographs, on a smooth path drawn
+  // a torso, the forearms on the desk and a head, in plain clothes, on a smooth path drawn
   // from the seed. Built last, so that the static scene's textures are the same with or without
   // the person.
   void person(const Eigen::Vector3d& seat) {
@@ -365,10 +376,10 @@ struct Builder {
     built.scene.bodies.push_back(sitter);
     const double texel = settings.texel_m;
     // In the body frame, facing -y: thighs forward from the seat, torso, forearms on the desk, head.
-    box(Eigen::Vector3d(0, -0.12, 0), 0.36, 0.42, 0.5, 0, texel, false, body);
-    box(Eigen::Vector3d(0, 0.05, 0.5), 0.42, 0.22, 0.6, 0, texel, false, body);
-    box(Eigen::Vector3d(0, -0.26, 0.8), 0.46, 0.34, 0.08, 0, texel, false, body);
-    box(Eigen::Vector3d(0, 0.05, 1.13), 0.17, 0.2, 0.23, 0, texel, true, body);
+    box(Eigen::Vector3d(0, -0.12, 0), 0.36, 0.42, 0.5, 0, texel, false, body, true);
+    box(Eigen::Vector3d(0, 0.05, 0.5), 0.42, 0.22, 0.6, 0, texel, false, body, true);
+    box(Eigen::Vector3d(0, -0.26, 0.8), 0.46, 0.34, 0.08, 0, texel, false, body, true);
+    box(Eigen::Vector3d(0, 0.05, 1.13), 0.17, 0.2, 0.23, 0, texel, true, body, true);
   }
 
   // Boxes on the plane z = base_z around (0, centre_y), not overlapping.
