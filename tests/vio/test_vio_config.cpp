@@ -131,6 +131,17 @@ TEST(VioConfig, ThePixelSigmaIsVinsMonosUnlessSetAndPositive) {
   EXPECT_NE(e.message.find("positive"), std::string::npos) << e.message;
 }
 
+// Huber unless set; VINS-Mono's Cauchy by name; anything else an error naming the key and the choices.
+TEST(VioConfig, TheReprojectionLossIsHuberOrCauchy) {
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").reprojection_loss, "huber");
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Load("{reprojection_loss: cauchy}"), "vio.yaml").reprojection_loss,
+            "cauchy");
+  const CaughtError e = error_for("{reprojection_loss: tukey}");
+  ASSERT_TRUE(e.thrown) << "no error";
+  EXPECT_NE(e.message.find("reprojection_loss"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("huber or cauchy"), std::string::npos) << e.message;
+}
+
 TEST(VioConfig, BadTrackerKeysAreErrors) {
   for (const char* bad : {"{klt_window_px: 2}", "{klt_pyramid_levels: -1}", "{flow_back_max_px: 0}",
                           "{quality_level: -0.1}", "{block_size: 0}", "{blur_sigma_px: -1}"}) {

@@ -47,6 +47,12 @@ constexpr double kAccBiasPriorSigma = 0.2;  // m/s^2
 // little from one frame to the next, and an attempt costs a bundle adjustment (VINS-Mono: 0.1 s).
 constexpr Nanoseconds kInitializationRetryPeriod = 100'000'000;
 
+// The reprojection factors' robust loss (VioConfig::reprojection_loss), at 1 unit (pixel_sigma_px).
+std::unique_ptr<ceres::LossFunction> make_reprojection_loss(const std::string& name) {
+  if (name == "cauchy") return std::make_unique<ceres::CauchyLoss>(1.0);
+  return std::make_unique<ceres::HuberLoss>(1.0);
+}
+
 ceres::NormalPrior* make_acc_bias_prior() {
   ceres::Matrix A = ceres::Matrix::Zero(3, kSpeedBiasSize);
   A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / kAccBiasPriorSigma;
@@ -394,7 +400,7 @@ void Estimator::optimize() {
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
-  ceres::HuberLoss huber(1.0);
+  const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(config_.reprojection_loss);
   // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
   // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
   problem_options.disable_all_safety_checks = true;
@@ -420,7 +426,6 @@ void Estimator::optimize() {
     problem.AddResidualBlock(&imu_factor(k), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
                              pose_[k].data(), speed_bias_[k].data());
   }
-  ceres::LossFunction* loss = &huber;
   // The depths are solved in one contiguous buffer, in track order: Ceres orders the blocks of an
   // elimination group by address, so only a buffer makes that order the same on every run.
   update_factor_cache();
@@ -431,7 +436,7 @@ void Estimator::optimize() {
     const std::vector<TrackObservation>& obs = solved_tracks[t]->observations;
     double* anchor = pose_[obs.front().frame].data();
     for (std::size_t i = 1; i < obs.size(); ++i)
-      problem.AddResidualBlock(factor_cache_[t].factors[i - 1].get(), loss, anchor, pose_[obs[i].frame].data(),
+      problem.AddResidualBlock(factor_cache_[t].factors[i - 1].get(), loss.get(), anchor, pose_[obs[i].frame].data(),
                                &inv_depths[t], td_.data());
   }
   // The Schur complement eliminates the depths (group 0) and keeps every state block, each in a
@@ -573,7 +578,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
   StageClock clock(timing_.marginalization_ms);
   const int W = newest();
   if (initialized_) {
-    const ceres::HuberLoss huber(1.0);
+    const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(config_.reprojection_loss);
     Marginalizer marginalizer;
     std::map<const double*, double*> rename;
     if (keyframe) {
@@ -599,7 +604,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
         const TrackFactors& factors = factor_cache_[cached++];
         if (track.observations.front().frame != 0) continue;
         for (std::size_t i = 1; i < track.observations.size(); ++i)
-          marginalizer.add_factor(factors.factors[i - 1].get(), &huber,
+          marginalizer.add_factor(factors.factors[i - 1].get(), loss.get(),
                                   {pose_[0].data(), pose_[track.observations[i].frame].data(), &track.inv_depth,
                                    td_.data()},
                                   {0, 2});

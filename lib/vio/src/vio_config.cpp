@@ -14,7 +14,7 @@ const std::set<std::string>& vio_setting_keys() {
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
       "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth",
-      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px"};
+      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px", "reprojection_loss"};
   return keys;
 }
 
@@ -87,6 +87,11 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   c.predict_with_depth = io::yaml_get_or<bool>(file, map, "predict_with_depth", c.predict_with_depth);
   c.compensate_rotation = io::yaml_get_or<bool>(file, map, "compensate_rotation", c.compensate_rotation);
   c.td = io::yaml_get_or<double>(file, map, "td", c.td);
+  if (map["reprojection_loss"]) {
+    c.reprojection_loss = io::yaml_get<std::string>(file, map, "reprojection_loss");
+    if (c.reprojection_loss != "huber" && c.reprojection_loss != "cauchy")
+      io::yaml_fail(file, map["reprojection_loss"], "reprojection_loss", "huber or cauchy");
+  }
   if (map["body_T_cam"]) {
     const std::vector<double> v = io::yaml_get<std::vector<double>>(file, map, "body_T_cam");
     if (v.size() != 16) io::yaml_fail(file, map["body_T_cam"], "body_T_cam", "16 numbers (row-major 4x4)");
@@ -182,6 +187,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["track_min_observations"] = c.track_min_observations;
   n["track_start_margin"] = c.track_start_margin;
   n["compensate_rotation"] = c.compensate_rotation;
+  n["reprojection_loss"] = c.reprojection_loss;
   return n;
 }
 

@@ -68,6 +68,10 @@ struct VioConfig {
   /// Ours, beyond the paper's accumulator: event frames drawn from slices whose events the
   /// gyroscope's turn has moved to the slice's mean time (RotationCompensation; step decay only).
   bool compensate_rotation = false;
+  /// The robust loss of the window's reprojection factors (solve and marginalization), at 1 unit
+  /// (pixel_sigma_px): "huber" (ours, the default) or "cauchy" (VINS-Mono's and VINS-Fusion's
+  /// CauchyLoss(1.0), which weighs a track far off, such as one on a moving body, down further).
+  std::string reprojection_loss = "huber";
 };
 
 /// The estimator setting names an overrides map may hold (the VINS names of VioConfig).
