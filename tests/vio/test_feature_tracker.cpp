@@ -112,6 +112,28 @@ TEST(FeatureTracker, TracksKnownSubpixelAndPixelShiftsWithinATenthOfAPixel) {
   }
 }
 
+// An HDR view: the left half in full contrast, the right half the same texture at 1/10 of it
+// around a dark grey. Shi-Tomasi's threshold is relative to the strongest corner, so without
+// equalization the dark half holds no corner; VINS-Mono's CLAHE (equalize) brings it out.
+TEST(FeatureTracker, EqualizeFindsCornersInTheDarkHalfOfAnHdrView) {
+  const Texture texture(5);
+  cv::Mat image = shifted(texture, {0, 0});
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = image.cols / 2; x < image.cols; ++x)
+      image.at<unsigned char>(y, x) = to_byte(30 + (texture(x, y) - 128) / 10.0);
+  const auto corners_right = [&](bool equalize) {
+    TrackerOptions options;
+    options.max_cnt = 500;  // more than the bright half holds at min_dist: the dark half's turn comes
+    options.equalize = equalize;
+    FeatureTracker tracker(test_camera(), options);
+    int right = 0;
+    for (const FeatureObservation& f : tracker.track(frame_time(0), image).features) right += f.pixel.x() > image.cols / 2 + 10;
+    return right;
+  };
+  EXPECT_EQ(corners_right(false), 0);
+  EXPECT_GT(corners_right(true), 20);
+}
+
 TEST(FeatureTracker, RespectsMaxCntAndMinDistInEveryFrame) {
   const Texture texture(11);
   for (const double min_dist : {6.0, 10.0, 20.0}) {

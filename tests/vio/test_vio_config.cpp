@@ -70,9 +70,10 @@ TEST(VioConfig, TrackerKeysReachTheTracker) {
   EXPECT_DOUBLE_EQ(unset.flow_back_max_px, defaults.flow_back_max_px);
   EXPECT_DOUBLE_EQ(unset.quality_level, defaults.quality_level);
   EXPECT_DOUBLE_EQ(unset.blur_sigma_px, defaults.blur_sigma_px);
+  EXPECT_EQ(unset.equalize, defaults.equalize);
   const YAML::Node overrides = YAML::Load(
       "{klt_window_px: 15, klt_pyramid_levels: 4, flow_back_max_px: 0.3, quality_level: 0.02, block_size: 5, "
-      "blur_sigma_px: 0.8}");
+      "blur_sigma_px: 0.8, equalize: true}");
   const TrackerOptions t = tracker_options_for(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml"));
   EXPECT_EQ(t.window_px, 15);
   EXPECT_EQ(t.pyramid_levels, 4);
@@ -80,6 +81,7 @@ TEST(VioConfig, TrackerKeysReachTheTracker) {
   EXPECT_DOUBLE_EQ(t.flow_back_max_px, 0.3);
   EXPECT_DOUBLE_EQ(t.quality_level, 0.02);
   EXPECT_DOUBLE_EQ(t.blur_sigma_px, 0.8);
+  EXPECT_TRUE(t.equalize);
 }
 
 // The catalog's events: map sets the backward check's bound for event frames only.

@@ -24,6 +24,9 @@ namespace {
 // OpenCV's RANSAC draws from cv::theRNG(); resetting it before each call makes the outlier set a
 // function of the input alone.
 constexpr std::uint64_t kRansacSeed = 0x5eed'f00d'1234'5678ULL;
+// VINS-Mono's feature tracker equalizes with cv::createCLAHE(3.0, cv::Size(8, 8)).
+constexpr double kEqualizeClipLimit = 3.0;
+constexpr int kEqualizeTiles = 8;
 
 // A predicted point nearer than this (m; FeatureManager::kMinDepth) is no guess: the turn's is taken.
 constexpr double kMinPredictedDepth = 0.1;
@@ -148,7 +151,12 @@ cv::Mat remove_isolated_pixels(const cv::Mat& image) {
 }
 
 cv::Mat FeatureTracker::preprocess(const cv::Mat& gray) const {
-  const cv::Mat image = options_.remove_isolated_pixels ? remove_isolated_pixels(gray) : gray.clone();
+  cv::Mat equalized = gray;
+  if (options_.equalize) {
+    const cv::Ptr<cv::CLAHE> clahe = cv::createCLAHE(kEqualizeClipLimit, cv::Size(kEqualizeTiles, kEqualizeTiles));
+    clahe->apply(gray, equalized);
+  }
+  const cv::Mat image = options_.remove_isolated_pixels ? remove_isolated_pixels(equalized) : equalized.clone();
   if (options_.blur_sigma_px <= 0) return image;
   cv::Mat blurred;
   cv::GaussianBlur(image, blurred, cv::Size(0, 0), options_.blur_sigma_px, options_.blur_sigma_px,

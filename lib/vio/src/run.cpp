@@ -99,6 +99,7 @@ TrackerOptions tracker_options_for(const VioConfig& config) {
   options.quality_level = config.quality_level;
   options.block_size = config.block_size;
   options.blur_sigma_px = config.blur_sigma_px;
+  options.equalize = config.equalize;
   options.anchor_refine_max_px = config.anchor_refine_max_px;
   return options;
 }

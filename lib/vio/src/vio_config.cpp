@@ -14,7 +14,7 @@ const std::set<std::string>& vio_setting_keys() {
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
       "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth",
-      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px", "reprojection_loss"};
+      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px", "reprojection_loss", "equalize"};
   return keys;
 }
 
@@ -86,6 +86,7 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   c.sfm_gyro_bias = io::yaml_get_or<bool>(file, map, "sfm_gyro_bias", c.sfm_gyro_bias);
   c.predict_with_depth = io::yaml_get_or<bool>(file, map, "predict_with_depth", c.predict_with_depth);
   c.compensate_rotation = io::yaml_get_or<bool>(file, map, "compensate_rotation", c.compensate_rotation);
+  c.equalize = io::yaml_get_or<bool>(file, map, "equalize", c.equalize);
   c.td = io::yaml_get_or<double>(file, map, "td", c.td);
   if (map["reprojection_loss"]) {
     c.reprojection_loss = io::yaml_get<std::string>(file, map, "reprojection_loss");
@@ -181,6 +182,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["quality_level"] = c.quality_level;
   n["block_size"] = c.block_size;
   n["blur_sigma_px"] = c.blur_sigma_px;
+  n["equalize"] = c.equalize;
   n["anchor_refine_max_px"] = c.anchor_refine_max_px;
   n["outlier_reprojection_px"] = c.outlier_reprojection_px;
   n["predict_with_depth"] = c.predict_with_depth;

@@ -37,6 +37,10 @@ struct TrackerOptions {
   /// Gaussian blur before corners and KLT (0 = off): widens the thin edges of event frames so that
   /// KLT has a gradient to follow over more than a pixel.
   double blur_sigma_px = 0;
+  /// VINS-Mono's EQUALIZE: contrast-limited adaptive histogram equalization (OpenCV's CLAHE, clip
+  /// 3, 8 x 8 tiles, as its feature tracker) of the image before anything else, so that corners
+  /// and KLT find texture in its dark and bright parts alike.
+  bool equalize = false;
   /// Clears lit pixels none of whose 8 neighbours is lit before anything else (an event frame's
   /// background activity and hot pixels; a no-op on an APS image, whose pixels are all lit). Real
   /// DAVIS240C frames of 10,000 events (../shared/ecd_event_samples) have 2-7 % of their active

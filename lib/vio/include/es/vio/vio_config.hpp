@@ -48,6 +48,7 @@ struct VioConfig {
   double quality_level = 0.01;
   int block_size = 3;
   double blur_sigma_px = 0;
+  bool equalize = false;  ///< VINS-Mono's `equalize`: TrackerOptions::equalize (CLAHE before tracking)
   double anchor_refine_max_px = 0;  ///< TrackerOptions::anchor_refine_max_px (0 = off)
   /// VINS-Fusion's post-solve outlier rejection (its `outliersRejection`), in px of its 460 px
   /// virtual camera: after every solve a solvable track (a depth, admitted by the rule below) whose mean
