@@ -26,8 +26,9 @@ es::sim::BuiltScene scene(const std::string& type, double contrast) {
 // The boxes scene's room wall (rectangle 1, after the floor) is printed at half the prints'
 // contrast. Albedos lie in [0, 1] and the textures are log(albedo + 0.03) scaled about their mean
 // by the contrast, so the wall's spread cannot exceed 0.5 c (log 1.03 - log 0.03) = 0.5 c 3.536,
-// whatever photographs it shows; the floor's prints (black and white in the sample photographs)
-// and the desk scene's wall (the same code at full contrast) go beyond it.
+// whatever photographs it shows; the floor's prints (black and white in the sample photographs) go
+// beyond it. The desk scene's wall, the same code, is plain: a tenth of the prints' contrast, as
+// the real dynamic_rotation window shows it.
 TEST(BoxesScene, TheRoomWallHasHalfThePrintsContrast) {
   const double c = 0.84;
   const double half_range = 0.5 * c * (std::log(1.03) - std::log(0.03));
@@ -38,5 +39,6 @@ TEST(BoxesScene, TheRoomWallHasHalfThePrintsContrast) {
   EXPECT_GT(log_spread(boxes, 0), half_range * 1.2);  // the floor
   const auto desk = scene("desk", c);
   ASSERT_NEAR(desk.scene.rects[1].corner.y(), 1.5 + 0.7, 1e-12);
-  EXPECT_GT(log_spread(desk, 1), half_range * 1.2);
+  EXPECT_LE(log_spread(desk, 1), 0.1 * c * (std::log(1.03) - std::log(0.03)) + 1e-5);
+  EXPECT_GT(log_spread(desk, 1), 0.0);
 }
