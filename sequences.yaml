@@ -114,10 +114,17 @@ estimator:
   # -> 0.454 %, 0.081 -> 0.062 deg/m, better on 7 of 10, no restart in 100 runs (on the earlier
   # poster twins, whose frames were smeared 4x, 0.547 -> 0.531 and the poster twins doubled).
   # DEVELOPERS.md has the figures.
+  # On images only, VINS-Mono's Cauchy loss on the reprojections (reprojection_loss: cauchy), each
+  # window's first 5 s after its initialization under Huber: from an initialization the person of
+  # dynamic_* has corrupted, Cauchy let the IMU run away with the window (one of three draws of
+  # dynamic_translation, 638 %), which the convex start prevents. Three draws of the 10 twins
+  # (session 12), geometric mean of the medians 0.145 -> 0.116 %, 0.027 -> 0.022 deg/m, better on 9
+  # of 10. On event frames 0.501 -> 0.492 % and 0.060 -> 0.067 deg/m over five draws
+  # (dynamic_translation 1.99 -> 2.72 %): not there. DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
            compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}
-  images: {outlier_reprojection_px: 5}
+  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy}
 
 evaluation:
   align: se3

@@ -90,6 +90,41 @@ TEST(Estimator, TracksNoiseFreeSyntheticTracksWithNearZeroError) {
   EXPECT_LT(max_r, 0.01);
 }
 
+// reprojection_loss: cauchy (VINS-Mono's) solves under Huber for the first 5 s after the window
+// initializes, then under Cauchy; with the default it is Huber throughout. Either way the
+// noise-free tracks are followed.
+TEST(Estimator, TheCauchyLossWaitsFiveSecondsAfterTheInitialization) {
+  SceneOptions options;
+  options.duration_s = 7.0;
+  options.num_landmarks = 300;
+  const SyntheticScene scene(options);
+  for (const std::string loss : {"huber", "cauchy"}) {
+    VioConfig config = config_for(scene);
+    config.reprojection_loss = loss;
+    Estimator estimator(config);
+    std::size_t next_imu = 0;
+    Nanoseconds initialized_at = -1;
+    int huber_solves = 0, cauchy_solves = 0;
+    std::vector<StampedPose> estimated;
+    for (const FeatureFrame& frame : scene.frames()) {
+      feed_frame(estimator, frame, scene.imu(), next_imu);
+      if (!estimator.initialized()) continue;
+      if (initialized_at < 0) initialized_at = frame.t;
+      estimated.push_back(estimator.camera_pose());
+      const bool late = frame.t - initialized_at >= from_seconds(5.0);
+      EXPECT_EQ(estimator.cauchy_active(), loss == "cauchy" && late) << loss << " at " << to_seconds(frame.t - initialized_at) << " s";
+      ++(estimator.cauchy_active() ? cauchy_solves : huber_solves);
+    }
+    ASSERT_GE(initialized_at, 0) << loss << ": never initialized";
+    EXPECT_EQ(estimator.reinitializations(), 0) << loss;
+    EXPECT_GT(huber_solves, 100) << loss;
+    EXPECT_EQ(cauchy_solves > 20, loss == "cauchy");
+    const auto [max_p, max_r] = max_errors(scene, estimated);
+    EXPECT_LT(max_p, 0.02) << loss;
+    EXPECT_LT(max_r, 0.01) << loss;
+  }
+}
+
 TEST(Estimator, TwoRunsAreBitIdentical) {
   SceneOptions options;
   options.duration_s = 2.0;

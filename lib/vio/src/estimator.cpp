@@ -47,11 +47,17 @@ constexpr double kAccBiasPriorSigma = 0.2;  // m/s^2
 // little from one frame to the next, and an attempt costs a bundle adjustment (VINS-Mono: 0.1 s).
 constexpr Nanoseconds kInitializationRetryPeriod = 100'000'000;
 
-// The reprojection factors' robust loss (VioConfig::reprojection_loss), at 1 unit (pixel_sigma_px).
-std::unique_ptr<ceres::LossFunction> make_reprojection_loss(const std::string& name) {
-  if (name == "cauchy") return std::make_unique<ceres::CauchyLoss>(1.0);
+// The reprojection factors' robust loss, at 1 unit (pixel_sigma_px): Cauchy or Huber.
+std::unique_ptr<ceres::LossFunction> make_reprojection_loss(bool cauchy) {
+  if (cauchy) return std::make_unique<ceres::CauchyLoss>(1.0);
   return std::make_unique<ceres::HuberLoss>(1.0);
 }
+// reprojection_loss: cauchy solves each initialized window under Huber for its first
+// kConvexPhase. A redescending loss needs a starting point near the truth (graduated
+// non-convexity): from an initialization the moving person has corrupted, Cauchy weighs every
+// far-off track down and the IMU runs away with the window, where Huber, convex, pulls the state
+// back within 3-4 s (DEVELOPERS.md, "VINS-Mono's Cauchy loss").
+constexpr Nanoseconds kConvexPhase = 5'000'000'000;
 
 ceres::NormalPrior* make_acc_bias_prior() {
   ceres::Matrix A = ceres::Matrix::Zero(3, kSpeedBiasSize);
@@ -227,6 +233,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
     if (k == config_.window_size) {
       if (initialize()) {
         initialized_ = true;
+        initialized_at_t_ = newest_t_;
         optimize();
         if (!window_finite()) {
           reset("non-finite state after initialization", frame.t);
@@ -400,7 +407,8 @@ void Estimator::optimize() {
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
-  const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(config_.reprojection_loss);
+  cauchy_active_ = config_.reprojection_loss == "cauchy" && newest_t_ - initialized_at_t_ >= kConvexPhase;
+  const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active_);
   // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
   // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
   problem_options.disable_all_safety_checks = true;
@@ -578,7 +586,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
   StageClock clock(timing_.marginalization_ms);
   const int W = newest();
   if (initialized_) {
-    const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(config_.reprojection_loss);
+    const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active_);
     Marginalizer marginalizer;
     std::map<const double*, double*> rename;
     if (keyframe) {

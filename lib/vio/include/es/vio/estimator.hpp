@@ -73,6 +73,9 @@ class Estimator {
   Eigen::Vector3d acc_bias() const;
   Eigen::Vector3d gyr_bias() const;
   double td() const { return td_[0]; }
+  /// Whether the newest solve weighed its reprojections with the Cauchy loss (reprojection_loss:
+  /// cauchy, once the window is kConvexPhase past its initialization; Huber before and otherwise).
+  bool cauchy_active() const { return cauchy_active_; }
 
   /// VINS-Fusion's predictPtsInNextFrame, with the IMU's pose for its constant-velocity one: the
   /// readings `imu` (time order) carry the newest state to physical time `t_imu` (the next frame's
@@ -175,6 +178,10 @@ class Estimator {
   std::vector<int> removed_outliers_;
 
   bool initialized_ = false;
+  /// The newest frame's time when the window was last initialized, and whether the newest solve
+  /// used the Cauchy loss (its marginalization uses the same).
+  Nanoseconds initialized_at_t_ = 0;
+  bool cauchy_active_ = false;
   Nanoseconds newest_t_ = 0;
   int keyframes_ = 0;
   int reinitializations_ = 0;

@@ -71,7 +71,9 @@ struct VioConfig {
   bool compensate_rotation = false;
   /// The robust loss of the window's reprojection factors (solve and marginalization), at 1 unit
   /// (pixel_sigma_px): "huber" (ours, the default) or "cauchy" (VINS-Mono's and VINS-Fusion's
-  /// CauchyLoss(1.0), which weighs a track far off, such as one on a moving body, down further).
+  /// CauchyLoss(1.0), which weighs a track far off, such as one on a moving body, down further;
+  /// each window's first 5 s after its initialization are solved under Huber, the convex start a
+  /// redescending loss needs). The catalog sets cauchy for images.
   std::string reprojection_loss = "huber";
 };
 
