@@ -117,8 +117,8 @@ estimator:
   # On images only, VINS-Mono's Cauchy loss on the reprojections (reprojection_loss: cauchy), each
   # window's first 5 s after its initialization under Huber: from an initialization the person of
   # dynamic_* has corrupted, Cauchy let the IMU run away with the window (one of three draws of
-  # dynamic_translation, 638 %), which the convex start prevents. Three draws of the 10 twins
-  # (session 12), geometric mean of the medians 0.145 -> 0.116 %, 0.027 -> 0.022 deg/m, better on 9
+  # dynamic_translation, 638 %), which the convex start prevents. Five draws of the 10 twins
+  # (session 12), geometric mean of the medians 0.152 -> 0.119 %, 0.028 -> 0.021 deg/m, better on 9
   # of 10. On event frames 0.501 -> 0.492 % and 0.060 -> 0.067 deg/m over five draws
   # (dynamic_translation 1.99 -> 2.72 %): not there. DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
