@@ -7,7 +7,9 @@
 # windows are compared with the 6-DOF twin of the same scene at the same recording time, without targets.
 # (The poster's is held to rate, events per active pixel, active fraction and region size by
 # RealismReport.PosterTwinFiresAsDenselyAsTheRealPoster: both move fast enough there that 10,000
-# events span under 2 ms, and DEVELOPERS.md, "The poster's contrast", says why that one.)
+# events span under 2 ms, and DEVELOPERS.md, "The poster's contrast", says why that one. The desk's
+# is held to region size >= 0.5 and to events per active pixel and active fraction by
+# RealismReport.DeskTwinShowsTheRealDynamicWindowsPlainWall: DEVELOPERS.md, "The desk's wall and top".)
 window_events: 10000
 span_s: 0.5
 target: [0.75, 1.33]
