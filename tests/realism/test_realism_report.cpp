@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "es/core/paths.hpp"
 #include "es/realism/realism.hpp"
@@ -19,6 +20,15 @@ class RealismReport : public ::testing::Test {
       GTEST_SKIP() << "the shared ECD data (ecd_event_samples) is absent";
     }
     cases = es::realism::load_realism_cases(std::filesystem::path(ES_TEST_SOURCE_DIR) / "configs" / "realism.yaml");
+  }
+  // The figure rows of the one case of `sample` (the library's selected_cases picks it).
+  std::vector<es::realism::FigureRow> rows_of(const std::string& sample) const {
+    const std::vector<es::realism::RealismCase> selected = es::realism::selected_cases(cases, sample);
+    if (selected.size() != 1) {
+      ADD_FAILURE() << "configs/realism.yaml holds " << selected.size() << " cases of " << sample << ", expected 1";
+      return {};
+    }
+    return es::realism::run_realism_case(cases, selected.front()).rows;
   }
   es::realism::RealismCases cases;
 };
@@ -46,15 +56,11 @@ TEST_F(RealismReport, TranslationTwinsMeetTheTargets) {
 // event tracks do not survive. The ON share (1.19-1.24 on every rotation twin) is not checked.
 TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
   int checked = 0;
-  for (const auto& which : cases.cases) {
-    if (which.sample != "poster_rotation") continue;
-    const auto result = es::realism::run_realism_case(cases, which);
-    for (const auto& row : result.rows) {
-      if (row.name.rfind("ON share", 0) == 0) continue;
-      ++checked;
-      EXPECT_GE(row.ratio(), cases.target_low) << row.name << " real " << row.real << " twin " << row.twin;
-      EXPECT_LE(row.ratio(), cases.target_high) << row.name << " real " << row.real << " twin " << row.twin;
-    }
+  for (const auto& row : rows_of("poster_rotation")) {
+    if (row.name.rfind("ON share", 0) == 0) continue;
+    ++checked;
+    EXPECT_GE(row.ratio(), cases.target_low) << row.name << " real " << row.real << " twin " << row.twin;
+    EXPECT_LE(row.ratio(), cases.target_high) << row.name << " real " << row.real << " twin " << row.twin;
   }
   EXPECT_EQ(checked, 4);
 }
@@ -69,19 +75,15 @@ TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
 // not as the real.
 TEST_F(RealismReport, DeskTwinShowsTheRealDynamicWindowsPlainWall) {
   int checked = 0;
-  for (const auto& which : cases.cases) {
-    if (which.sample != "dynamic_rotation") continue;
-    const auto result = es::realism::run_realism_case(cases, which);
-    for (const auto& row : result.rows) {
-      const std::string context = row.name + " real " + std::to_string(row.real) + " twin " + std::to_string(row.twin);
-      if (row.name.rfind("region size", 0) == 0) {
-        ++checked;
-        EXPECT_GE(row.ratio(), 0.5) << context;
-      } else if (row.name.rfind("events per active pixel", 0) == 0 || row.name.rfind("active fraction", 0) == 0) {
-        ++checked;
-        EXPECT_GE(row.ratio(), cases.target_low) << context;
-        EXPECT_LE(row.ratio(), cases.target_high) << context;
-      }
+  for (const auto& row : rows_of("dynamic_rotation")) {
+    const std::string context = row.name + " real " + std::to_string(row.real) + " twin " + std::to_string(row.twin);
+    if (row.name.rfind("region size", 0) == 0) {
+      ++checked;
+      EXPECT_GE(row.ratio(), 0.5) << context;
+    } else if (row.name.rfind("events per active pixel", 0) == 0 || row.name.rfind("active fraction", 0) == 0) {
+      ++checked;
+      EXPECT_GE(row.ratio(), cases.target_low) << context;
+      EXPECT_LE(row.ratio(), cases.target_high) << context;
     }
   }
   EXPECT_EQ(checked, 3);

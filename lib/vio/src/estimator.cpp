@@ -106,6 +106,10 @@ Estimator::Estimator(const VioConfig& config)
   frames_.reserve(config.window_size + 2);
 }
 
+bool Estimator::cauchy_active() const {
+  return initialized_ && config_.reprojection_loss == "cauchy" && newest_t_ - initialized_at_t_ >= kConvexPhase;
+}
+
 Eigen::Matrix3d Estimator::R(int k) const {
   return Eigen::Quaterniond(pose_[k][6], pose_[k][3], pose_[k][4], pose_[k][5]).normalized().toRotationMatrix();
 }
@@ -407,8 +411,7 @@ void Estimator::optimize() {
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   std::vector<std::unique_ptr<ceres::CostFunction>> owned;
-  cauchy_active_ = config_.reprojection_loss == "cauchy" && newest_t_ - initialized_at_t_ >= kConvexPhase;
-  const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active_);
+  const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active());
   // The problem is rebuilt on every frame by this code alone, whose block layout the tests pin
   // down; Ceres' per-block checks while adding ~1000 residual blocks cost ~4 % of a frame.
   problem_options.disable_all_safety_checks = true;
@@ -586,7 +589,7 @@ void Estimator::marginalize_and_slide(bool keyframe) {
   StageClock clock(timing_.marginalization_ms);
   const int W = newest();
   if (initialized_) {
-    const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active_);
+    const std::unique_ptr<ceres::LossFunction> loss = make_reprojection_loss(cauchy_active());
     Marginalizer marginalizer;
     std::map<const double*, double*> rename;
     if (keyframe) {

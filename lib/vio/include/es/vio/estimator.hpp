@@ -73,9 +73,10 @@ class Estimator {
   Eigen::Vector3d acc_bias() const;
   Eigen::Vector3d gyr_bias() const;
   double td() const { return td_[0]; }
-  /// Whether the newest solve weighed its reprojections with the Cauchy loss (reprojection_loss:
-  /// cauchy, once the window is kConvexPhase past its initialization; Huber before and otherwise).
-  bool cauchy_active() const { return cauchy_active_; }
+  /// Whether the window's solve and marginalization weigh their reprojections with the Cauchy loss
+  /// now (reprojection_loss: cauchy, once the window is kConvexPhase past its initialization;
+  /// Huber before and otherwise).
+  bool cauchy_active() const;
 
   /// VINS-Fusion's predictPtsInNextFrame, with the IMU's pose for its constant-velocity one: the
   /// readings `imu` (time order) carry the newest state to physical time `t_imu` (the next frame's
@@ -178,10 +179,8 @@ class Estimator {
   std::vector<int> removed_outliers_;
 
   bool initialized_ = false;
-  /// The newest frame's time when the window was last initialized, and whether the newest solve
-  /// used the Cauchy loss (its marginalization uses the same).
+  /// The newest frame's time when the window was last initialized (cauchy_active()).
   Nanoseconds initialized_at_t_ = 0;
-  bool cauchy_active_ = false;
   Nanoseconds newest_t_ = 0;
   int keyframes_ = 0;
   int reinitializations_ = 0;
