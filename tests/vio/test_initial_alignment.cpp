@@ -225,6 +225,35 @@ TEST(Alignment, Deterministic) {
   EXPECT_EQ(a.velocities_c0, b.velocities_c0);
 }
 
+// A small motion (5 cm, as the recordings' first second) with an accelerometer bias the alignment
+// does not model (0.03 m/s^2 per axis, a twin's size): the bias's part along gravity is what the
+// unconstrained solve leaves in |g|, and the refinement on |g| = g_norm (VINS-Mono's RefineGravity)
+// pushes it into the scale. es-bench-vio-init's alignment of true poses shows the same on the
+// twins' first windows (DEVELOPERS.md, "The initial scale against perfect vision").
+TEST(Alignment, TheGravityRefinementTurnsAnUnmodelledBiasIntoScale) {
+  SceneOptions o;
+  o.position_amplitude_m = 0.05;
+  o.rotation_amplitude_rad = 0.05;
+  o.acc_bias = Eigen::Vector3d(0.03, 0.03, 0.03);
+  const SyntheticScene scene(o);
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), o.g_norm);
+  ASSERT_TRUE(r.success) << r.failure;
+  const double refined_error = std::abs(r.scale / kTrueScale - 1);
+  const double unconstrained_error = std::abs(r.unrefined_scale / kTrueScale - 1);
+  // Measured: 4.5 % against 0.09 %.
+  EXPECT_GT(refined_error, 0.02);
+  EXPECT_LT(unconstrained_error, 0.005);
+}
+
+TEST(Alignment, KeepsTheUnconstrainedScale) {
+  const SyntheticScene scene;
+  const AlignmentCase c = make_case(scene, 0, 3, 11);
+  const AlignmentResult r = align_visual_inertial(c.frames, scene.p_body_cam(), scene.R_body_cam(), scene.options().g_norm);
+  ASSERT_TRUE(r.success) << r.failure;
+  EXPECT_LT(std::abs(r.unrefined_scale / kTrueScale - 1), 1e-3) << r.unrefined_scale;
+}
+
 // The aligned states equal the true ones up to the unobservable yaw and the origin.
 TEST(AlignedStates, MatchTheTruthUpToYawAndOrigin) {
   const SyntheticScene scene;

@@ -4,10 +4,14 @@
 // velocity errors, plus when it succeeded and what the attempts cost. Nothing is asserted.
 //   es-bench-vio-init SEQ_DIR [--frames events|images] [--vio V.yaml]
 // The sequence needs groundtruth.txt (camera poses); sim.json's truth.gyr_bias_start, when
-// present, gives the true gyroscope bias.
+// present, gives the true gyroscope bias. It also aligns the true poses of the same frames with
+// the sequence's IMU (the alignment the initialization runs, given perfect vision): the floor that
+// the IMU's bias and noise put under the window's scale.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +22,8 @@
 #include "es/core/so3.hpp"
 #include "es/core/tool.hpp"
 #include "es/vio/estimator.hpp"
+#include "es/vio/imu_preintegration.hpp"
+#include "es/vio/initial_alignment.hpp"
 #include "es/vio/run.hpp"
 
 namespace {
@@ -47,13 +53,14 @@ BodyTruth body_truth_at(const es::Trajectory& groundtruth, es::Nanoseconds t, co
   return truth;
 }
 
-Eigen::Vector3d true_gyr_bias(const std::filesystem::path& dir, bool& known) {
+/// sim.json's truth.<key> (a bias at the sequence's start), when present.
+Eigen::Vector3d true_bias(const std::filesystem::path& dir, const std::string& key, bool& known) {
   known = false;
   std::ifstream in(dir / "sim.json");
   if (!in) return Eigen::Vector3d::Zero();
   const nlohmann::json j = nlohmann::json::parse(in);
-  if (!j.contains("truth") || !j["truth"].contains("gyr_bias_start")) return Eigen::Vector3d::Zero();
-  const auto& b = j["truth"]["gyr_bias_start"];
+  if (!j.contains("truth") || !j["truth"].contains(key)) return Eigen::Vector3d::Zero();
+  const auto& b = j["truth"][key];
   known = true;
   return {b[0].get<double>(), b[1].get<double>(), b[2].get<double>()};
 }
@@ -71,7 +78,8 @@ Eigen::Matrix3d world_alignment(const std::vector<es::vio::InitialFrameState>& w
 }
 
 void report(const std::vector<es::vio::InitialFrameState>& window, const es::Trajectory& groundtruth,
-            const Eigen::Matrix4d& body_T_cam, const Eigen::Vector3d& bg_true, bool bg_known) {
+            const Eigen::Matrix4d& body_T_cam, const Eigen::Vector3d& bg_true, bool bg_known,
+            double unrefined_scale_ratio) {
   std::vector<BodyTruth> truth;
   for (const auto& f : window) truth.push_back(body_truth_at(groundtruth, f.t, body_T_cam));
   const Eigen::Matrix3d A = world_alignment(window, truth);
@@ -109,7 +117,8 @@ void report(const std::vector<es::vio::InitialFrameState>& window, const es::Tra
   std::cout << "window: " << window.size() << " frames over " << es::to_seconds(window.back().t - window.front().t)
             << " s, true path " << path << " m\n";
   std::cout << "scale error: " << (true_per_estimated > 0 ? 100.0 * (1.0 / true_per_estimated - 1.0) : 0)
-            << " % (estimated / true - 1)\n";
+            << " % (estimated / true - 1; the unconstrained solve's: "
+            << (true_per_estimated > 0 ? 100.0 * (unrefined_scale_ratio / true_per_estimated - 1.0) : 0) << " %)\n";
   std::cout << "shape error at the best scale: " << std::sqrt(shape_sq / (n - 1)) * 1000 << " mm RMS\n";
   std::cout << "gravity direction error: " << gravity_deg / n << " deg (mean over the window)\n";
   std::cout << "rotation error after yaw alignment: " << rotation_deg / n << " deg (mean)\n";
@@ -119,6 +128,60 @@ void report(const std::vector<es::vio::InitialFrameState>& window, const es::Tra
   }
   std::cout << "velocity error: " << std::sqrt(velocity_sq / n) << " m/s RMS (true speed " << std::sqrt(speed_sq / n)
             << " m/s RMS)\n";
+}
+
+/// The reading at t, linear between its neighbours (t inside the readings' span).
+es::ImuSample imu_at(const es::ImuSamples& imu, es::Nanoseconds t) {
+  auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const es::ImuSample& s, es::Nanoseconds x) { return s.t < x; });
+  if (it == imu.begin()) return *it;
+  if (it == imu.end()) return imu.back();
+  const es::ImuSample& a = *(it - 1);
+  const es::ImuSample& b = *it;
+  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
+}
+
+/// The visual-inertial alignment of the window's frames at their true poses, with pre-integrations
+/// of the sequence's readings between them (at the true gyroscope bias, a zero accelerometer bias,
+/// as the initialization takes it): the scale it finds, which perfect vision would give.
+void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const es::vio::VioInput& input,
+                   const Eigen::Vector3d& bg_true, const Eigen::Vector3d& ba, const std::string& label) {
+  const es::vio::VioConfig& vio = input.settings.vio;
+  const Eigen::Matrix3d R_b_c = vio.body_T_cam.topLeftCorner<3, 3>();
+  const Eigen::Vector3d p_b_c = vio.body_T_cam.topRightCorner<3, 1>();
+  const es::vio::ImuNoiseParams noise{vio.acc_n, vio.gyr_n, vio.acc_w, vio.gyr_w};
+  const es::ImuSamples& imu = input.sequence.imu;
+  std::vector<std::unique_ptr<es::vio::ImuPreintegration>> intervals;
+  std::vector<es::vio::AlignmentFrame> frames(window.size());
+  for (std::size_t k = 0; k < window.size(); ++k) {
+    // window[k].t is the frame's time in the IMU's clock; the ground truth is in the camera's.
+    const es::Nanoseconds t_camera = window[k].t - es::from_seconds(vio.td);
+    const BodyTruth truth = body_truth_at(input.sequence.groundtruth, t_camera, vio.body_T_cam);
+    frames[k].t = window[k].t;
+    frames[k].R_c0_body = truth.R;
+    frames[k].p_c0_cam = truth.p + truth.R * p_b_c;
+    if (k == 0) continue;
+    const es::ImuSample start = imu_at(imu, window[k - 1].t);
+    auto pre = std::make_unique<es::vio::ImuPreintegration>(start.acc, start.gyr, ba, bg_true, noise);
+    es::Nanoseconds previous = start.t;
+    for (const es::ImuSample& s : imu) {
+      if (s.t <= window[k - 1].t || s.t >= window[k].t) continue;
+      pre->push_back(es::to_seconds(s.t - previous), s.acc, s.gyr);
+      previous = s.t;
+    }
+    const es::ImuSample end = imu_at(imu, window[k].t);
+    pre->push_back(es::to_seconds(end.t - previous), end.acc, end.gyr);
+    frames[k].preintegration = pre.get();
+    intervals.push_back(std::move(pre));
+  }
+  const es::vio::AlignmentResult oracle = es::vio::align_visual_inertial(frames, p_b_c, R_b_c, vio.g_norm);
+  if (!oracle.success) {
+    std::cout << "alignment of the true poses with this IMU (" << label << "): " << oracle.failure << "\n";
+    return;
+  }
+  std::cout << "alignment of the true poses with this IMU (" << label << "): scale error " << 100.0 * (oracle.scale - 1.0)
+            << " % (unconstrained solve: " << 100.0 * (oracle.unrefined_scale - 1.0) << " %), scale relative std "
+            << oracle.scale_relative_std << ", unconstrained |g| " << oracle.unrefined_gravity_norm << " m/s^2\n";
 }
 
 }  // namespace
@@ -167,10 +230,15 @@ int main(int argc, char** argv) {
     }
     std::cout << "initialized at " << result.stats.initialized_at_s << " s\n";
     bool bg_known = false;
-    const Eigen::Vector3d bg_true = true_gyr_bias(dir, bg_known);
+    const Eigen::Vector3d bg_true = true_bias(dir, "gyr_bias_start", bg_known);
     std::cout << "alignment: scale relative std " << initial.scale_relative_std << ", unconstrained |g| "
               << initial.unrefined_gravity_norm << " m/s^2\n";
-    report(initial.frames, input.sequence.groundtruth, input.settings.vio.body_T_cam, bg_true, bg_known);
+    report(initial.frames, input.sequence.groundtruth, input.settings.vio.body_T_cam, bg_true, bg_known,
+           initial.unrefined_scale_ratio);
+    report_oracle(initial.frames, input, bg_true, Eigen::Vector3d::Zero(), "zero accelerometer bias");
+    bool ba_known = false;
+    const Eigen::Vector3d ba_true = true_bias(dir, "acc_bias_start", ba_known);
+    if (ba_known) report_oracle(initial.frames, input, bg_true, ba_true, "the true accelerometer bias at the start");
     return 0;
   });
 }

@@ -323,7 +323,8 @@ bool Estimator::initialize() {
   }
 
   const AlignedStates states = gravity_aligned_states(align, result, p_bc_);
-  initial_window_ = {{}, result.scale_relative_std, result.unrefined_gravity_norm};
+  initial_window_ = {{}, result.scale_relative_std, result.unrefined_gravity_norm,
+                     result.unrefined_scale / result.scale};
   for (std::size_t k = 0; k < frames_.size(); ++k) {
     const Eigen::Vector3d& p = states.p_world_body[k];
     const Eigen::Vector3d& v = states.v_world_body[k];

@@ -185,6 +185,7 @@ AlignmentResult align_visual_inertial(const std::vector<AlignmentFrame>& frames,
   Eigen::Vector3d g = linear.x.segment<3>(gravity_col) * scale;
   AlignmentResult result;
   result.unrefined_gravity_norm = g.norm();
+  result.unrefined_scale = scale;
   // Within two standard deviations of zero, 1/s has no sign: nothing here is worth refining.
   if (!(linear.scale_relative_std <= 0.5)) {
     std::ostringstream why;

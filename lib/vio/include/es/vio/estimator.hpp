@@ -51,6 +51,9 @@ struct InitialWindow {
   std::vector<InitialFrameState> frames;  ///< oldest first
   double scale_relative_std = 0;          ///< of the visual-inertial alignment
   double unrefined_gravity_norm = 0;      ///< |g| before it was constrained, m/s^2
+  /// The unconstrained solve's scale over the window's (refined) one: what the scale would be
+  /// without VINS-Mono's gravity refinement (AlignmentResult::unrefined_scale).
+  double unrefined_scale_ratio = 1;
 };
 
 class Estimator {

@@ -47,6 +47,9 @@ struct AlignmentResult {
   std::vector<Eigen::Vector3d> velocities_c0;  ///< body velocity per frame, in c0, metric
   double scale_relative_std = 0;               ///< of the final solve, for diagnostics
   double unrefined_gravity_norm = 0;           ///< |g| of the unconstrained linear solve
+  /// The scale of the unconstrained linear solve, before the refinement on |g| = g_norm re-solves
+  /// it (VINS-Mono's RefineGravity). Diagnostic: es-bench-vio-init prints both.
+  double unrefined_scale = 0;
 };
 
 /// Scale, gravity and body velocities in c0 from the pre-integrated position and velocity deltas
