@@ -32,6 +32,7 @@ struct PairFlags {
   std::string align;
   double max_dt_s = 0;
   std::vector<double> relative_lengths;
+  double time_bin_s = 0;
   bool json = false, csv = false, pairs = false;
   std::string plot, vio_json, states, name;
 };
@@ -51,6 +52,12 @@ void print_human(const es::eval::EvalResult& r) {
   for (const auto& s : r.relative) {
     std::printf("  %8.3f  %5d  %.4f  %.4f  %.4f  %.4f\n", s.length_m, s.count, s.mean_translation_m,
                 s.median_translation_m, s.mean_translation_pct, s.mean_yaw_deg);
+  }
+  if (r.time_bins.empty()) return;
+  std::printf("by time (s after the first ground-truth stamp):\n  start_s  end_s  pairs  mean_position_m  mean_yaw_deg  segment_scale\n");
+  for (const auto& b : r.time_bins) {
+    std::printf("  %7.2f  %5.2f  %5d  %15.4f  %12.4f  %13.4f\n", b.start_s, b.end_s, b.pairs, b.mean_position_error_m,
+                b.mean_yaw_error_deg, b.segment_scale);
   }
 }
 
@@ -78,6 +85,7 @@ int run_pair(const PairFlags& f, const es::io::Catalog& catalog) {
   if (f.max_dt_s > 0) options.max_dt_s = f.max_dt_s;
   options.relative_lengths_m = f.relative_lengths;
   options.keep_pair_errors = f.pairs;
+  options.time_bin_s = f.time_bin_s;
 
   const es::Trajectory groundtruth = read_trajectory(f.groundtruth);
   const es::Trajectory estimate = read_trajectory(f.estimate);
@@ -127,6 +135,10 @@ int main(int argc, char** argv) {
   app.add_option("--relative-lengths", pair.relative_lengths,
                  "sub-trajectory lengths (m) for relative errors (default 10..50% of the length)")
       ->delimiter(',');
+  app.add_option("--time-bins", pair.time_bin_s,
+                 "also score by time, in bins of S seconds: mean position and yaw error, and the estimate's own "
+                 "scale over each bin (a Sim3 fit of that stretch)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--json", pair.json, "print JSON");
   app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");
   app.add_option("--plot", pair.plot,

@@ -167,3 +167,20 @@ TEST(EsEvalCli, PlotDrawsOneFigureOrThree) {
                 out),
             2);
 }
+
+TEST(EsEvalCli, TimeBinsInJsonAndText) {
+  const auto gt = temp("bins_gt.txt");
+  const auto est = temp("bins_est.txt");
+  write_helix(gt, 0, 10, 0.01);
+  write_helix(est, 0.5, 9.5, 0.05);
+  const auto out = temp("bins.out");
+  ASSERT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --time-bins 2.5 --json", out), 0)
+      << read(out.string() + ".err");
+  const nlohmann::json j = nlohmann::json::parse(read(out));
+  ASSERT_TRUE(j.contains("time_bins"));
+  EXPECT_EQ(j["time_bins"].size(), 4u);  // [0, 2.5) ... [7.5, 10)
+  EXPECT_NEAR(j["time_bins"][0]["segment_scale"].get<double>(), 1.0, 1e-6);
+  ASSERT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --time-bins 2.5", out), 0);
+  EXPECT_NE(read(out).find("segment_scale"), std::string::npos);
+  EXPECT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --time-bins 0", out), 2);
+}

@@ -157,6 +157,31 @@ TEST(Evaluate, JsonCarriesTheHeadlineKeys) {
   EXPECT_EQ(j["relative_errors"][1]["length_m"], 2.0);
   EXPECT_EQ(j["alignment"]["method"], "se3");
   EXPECT_FALSE(j.contains("pairs"));
+  EXPECT_FALSE(j.contains("time_bins"));
+}
+
+TEST(Evaluate, TimeBinsOfAScaledEstimate) {
+  // The estimate 1.25 x too small in another frame, from 1 s to 11 s after the origin: 2 s bins
+  // from the origin hold [1, 2) (30 poses) and then 60 each; every bin's own fit finds 1.25.
+  const Scenario s(1.25);
+  EvalOptions options;
+  options.time_bin_s = 2.0;
+  const auto r = es::eval::evaluate(s.groundtruth, s.estimate, options);
+  ASSERT_EQ(r.time_bins.size(), 6u);
+  int pairs = 0;
+  for (const auto& b : r.time_bins) {
+    EXPECT_NEAR(b.segment_scale, 1.25, 1e-6) << b.start_s;
+    pairs += b.pairs;
+  }
+  EXPECT_EQ(pairs, r.matched_poses);
+  EXPECT_DOUBLE_EQ(r.time_bins.front().start_s, 0);
+  EXPECT_EQ(r.time_bins.front().pairs, 30);
+  EXPECT_EQ(r.time_bins[1].pairs, 60);
+  const auto j = es::eval::to_json(r);
+  ASSERT_TRUE(j.contains("time_bins"));
+  EXPECT_EQ(j["time_bins"].size(), 6u);
+  EXPECT_EQ(j["time_bins"][1]["start_s"], 2.0);
+  EXPECT_EQ(j["time_bins"][1]["pairs"], 60);
 }
 
 TEST(OptionsFromCatalog, DefaultsComeFromSequencesYaml) {

@@ -154,3 +154,54 @@ TEST(RelativeErrorSamples, EverySegmentOfAScaledEstimate) {
     }
   }
 }
+
+TEST(ErrorsByTime, BinsOfAScaledEstimateUnderNoAlignment) {
+  // The truth at 1 m/s along x, poses every 0.1 s from t = 0; the estimate 10 % long and turned 2
+  // deg in yaw, scored without alignment: the position error is 0.1 x, so a 2 s bin [a, a + 2)
+  // averages 0.1 (a + 0.95); the yaw error is 2 deg everywhere; each bin's own Sim3 fit finds the
+  // estimate's scale, 1 / 1.1.
+  es::Trajectory gt, est;
+  std::vector<es::eval::PairError> errors;
+  const es::eval::Alignment none;
+  for (int k = 0; k < 100; ++k) {
+    const double t = 0.1 * k;
+    gt.push_back(pose(t, {t, 0, 0}));
+    est.push_back(pose(t, {1.1 * t, 0, 0}, {0, 0, 2 * kDeg}));
+    errors.push_back(es::eval::pair_error(gt.back(), est.back(), none));
+  }
+  const auto bins = es::eval::errors_by_time(gt, est, errors, gt.front().t, 2.0);
+  ASSERT_EQ(bins.size(), 5u);
+  for (std::size_t b = 0; b < bins.size(); ++b) {
+    const double a = 2.0 * static_cast<double>(b);
+    EXPECT_DOUBLE_EQ(bins[b].start_s, a);
+    EXPECT_DOUBLE_EQ(bins[b].end_s, a + 2);
+    EXPECT_EQ(bins[b].pairs, 20);
+    EXPECT_NEAR(bins[b].mean_position_error_m, 0.1 * (a + 0.95), 1e-9);
+    EXPECT_NEAR(bins[b].mean_yaw_error_deg, 2.0, 1e-9);
+    EXPECT_NEAR(bins[b].segment_scale, 1 / 1.1, 1e-9);
+  }
+}
+
+TEST(ErrorsByTime, BinsWithoutAScaleAndBadArguments) {
+  // From the origin 0: two poses in [0, 1), a still estimate over three in [2, 3), nothing in
+  // [1, 2) (left out), and a moving bin [3, 4) whose estimate is the truth.
+  es::Trajectory gt, est;
+  for (double t : {0.2, 0.6}) gt.push_back(pose(t, {t, 0, 0})), est.push_back(pose(t, {t, 0, 0}));
+  for (double t : {2.1, 2.5, 2.9}) gt.push_back(pose(t, {t, 0, 0})), est.push_back(pose(t, {1, 1, 1}));
+  for (double t : {3.0, 3.4, 3.8}) gt.push_back(pose(t, {t, 0, t}));
+  for (double t : {3.0, 3.4, 3.8}) est.push_back(pose(t, {t, 0, t}));
+  std::vector<es::eval::PairError> errors;
+  for (std::size_t k = 0; k < gt.size(); ++k) errors.push_back(es::eval::pair_error(gt[k], est[k], es::eval::Alignment()));
+  const auto bins = es::eval::errors_by_time(gt, est, errors, 0, 1.0);
+  ASSERT_EQ(bins.size(), 3u);
+  EXPECT_DOUBLE_EQ(bins[0].start_s, 0);
+  EXPECT_EQ(bins[0].pairs, 2);
+  EXPECT_EQ(bins[0].segment_scale, 0);  // fewer than 3 pairs
+  EXPECT_DOUBLE_EQ(bins[1].start_s, 2);
+  EXPECT_EQ(bins[1].segment_scale, 0);  // the estimate does not move
+  EXPECT_DOUBLE_EQ(bins[2].start_s, 3);
+  EXPECT_NEAR(bins[2].segment_scale, 1, 1e-9);
+  EXPECT_THROW(es::eval::errors_by_time(gt, est, errors, 0, 0), std::invalid_argument);
+  errors.pop_back();
+  EXPECT_THROW(es::eval::errors_by_time(gt, est, errors, 0, 1.0), std::invalid_argument);
+}

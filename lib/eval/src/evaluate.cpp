@@ -70,6 +70,7 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
   for (double length : options.relative_lengths_m) {
     if (!(length > 0)) throw std::invalid_argument("evaluation: relative error lengths must be positive");
   }
+  if (!(options.time_bin_s >= 0)) throw std::invalid_argument("evaluation: the time bin must be >= 0");
 
   const std::vector<MatchedPair> pairs = associate(groundtruth, estimate, from_seconds(options.max_dt_s));
   if (pairs.empty()) {
@@ -92,6 +93,7 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
   r.trajectory_length_m = path_length(groundtruth);
 
   Trajectory matched_groundtruth, matched_estimate;
+  std::vector<PairError> errors;
   double sum_position = 0, sum_squared_position = 0, sum_yaw = 0, sum_rotation = 0;
   for (const MatchedPair& pair : pairs) {
     const StampedPose& gt = groundtruth[pair.groundtruth_index];
@@ -101,7 +103,7 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
     sum_squared_position += e.position_m * e.position_m;
     sum_yaw += e.yaw_deg;
     sum_rotation += e.rotation_deg;
-    if (options.keep_pair_errors) r.pairs.push_back(e);
+    errors.push_back(e);
     matched_groundtruth.push_back(gt);
     matched_estimate.push_back(est);
   }
@@ -117,6 +119,9 @@ EvalResult evaluate(const Trajectory& groundtruth, const Trajectory& estimate, c
     throw EvalError("evaluation: the ground truth does not move (path length 0), so % and deg/m are undefined");
   }
 
+  if (options.time_bin_s > 0)
+    r.time_bins = errors_by_time(matched_groundtruth, matched_estimate, errors, groundtruth.front().t, options.time_bin_s);
+  if (options.keep_pair_errors) r.pairs = std::move(errors);
   r.matched_length_m = path_length(matched_groundtruth);
   std::vector<double> lengths = options.relative_lengths_m;
   if (lengths.empty()) {
@@ -173,6 +178,18 @@ nlohmann::json to_json(const EvalResult& r) {
                         {"mean_rotation_deg", s.mean_rotation_deg}});
   }
   j["relative_errors"] = relative;
+  if (!r.time_bins.empty()) {
+    nlohmann::json bins = nlohmann::json::array();
+    for (const TimeBinErrors& b : r.time_bins) {
+      bins.push_back({{"start_s", b.start_s},
+                      {"end_s", b.end_s},
+                      {"pairs", b.pairs},
+                      {"mean_position_error_m", b.mean_position_error_m},
+                      {"mean_yaw_error_deg", b.mean_yaw_error_deg},
+                      {"segment_scale", b.segment_scale}});
+    }
+    j["time_bins"] = bins;
+  }
   if (!r.pairs.empty()) {
     nlohmann::json pairs = nlohmann::json::array();
     for (const PairError& e : r.pairs) {

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 
 #include "es/core/so3.hpp"
+#include "es/core/time.hpp"
 
 namespace es::eval {
 
@@ -91,6 +93,40 @@ RelativeErrorStats relative_stats(const RelativeErrorSamples& samples) {
   stats.median_yaw_deg = median_of(samples.yaw_deg);
   stats.mean_rotation_deg = mean_of(samples.rotation_deg);
   return stats;
+}
+
+std::vector<TimeBinErrors> errors_by_time(const Trajectory& groundtruth, const Trajectory& estimate,
+                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s) {
+  if (!(bin_s > 0)) throw std::invalid_argument("errors_by_time: the bin must be positive");
+  if (groundtruth.size() != estimate.size() || errors.size() != estimate.size())
+    throw std::invalid_argument("errors_by_time: the pairs' ground truth, estimate and errors differ in size");
+  std::vector<TimeBinErrors> bins;
+  std::size_t i = 0;
+  while (i < groundtruth.size()) {
+    const auto bin_of = [&](std::size_t k) {
+      return static_cast<long long>(std::floor(to_seconds(groundtruth[k].t - origin) / bin_s));
+    };
+    const long long bin = bin_of(i);
+    std::size_t j = i;
+    while (j < groundtruth.size() && bin_of(j) == bin) ++j;
+    TimeBinErrors b;
+    b.start_s = static_cast<double>(bin) * bin_s;
+    b.end_s = b.start_s + bin_s;
+    b.pairs = static_cast<int>(j - i);
+    std::vector<Eigen::Vector3d> model, data;
+    for (std::size_t k = i; k < j; ++k) {
+      b.mean_position_error_m += errors[k].position_m / b.pairs;
+      b.mean_yaw_error_deg += errors[k].yaw_deg / b.pairs;
+      model.push_back(estimate[k].p);
+      data.push_back(groundtruth[k].p);
+    }
+    double spread = 0;
+    for (const Eigen::Vector3d& p : model) spread = std::max(spread, (p - model.front()).norm());
+    if (b.pairs >= 3 && spread > 0) b.segment_scale = umeyama(model, data, true).s;
+    bins.push_back(b);
+    i = j;
+  }
+  return bins;
 }
 
 RelativeErrorStats relative_error(const Trajectory& groundtruth, const Trajectory& estimate, double scale,

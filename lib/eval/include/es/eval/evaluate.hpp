@@ -33,6 +33,8 @@ struct EvalOptions {
   std::vector<double> relative_lengths_m;
   bool keep_pair_errors = false;
   bool keep_relative_samples = false;  ///< every sub-trajectory's error, for box plots
+  /// Errors by time (errors_by_time) in bins of this many seconds; 0: none.
+  double time_bin_s = 0;
 };
 
 /// Defaults from sequences.yaml's `evaluation` block (align, align_window_s, max_time_difference_s).
@@ -55,6 +57,7 @@ struct EvalResult {
   std::vector<RelativeErrorStats> relative;
   std::vector<PairError> pairs;         ///< only with keep_pair_errors
   std::vector<RelativeErrorSamples> relative_samples;  ///< only with keep_relative_samples, as `relative`
+  std::vector<TimeBinErrors> time_bins;  ///< only with time_bin_s > 0
 };
 
 /// Runs the protocol. Throws EvalError when there are no matched pairs or when the alignment

@@ -61,4 +61,24 @@ RelativeErrorSamples relative_error_samples(const Trajectory& groundtruth, const
 /// The statistics relative_error() reports, over `samples`.
 RelativeErrorStats relative_stats(const RelativeErrorSamples& samples);
 
+/// The protocol's errors by time: where in the run the error was made, and how the estimate's
+/// scale went there. Bin k holds the pairs whose ground-truth time is in [k, k + 1) * bin_s after
+/// the first ground-truth stamp.
+struct TimeBinErrors {
+  double start_s = 0, end_s = 0;  ///< after the first ground-truth stamp
+  int pairs = 0;
+  double mean_position_error_m = 0;  ///< after the protocol's alignment
+  double mean_yaw_error_deg = 0;
+  /// s of a Sim3 fit (Umeyama) of the bin's own estimated positions to its ground truth: the
+  /// estimate's scale over that stretch, whatever the protocol's alignment. 0 with fewer than 3
+  /// pairs or an estimate that does not move in the bin.
+  double segment_scale = 0;
+};
+
+/// `groundtruth`, `estimate` and `errors` are the associated pairs, index-aligned (errors from
+/// pair_error under the protocol's alignment); `origin` is the first ground-truth stamp. Bins
+/// without a pair are left out. bin_s must be positive.
+std::vector<TimeBinErrors> errors_by_time(const Trajectory& groundtruth, const Trajectory& estimate,
+                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s);
+
 }  // namespace es::eval
