@@ -77,6 +77,7 @@ struct TrackTruth {
   bool last_scored = false, last_slides = false;
   double last_drift = 0;
   Eigen::Vector2d last_d = Eigen::Vector2d::Zero();  // signed drift at the newest scored observation
+  Eigen::Vector2d last_expected = Eigen::Vector2d::Zero();  // where the truth put it then
   int last_scored_age = 0;
 };
 
@@ -125,6 +126,10 @@ int main(int argc, char** argv) {
     // The drift's signed step from one frame to the next (px, raw x and y), by time bin: a front end
     // whose tracks all slip one way tells the estimator of a turn that is not there.
     std::vector<std::vector<double>> step_x, step_y;
+    // Per bin, of steps whose true flow is at least kMinFlowPx: the step's part along the true
+    // flow (negative: the track moved less than the scene) and that part over the flow's length.
+    constexpr double kMinFlowPx = 1.0;
+    std::vector<std::vector<double>> step_along_flow, step_flow_fraction, true_flow;
     es::vio::RunOptions options;
     options.max_seconds = seconds;
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
@@ -256,11 +261,21 @@ int main(int argc, char** argv) {
           if (step_x.size() <= k_bin) step_x.resize(k_bin + 1), step_y.resize(k_bin + 1);
           step_x[k_bin].push_back(d.x() - truth.last_d.x());
           step_y[k_bin].push_back(d.y() - truth.last_d.y());
+          const Eigen::Vector2d flow = expected - truth.last_expected;
+          if (flow.norm() >= kMinFlowPx) {
+            if (true_flow.size() <= k_bin)
+              true_flow.resize(k_bin + 1), step_along_flow.resize(k_bin + 1), step_flow_fraction.resize(k_bin + 1);
+            const double along_flow = (d - truth.last_d).dot(flow.normalized());
+            true_flow[k_bin].push_back(flow.norm());
+            step_along_flow[k_bin].push_back(along_flow);
+            step_flow_fraction[k_bin].push_back(along_flow / flow.norm());
+          }
         }
         truth.last_scored = true;
         truth.last_slides = slides;
         truth.last_drift = d.norm();
         truth.last_d = d;
+        truth.last_expected = expected;
         truth.last_scored_age = age;
       }
       b.speed += state.v.norm();
@@ -350,6 +365,21 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < step_x[k].size(); ++i) mx += step_x[k][i], my += step_y[k][i];
       std::cout << std::setprecision(3) << std::setw(8) << k * bin_s << std::setw(10) << quantile(step_x[k], 0.5)
                 << std::setw(10) << quantile(step_y[k], 0.5) << std::setw(10) << mx / n << std::setw(10) << my / n << "\n";
+    }
+    std::cout << "  the step along the true flow (steps whose true flow is >= " << kMinFlowPx
+              << " px), by bin: steps, true flow median px, along-flow step median and mean px, as a fraction of the flow:"
+                 " median, mean, share below -0.5\n";
+    for (std::size_t k = 0; k < true_flow.size(); ++k) {
+      const double n = std::max<double>(1, static_cast<double>(true_flow[k].size()));
+      double mean_along = 0, mean_fraction = 0, lagging = 0;
+      for (std::size_t i = 0; i < true_flow[k].size(); ++i) {
+        mean_along += step_along_flow[k][i] / n, mean_fraction += step_flow_fraction[k][i] / n;
+        lagging += step_flow_fraction[k][i] < -0.5;
+      }
+      std::cout << std::setprecision(3) << std::setw(8) << k * bin_s << std::setw(8) << true_flow[k].size()
+                << std::setw(10) << quantile(true_flow[k], 0.5) << std::setw(10) << quantile(step_along_flow[k], 0.5)
+                << std::setw(10) << mean_along << std::setw(10) << quantile(step_flow_fraction[k], 0.5) << std::setw(10)
+                << mean_fraction << std::setw(9) << std::setprecision(2) << 100.0 * lagging / n << " %\n";
     }
     std::cout << "reinitializations " << result.stats.reinitializations << ", initialized at "
               << result.stats.initialized_at_s << " s\n";
