@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
                  "sub-trajectory lengths (m) for relative errors (default 10..50% of the length)")
       ->delimiter(',');
   app.add_option("--time-bins", pair.time_bin_s,
-                 "also score by time, in bins of S seconds: mean position and yaw error, and the estimate's own "
-                 "scale over each bin (a Sim3 fit of that stretch)")
+                 "also score by time, in bins of S seconds: mean position and yaw error, and the scale of a Sim3 "
+                 "fit of each bin's estimate onto its ground truth (above 1: the estimate is too small there)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--json", pair.json, "print JSON");
   app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");

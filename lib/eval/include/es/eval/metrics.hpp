@@ -69,9 +69,9 @@ struct TimeBinErrors {
   int pairs = 0;
   double mean_position_error_m = 0;  ///< after the protocol's alignment
   double mean_yaw_error_deg = 0;
-  /// s of a Sim3 fit (Umeyama) of the bin's own estimated positions to its ground truth: the
-  /// estimate's scale over that stretch, whatever the protocol's alignment. 0 with fewer than 3
-  /// pairs or an estimate that does not move in the bin.
+  /// s of the Sim3 fit (Umeyama) that maps the bin's own estimated positions onto its ground truth,
+  /// whatever the protocol's alignment: above 1, the estimate is too small over that stretch. 0 with
+  /// fewer than 3 pairs or an estimate that does not move in the bin.
   double segment_scale = 0;
 };
 
