@@ -54,10 +54,10 @@ void print_human(const es::eval::EvalResult& r) {
                 s.median_translation_m, s.mean_translation_pct, s.mean_yaw_deg);
   }
   if (r.time_bins.empty()) return;
-  std::printf("by time (s after the first ground-truth stamp):\n  start_s  end_s  pairs  mean_position_m  mean_yaw_deg  segment_scale\n");
+  std::printf("by time (s after the first ground-truth stamp):\n  start_s  end_s  pairs  mean_position_m  mean_yaw_deg  speed_ratio\n");
   for (const auto& b : r.time_bins) {
     std::printf("  %7.2f  %5.2f  %5d  %15.4f  %12.4f  %13.4f\n", b.start_s, b.end_s, b.pairs, b.mean_position_error_m,
-                b.mean_yaw_error_deg, b.segment_scale);
+                b.mean_yaw_error_deg, b.speed_ratio);
   }
 }
 
@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
                  "sub-trajectory lengths (m) for relative errors (default 10..50% of the length)")
       ->delimiter(',');
   app.add_option("--time-bins", pair.time_bin_s,
-                 "also score by time, in bins of S seconds: mean position and yaw error, and the scale of a Sim3 "
-                 "fit of each bin's estimate onto its ground truth (above 1: the estimate is too small there)")
+                 "also score by time, in bins of S seconds: mean position and yaw error, and the estimate's speed "
+                 "over the truth's there (its displacements over 0.5 s against the truth's; above 1: it moves too far)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--json", pair.json, "print JSON");
   app.add_flag("--pairs", pair.pairs, "with --json: include the per-pair errors");

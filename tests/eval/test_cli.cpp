@@ -179,8 +179,8 @@ TEST(EsEvalCli, TimeBinsInJsonAndText) {
   const nlohmann::json j = nlohmann::json::parse(read(out));
   ASSERT_TRUE(j.contains("time_bins"));
   EXPECT_EQ(j["time_bins"].size(), 4u);  // [0, 2.5) ... [7.5, 10)
-  EXPECT_NEAR(j["time_bins"][0]["segment_scale"].get<double>(), 1.0, 1e-6);
+  EXPECT_NEAR(j["time_bins"][0]["speed_ratio"].get<double>(), 1.0, 1e-3);
   ASSERT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --time-bins 2.5", out), 0);
-  EXPECT_NE(read(out).find("segment_scale"), std::string::npos);
+  EXPECT_NE(read(out).find("speed_ratio"), std::string::npos);
   EXPECT_EQ(run("-g " + gt.string() + " -e " + est.string() + " --time-bins 0", out), 2);
 }

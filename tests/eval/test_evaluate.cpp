@@ -162,7 +162,7 @@ TEST(Evaluate, JsonCarriesTheHeadlineKeys) {
 
 TEST(Evaluate, TimeBinsOfAScaledEstimate) {
   // The estimate 1.25 x too small in another frame, from 1 s to 11 s after the origin: 2 s bins
-  // from the origin hold [1, 2) (30 poses) and then 60 each; every bin's own fit finds 1.25.
+  // from the origin hold [1, 2) (30 poses) and then 60 each, and the estimate moves 0.8 as far.
   const Scenario s(1.25);
   EvalOptions options;
   options.time_bin_s = 2.0;
@@ -170,7 +170,7 @@ TEST(Evaluate, TimeBinsOfAScaledEstimate) {
   ASSERT_EQ(r.time_bins.size(), 6u);
   int pairs = 0;
   for (const auto& b : r.time_bins) {
-    EXPECT_NEAR(b.segment_scale, 1.25, 1e-6) << b.start_s;
+    EXPECT_NEAR(b.speed_ratio, 0.8, 1e-6) << b.start_s;
     pairs += b.pairs;
   }
   EXPECT_EQ(pairs, r.matched_poses);

@@ -158,8 +158,9 @@ TEST(RelativeErrorSamples, EverySegmentOfAScaledEstimate) {
 TEST(ErrorsByTime, BinsOfAScaledEstimateUnderNoAlignment) {
   // The truth at 1 m/s along x, poses every 0.1 s from t = 0; the estimate 10 % long and turned 2
   // deg in yaw, scored without alignment: the position error is 0.1 x, so a 2 s bin [a, a + 2)
-  // averages 0.1 (a + 0.95); the yaw error is 2 deg everywhere; each bin's own Sim3 fit finds the
-  // estimate's scale, 1 / 1.1.
+  // averages 0.1 (a + 0.95); the yaw error is 2 deg everywhere; every displacement of the estimate
+  // is 1.1 times the truth's, so each bin's speed ratio is 1.1 (the last bin's too: its pairs up to
+  // 9.4 s have a pair 0.5 s later).
   es::Trajectory gt, est;
   std::vector<es::eval::PairError> errors;
   const es::eval::Alignment none;
@@ -178,30 +179,49 @@ TEST(ErrorsByTime, BinsOfAScaledEstimateUnderNoAlignment) {
     EXPECT_EQ(bins[b].pairs, 20);
     EXPECT_NEAR(bins[b].mean_position_error_m, 0.1 * (a + 0.95), 1e-9);
     EXPECT_NEAR(bins[b].mean_yaw_error_deg, 2.0, 1e-9);
-    EXPECT_NEAR(bins[b].segment_scale, 1 / 1.1, 1e-9);
+    EXPECT_NEAR(bins[b].speed_ratio, 1.1, 1e-9);
   }
 }
 
-TEST(ErrorsByTime, BinsWithoutAScaleAndBadArguments) {
-  // From the origin 0: two poses in [0, 1), a still estimate over three in [2, 3), nothing in
-  // [1, 2) (left out), and a moving bin [3, 4) whose estimate is the truth.
+TEST(ErrorsByTime, TheSpeedRatioIgnoresTheEstimatesFrameAndShape) {
+  // The truth round a circle of 1 m at 1 rad/s; the estimate the same circle rotated and moved
+  // (another world), 0.8 times as large: its chords over 0.5 s are 0.8 of the truth's.
+  es::Trajectory gt, est;
+  std::vector<es::eval::PairError> errors;
+  const Eigen::Matrix3d R = es::so3_exp(Eigen::Vector3d(0.3, -0.2, 1.0));
+  for (int k = 0; k < 200; ++k) {
+    const double t = 0.05 * k;
+    const Eigen::Vector3d p(std::cos(t), std::sin(t), 0);
+    gt.push_back(pose(t, p));
+    est.push_back(pose(t, 0.8 * (R * p) + Eigen::Vector3d(5, -3, 2)));
+    errors.push_back(es::eval::pair_error(gt.back(), est.back(), es::eval::Alignment()));
+  }
+  for (const auto& b : es::eval::errors_by_time(gt, est, errors, 0, 2.5)) EXPECT_NEAR(b.speed_ratio, 0.8, 1e-9);
+}
+
+TEST(ErrorsByTime, BinsWithoutASpeedAndBadArguments) {
+  // From the origin 0: two poses in [0, 1) and the next 1.4 s later (past twice the 0.5 s
+  // baseline: no speed there), nothing in [1, 2) (left out), a still estimate over [2, 3) while
+  // the truth moves (speed 0), and a bin [5, 6) whose estimate is the truth (speed 1).
   es::Trajectory gt, est;
   for (double t : {0.2, 0.6}) gt.push_back(pose(t, {t, 0, 0})), est.push_back(pose(t, {t, 0, 0}));
-  for (double t : {2.1, 2.5, 2.9}) gt.push_back(pose(t, {t, 0, 0})), est.push_back(pose(t, {1, 1, 1}));
-  for (double t : {3.0, 3.4, 3.8}) gt.push_back(pose(t, {t, 0, t}));
-  for (double t : {3.0, 3.4, 3.8}) est.push_back(pose(t, {t, 0, t}));
+  for (double t : {2.0, 2.25, 2.5, 2.75}) gt.push_back(pose(t, {t, 0, 0})), est.push_back(pose(t, {1, 1, 1}));
+  for (int k = 0; k < 10; ++k) gt.push_back(pose(5 + 0.1 * k, {0, 5 + 0.1 * k, 0}));
+  for (int k = 0; k < 10; ++k) est.push_back(pose(5 + 0.1 * k, {0, 5 + 0.1 * k, 0}));
   std::vector<es::eval::PairError> errors;
   for (std::size_t k = 0; k < gt.size(); ++k) errors.push_back(es::eval::pair_error(gt[k], est[k], es::eval::Alignment()));
   const auto bins = es::eval::errors_by_time(gt, est, errors, 0, 1.0);
   ASSERT_EQ(bins.size(), 3u);
   EXPECT_DOUBLE_EQ(bins[0].start_s, 0);
   EXPECT_EQ(bins[0].pairs, 2);
-  EXPECT_EQ(bins[0].segment_scale, 0);  // fewer than 3 pairs
+  EXPECT_EQ(bins[0].speed_ratio, 0);
   EXPECT_DOUBLE_EQ(bins[1].start_s, 2);
-  EXPECT_EQ(bins[1].segment_scale, 0);  // the estimate does not move
-  EXPECT_DOUBLE_EQ(bins[2].start_s, 3);
-  EXPECT_NEAR(bins[2].segment_scale, 1, 1e-9);
+  EXPECT_EQ(bins[1].pairs, 4);
+  EXPECT_EQ(bins[1].speed_ratio, 0);
+  EXPECT_DOUBLE_EQ(bins[2].start_s, 5);
+  EXPECT_NEAR(bins[2].speed_ratio, 1, 1e-12);
   EXPECT_THROW(es::eval::errors_by_time(gt, est, errors, 0, 0), std::invalid_argument);
+  EXPECT_THROW(es::eval::errors_by_time(gt, est, errors, 0, 1.0, 0), std::invalid_argument);
   errors.pop_back();
   EXPECT_THROW(es::eval::errors_by_time(gt, est, errors, 0, 1.0), std::invalid_argument);
 }

@@ -186,7 +186,7 @@ nlohmann::json to_json(const EvalResult& r) {
                       {"pairs", b.pairs},
                       {"mean_position_error_m", b.mean_position_error_m},
                       {"mean_yaw_error_deg", b.mean_yaw_error_deg},
-                      {"segment_scale", b.segment_scale}});
+                      {"speed_ratio", b.speed_ratio}});
     }
     j["time_bins"] = bins;
   }

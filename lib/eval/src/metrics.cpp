@@ -96,35 +96,41 @@ RelativeErrorStats relative_stats(const RelativeErrorSamples& samples) {
 }
 
 std::vector<TimeBinErrors> errors_by_time(const Trajectory& groundtruth, const Trajectory& estimate,
-                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s) {
-  if (!(bin_s > 0)) throw std::invalid_argument("errors_by_time: the bin must be positive");
+                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s,
+                                          double speed_baseline_s) {
+  if (!(bin_s > 0) || !(speed_baseline_s > 0))
+    throw std::invalid_argument("errors_by_time: the bin and the speed baseline must be positive");
   if (groundtruth.size() != estimate.size() || errors.size() != estimate.size())
     throw std::invalid_argument("errors_by_time: the pairs' ground truth, estimate and errors differ in size");
+  const Nanoseconds baseline = from_seconds(speed_baseline_s);
+  const auto bin_of = [&](std::size_t k) {
+    return static_cast<long long>(std::floor(to_seconds(groundtruth[k].t - origin) / bin_s));
+  };
   std::vector<TimeBinErrors> bins;
-  std::size_t i = 0;
+  std::size_t i = 0, j = 0;  // j: the speed baseline's end for pair k, moving forward only
   while (i < groundtruth.size()) {
-    const auto bin_of = [&](std::size_t k) {
-      return static_cast<long long>(std::floor(to_seconds(groundtruth[k].t - origin) / bin_s));
-    };
     const long long bin = bin_of(i);
-    std::size_t j = i;
-    while (j < groundtruth.size() && bin_of(j) == bin) ++j;
     TimeBinErrors b;
     b.start_s = static_cast<double>(bin) * bin_s;
     b.end_s = b.start_s + bin_s;
-    b.pairs = static_cast<int>(j - i);
-    std::vector<Eigen::Vector3d> model, data;
-    for (std::size_t k = i; k < j; ++k) {
-      b.mean_position_error_m += errors[k].position_m / b.pairs;
-      b.mean_yaw_error_deg += errors[k].yaw_deg / b.pairs;
-      model.push_back(estimate[k].p);
-      data.push_back(groundtruth[k].p);
+    double estimated = 0, travelled = 0;
+    std::size_t k = i;
+    for (; k < groundtruth.size() && bin_of(k) == bin; ++k) {
+      ++b.pairs;
+      b.mean_position_error_m += errors[k].position_m;
+      b.mean_yaw_error_deg += errors[k].yaw_deg;
+      j = std::max(j, k + 1);
+      while (j < groundtruth.size() && groundtruth[j].t - groundtruth[k].t < baseline) ++j;
+      if (j < groundtruth.size() && groundtruth[j].t - groundtruth[k].t <= 2 * baseline) {
+        estimated += (estimate[j].p - estimate[k].p).norm();
+        travelled += (groundtruth[j].p - groundtruth[k].p).norm();
+      }
     }
-    double spread = 0;
-    for (const Eigen::Vector3d& p : model) spread = std::max(spread, (p - model.front()).norm());
-    if (b.pairs >= 3 && spread > 0) b.segment_scale = umeyama(model, data, true).s;
+    b.mean_position_error_m /= b.pairs;
+    b.mean_yaw_error_deg /= b.pairs;
+    if (travelled > 0) b.speed_ratio = estimated / travelled;
     bins.push_back(b);
-    i = j;
+    i = k;
   }
   return bins;
 }

@@ -61,24 +61,28 @@ RelativeErrorSamples relative_error_samples(const Trajectory& groundtruth, const
 /// The statistics relative_error() reports, over `samples`.
 RelativeErrorStats relative_stats(const RelativeErrorSamples& samples);
 
-/// The protocol's errors by time: where in the run the error was made, and how the estimate's
-/// scale went there. Bin k holds the pairs whose ground-truth time is in [k, k + 1) * bin_s after
-/// the first ground-truth stamp.
+/// The protocol's errors by time: where in the run the error was made, and how fast the estimate
+/// moved there against the truth. Bin k holds the pairs whose ground-truth time is in
+/// [k, k + 1) * bin_s after the first ground-truth stamp.
 struct TimeBinErrors {
   double start_s = 0, end_s = 0;  ///< after the first ground-truth stamp
   int pairs = 0;
   double mean_position_error_m = 0;  ///< after the protocol's alignment
   double mean_yaw_error_deg = 0;
-  /// s of the Sim3 fit (Umeyama) that maps the bin's own estimated positions onto its ground truth,
-  /// whatever the protocol's alignment: above 1, the estimate is too small over that stretch. 0 with
-  /// fewer than 3 pairs or an estimate that does not move in the bin.
-  double segment_scale = 0;
+  /// The estimate's scale over the bin, frame-free: for each pair i of the bin and the first pair j
+  /// at least `speed_baseline_s` later (at most twice that, across gaps in the run), the sum of the
+  /// estimate's |p_j - p_i| over the truth's. Above 1, the estimate moves too far. Neither the
+  /// protocol's alignment nor the estimate's shape enters (a Sim3 fit of the stretch would come out
+  /// below 1 for any shape error, as a regression on a noisy regressor does), and the baseline
+  /// is long against a frame's jitter. 0 when no pair has such a j or the truth does not move.
+  double speed_ratio = 0;
 };
 
 /// `groundtruth`, `estimate` and `errors` are the associated pairs, index-aligned (errors from
 /// pair_error under the protocol's alignment); `origin` is the first ground-truth stamp. Bins
-/// without a pair are left out. bin_s must be positive.
+/// without a pair are left out. bin_s and speed_baseline_s must be positive.
 std::vector<TimeBinErrors> errors_by_time(const Trajectory& groundtruth, const Trajectory& estimate,
-                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s);
+                                          const std::vector<PairError>& errors, Nanoseconds origin, double bin_s,
+                                          double speed_baseline_s = 0.5);
 
 }  // namespace es::eval
