@@ -10,7 +10,9 @@
 // edge. A track "slides" when it is off by more than 1 px, on an edge (structure tensor's eigenvalues
 // 10:1 or more), and at least twice as far along the edge as across it.
 // The drift's signed step per frame, by time bin, says whether the tracks slip one way (a turn the
-// gyroscope does not see); --drift-shift-ms scores against the poses that much later (a timing probe).
+// gyroscope does not see); its part along the true flow, whether they fall short of the scene's
+// motion (a short flow tells the estimator of a smaller translation); --drift-shift-ms scores
+// against the poses that much later (a timing probe).
 //   es-bench-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--seconds S] [--bin S]
 //                   [--vio FILE] [--drift-shift-ms MS]
 #include <algorithm>
