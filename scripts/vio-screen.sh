@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Screens estimator settings over rendered twins, as DEVELOPERS.md's screens were run: es-vio and
 # es-eval (its defaults: SE3 on 3-8 s) on every twin at several draws, then per twin the draws'
-# figures, their medians and the geometric mean of the medians. A draw is the same run with
+# figures, their medians and the geometric mean of the medians, and per twin the estimate's speed
+# against the truth's over the first 25 s (es-eval --time-bins 5, speed_ratio: the SE3 fit on 3-8 s
+# sits there, and it moves far less from draw to draw than the position does). A draw is the same run with
 # F_threshold moved by 1 %, which has no meaning of its own: single runs of the estimator on event
 # frames move by ~2x under it, so a setting is judged by the medians, never by one run.
 #   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
@@ -54,7 +56,7 @@ run_one() {
   local s=$1 f=$2 run=$out/$1.$2
   if "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" --json \
        > "$run.json" 2> "$run.log" &&
-     "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --json > "$run.eval.tmp" 2>> "$run.log"; then
+     "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --time-bins 5 --json > "$run.eval.tmp" 2>> "$run.log"; then
     mv "$run.eval.tmp" "$run.eval.json"
   else
     echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
@@ -77,21 +79,37 @@ for f in "${draw_list[@]}"; do
     [[ -s $out/$s.$f.eval.json ]] || pending+=("$s $f")
   done
 done
+# Runs scored before es-eval had --time-bins are scored again (es-vio is not rerun).
+for f in "${draw_list[@]}"; do
+  for s in "${seq_list[@]}"; do
+    run=$out/$s.$f
+    if [[ -s $run.eval.json && -s $run.txt ]] && ! grep -q '"time_bins"' "$run.eval.json"; then
+      "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --time-bins 5 --json > "$run.eval.tmp" 2>> "$run.log" &&
+        mv "$run.eval.tmp" "$run.eval.json" || rm -f "$run.eval.tmp"
+    fi
+  done
+done
 if ((${#pending[@]})); then
   printf '%s\n' "${pending[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
 fi
 python3 - "$out" "$sequences" "$draws" "$frames" "${vio:-}" <<'PY'
 import json, math, statistics, sys
 out, seqs, draws, frames, vio = sys.argv[1], sys.argv[2].split(','), sys.argv[3].split(','), sys.argv[4], sys.argv[5]
-rows, logs, ylogs = [], [], []
+rows, logs, ylogs, slogs = [], [], [], []
+def early_speed(e):
+    # The geometric mean of the 5 s bins' speed ratio over the first 25 s (None for a run scored
+    # before the bins existed, or without a bin there).
+    r = [b['speed_ratio'] for b in e.get('time_bins', []) if b['start_s'] < 25 and b['speed_ratio'] > 0]
+    return math.exp(sum(math.log(x) for x in r) / len(r)) if r else None
 for s in seqs:
-    pos, yaw, reinit = [], [], []
+    pos, yaw, reinit, speed = [], [], [], []
     for f in draws:
         try:
             e = json.load(open(f'{out}/{s}.{f}.eval.json'))
             pos.append(e['mean_position_error_pct']); yaw.append(e['mean_yaw_error_deg_per_m'])
+            speed.append(early_speed(e))
         except (OSError, ValueError, KeyError):
-            pos.append(None); yaw.append(None)  # failed, or no pose in the alignment window
+            pos.append(None); yaw.append(None); speed.append(None)  # failed, or no pose in the alignment window
         try:
             reinit.append(json.load(open(f'{out}/{s}.{f}.json'))['reinitializations'])
         except (OSError, ValueError, KeyError):
@@ -101,22 +119,32 @@ for s in seqs:
     my = statistics.median([math.inf if y is None else y for y in yaw])
     logs.append(math.log(mp) if 0 < mp < math.inf else math.inf)
     ylogs.append(math.log(my) if 0 < my < math.inf else math.inf)
+    known = [x for x in speed if x is not None]
+    ms = statistics.median(known) if known else None
+    if ms is not None: slogs.append(abs(math.log(ms)))
     rows.append({'sequence': s, 'position_pct': pos, 'yaw_deg_per_m': yaw, 'reinitializations': reinit,
-                 'median_position_pct': mp, 'median_yaw_deg_per_m': my})
+                 'median_position_pct': mp, 'median_yaw_deg_per_m': my, 'speed_ratio_0_25s': speed,
+                 'median_speed_ratio_0_25s': ms})
 gm = math.exp(sum(logs) / len(logs)) if all(l < math.inf for l in logs) else math.inf
 gy = math.exp(sum(ylogs) / len(ylogs)) if all(l < math.inf for l in ylogs) else math.inf
 fmt = lambda x: '-' if x is None else ('inf' if x == math.inf else f'{x:.3f}')
 md = [f'# vio-screen: {frames}, draws F_threshold {", ".join(draws)}' + (f', settings {vio}' if vio else ''), '',
-      '| sequence | position % per draw | median | yaw deg/m median | reinitializations |', '|---|---|---|---|---|']
+      '| sequence | position % per draw | median | yaw deg/m median | speed 0-25 s median | reinitializations |',
+      '|---|---|---|---|---|---|']
 for r in rows:
     md.append(f"| {r['sequence']} | {' '.join(fmt(p) for p in r['position_pct'])} | {fmt(r['median_position_pct'])} | "
-              f"{fmt(r['median_yaw_deg_per_m'])} | {' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
+              f"{fmt(r['median_yaw_deg_per_m'])} | {fmt(r['median_speed_ratio_0_25s'])} | "
+              f"{' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
+early = sum(slogs) / len(slogs) if slogs else None
 md += ['', f'Geometric mean of the medians: position {fmt(gm)} %, yaw {fmt(gy)} deg/m.',
+       f'Speed over the first 25 s (estimate / truth, es-eval --time-bins 5): mean |log| of the medians '
+       f'{"-" if early is None else f"{early:.4f}"}.',
        '("-": the run failed or gave no pose in the alignment window; counted as the worst draw.)']
 open(f'{out}/summary.md', 'w').write('\n'.join(md) + '\n')
 json.dump({'frames': frames, 'draws': draws, 'settings': vio, 'sequences': rows,
            'geometric_mean_position_pct': gm if gm < math.inf else None,
-           'geometric_mean_yaw_deg_per_m': gy if gy < math.inf else None},
+           'geometric_mean_yaw_deg_per_m': gy if gy < math.inf else None,
+           'mean_abs_log_speed_ratio_0_25s': early},
           open(f'{out}/summary.json', 'w'), indent=1)
 print('\n'.join(md))
 PY
