@@ -1,6 +1,7 @@
 // Pre-integration against the analytic trajectory (dense truth) and its bias Jacobians against
 // re-integration at perturbed biases (central differences).
 #include <cmath>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
@@ -179,6 +180,57 @@ TEST(ImuPreintegration, JacobianAndCovarianceMatchTheDenseFirstOrderPropagation)
   EXPECT_LT((pre.jacobian - J).norm(), 1e-13 * J.norm());
   EXPECT_LT((pre.covariance - P).norm(), 1e-13 * P.norm());
   EXPECT_GT(P.norm(), 0.0);
+}
+
+}  // namespace
+}  // namespace es::vio
+
+namespace es::vio {
+namespace {
+
+// Readings at 1 kHz of an acceleration linear in time (no turn, zero biases): the interval between
+// two off-grid times, its ends interpolated, against the closed forms. The velocity is exact under
+// the midpoint rule; its position step v dt + (a + a1 dt / 2) dt^2 / 2 exceeds the exact one by
+// a1 dt^3 / 12, summed over the steps (two of 0.7 ms at the ends, 249 of 1 ms between).
+TEST(PreintegrateBetween, OffGridIntervalOfALinearAccelerationMatchesTheClosedForm) {
+  const Eigen::Vector3d a0(0.3, -1.2, 9.8), a1(2.0, 0.5, -1.0);
+  ImuSamples imu;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 1e-3 * k;
+    imu.push_back({from_seconds(t), a0 + a1 * t, Eigen::Vector3d::Zero()});
+  }
+  const double t0 = 0.2003, t1 = 0.4507, T = t1 - t0;
+  const ImuPreintegration pre = preintegrate_between(imu, from_seconds(t0), from_seconds(t1), Eigen::Vector3d::Zero(),
+                                                     Eigen::Vector3d::Zero(), ImuNoiseParams{});
+  EXPECT_NEAR(pre.sum_dt, T, 1e-12);
+  EXPECT_EQ(pre.readings().size(), 252u);  // both ends and the 250 readings 0.201 ... 0.450 s
+  EXPECT_LT((pre.delta_v - (a0 * T + a1 * (t1 * t1 - t0 * t0) / 2)).norm(), 1e-12);
+  // p(t1) = a0 T^2 / 2 + a1 (t1^3 / 6 - t0^2 t1 / 2 + t0^3 / 3), from rest at t0.
+  const Eigen::Vector3d p = a0 * T * T / 2 + a1 * (t1 * t1 * t1 / 6 - t0 * t0 * t1 / 2 + t0 * t0 * t0 / 3);
+  const double sum_dt3 = 2 * std::pow(0.7e-3, 3) + 249 * std::pow(1e-3, 3);
+  EXPECT_LT((pre.delta_p - p - a1 * sum_dt3 / 12).norm(), 1e-12);
+  EXPECT_TRUE(pre.delta_q.coeffs().isApprox(Eigen::Quaterniond::Identity().coeffs(), 1e-15));
+}
+
+TEST(PreintegrateBetween, AnIntervalTheReadingsDoNotCoverIsACallerError) {
+  ImuSamples imu;
+  for (int k = 0; k <= 10; ++k) imu.push_back({from_seconds(1e-3 * k), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+  const Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  EXPECT_THROW(preintegrate_between(imu, from_seconds(-1e-4), from_seconds(5e-3), z, z, {}), std::invalid_argument);
+  EXPECT_THROW(preintegrate_between(imu, from_seconds(1e-3), from_seconds(10.5e-3), z, z, {}), std::invalid_argument);
+  EXPECT_THROW(preintegrate_between(imu, from_seconds(5e-3), from_seconds(5e-3), z, z, {}), std::invalid_argument);
+  EXPECT_THROW(preintegrate_between({}, 0, 1, z, z, {}), std::invalid_argument);
+  EXPECT_NO_THROW(preintegrate_between(imu, 0, from_seconds(10e-3), z, z, {}));  // the span itself
+}
+
+TEST(InterpolateReading, LinearBetweenTheReadingsAndTheFirstWhenTheyCoincide) {
+  const ImuSample a{0, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0.1, 0, 0)};
+  const ImuSample b{4'000'000, Eigen::Vector3d(5, 2, -1), Eigen::Vector3d(0.3, 0, 0)};
+  const ImuSample m = interpolate_reading(a, b, 1'000'000);
+  EXPECT_EQ(m.t, 1'000'000);
+  EXPECT_LT((m.acc - Eigen::Vector3d(2, 2, 2)).norm(), 1e-15);
+  EXPECT_NEAR(m.gyr.x(), 0.15, 1e-15);
+  EXPECT_EQ(interpolate_reading(a, a, 0).acc, a.acc);
 }
 
 }  // namespace

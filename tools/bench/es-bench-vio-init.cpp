@@ -7,7 +7,6 @@
 // present, gives the true gyroscope bias. It also aligns the true poses of the same frames with
 // the sequence's IMU (the alignment the initialization runs, given perfect vision): the floor that
 // the IMU's bias and noise put under the window's scale.
-#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -130,17 +129,6 @@ void report(const std::vector<es::vio::InitialFrameState>& window, const es::Tra
             << " m/s RMS)\n";
 }
 
-/// The reading at t, linear between its neighbours (t inside the readings' span).
-es::ImuSample imu_at(const es::ImuSamples& imu, es::Nanoseconds t) {
-  auto it = std::lower_bound(imu.begin(), imu.end(), t, [](const es::ImuSample& s, es::Nanoseconds x) { return s.t < x; });
-  if (it == imu.begin()) return *it;
-  if (it == imu.end()) return imu.back();
-  const es::ImuSample& a = *(it - 1);
-  const es::ImuSample& b = *it;
-  const double s = static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
-  return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
-}
-
 /// The visual-inertial alignment of the window's frames at their true poses, with pre-integrations
 /// of the sequence's readings between them (at the true gyroscope bias, a zero accelerometer bias,
 /// as the initialization takes it): the scale it finds, which perfect vision would give.
@@ -150,7 +138,6 @@ void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const 
   const Eigen::Matrix3d R_b_c = vio.body_T_cam.topLeftCorner<3, 3>();
   const Eigen::Vector3d p_b_c = vio.body_T_cam.topRightCorner<3, 1>();
   const es::vio::ImuNoiseParams noise{vio.acc_n, vio.gyr_n, vio.acc_w, vio.gyr_w};
-  const es::ImuSamples& imu = input.sequence.imu;
   std::vector<std::unique_ptr<es::vio::ImuPreintegration>> intervals;
   std::vector<es::vio::AlignmentFrame> frames(window.size());
   for (std::size_t k = 0; k < window.size(); ++k) {
@@ -161,18 +148,9 @@ void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const 
     frames[k].R_c0_body = truth.R;
     frames[k].p_c0_cam = truth.p + truth.R * p_b_c;
     if (k == 0) continue;
-    const es::ImuSample start = imu_at(imu, window[k - 1].t);
-    auto pre = std::make_unique<es::vio::ImuPreintegration>(start.acc, start.gyr, ba, bg_true, noise);
-    es::Nanoseconds previous = start.t;
-    for (const es::ImuSample& s : imu) {
-      if (s.t <= window[k - 1].t || s.t >= window[k].t) continue;
-      pre->push_back(es::to_seconds(s.t - previous), s.acc, s.gyr);
-      previous = s.t;
-    }
-    const es::ImuSample end = imu_at(imu, window[k].t);
-    pre->push_back(es::to_seconds(end.t - previous), end.acc, end.gyr);
-    frames[k].preintegration = pre.get();
-    intervals.push_back(std::move(pre));
+    intervals.push_back(std::make_unique<es::vio::ImuPreintegration>(
+        es::vio::preintegrate_between(input.sequence.imu, window[k - 1].t, window[k].t, ba, bg_true, noise)));
+    frames[k].preintegration = intervals.back().get();
   }
   const es::vio::AlignmentResult oracle = es::vio::align_visual_inertial(frames, p_b_c, R_b_c, vio.g_norm);
   if (!oracle.success) {

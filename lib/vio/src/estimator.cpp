@@ -65,25 +65,6 @@ ceres::NormalPrior* make_acc_bias_prior() {
   return new ceres::NormalPrior(A, ceres::Vector::Zero(kSpeedBiasSize));
 }
 
-ImuSample interpolate(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
-  const double s = b.t == a.t ? 0.0 : static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
-  return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
-}
-
-// Continues `pre`, which starts at time `t_start`, over the readings of [first, last) strictly
-// between t_start and finish.t (time order), then to `finish`: the window's intervals and the next
-// frame's prediction alike.
-template <typename It>
-void push_readings(ImuPreintegration& pre, Nanoseconds t_start, It first, It last, const ImuSample& finish) {
-  Nanoseconds t_prev = t_start;
-  for (; first != last; ++first) {
-    if (first->t <= t_prev || first->t >= finish.t) continue;
-    pre.push_back(to_seconds(first->t - t_prev), first->acc, first->gyr);
-    t_prev = first->t;
-  }
-  if (finish.t > t_prev) pre.push_back(to_seconds(finish.t - t_prev), finish.acc, finish.gyr);
-}
-
 }  // namespace
 
 Estimator::Estimator(const VioConfig& config)
@@ -136,17 +117,9 @@ std::vector<TrackPrediction> Estimator::predict_tracks(const ImuSamples& imu, Na
   if (!initialized_ || frames_.empty()) return out;
   const Nanoseconds t0 = newest_t_ + from_seconds(td_[0]);
   if (imu.empty() || t_imu <= t0 || imu.front().t > t0 || imu.back().t < t_imu) return out;
-  const auto later = [](Nanoseconds t, const ImuSample& s) { return t < s.t; };
-  const auto not_before = [](const ImuSample& s, Nanoseconds t) { return s.t < t; };
-  // The readings at t0 and t_imu interpolated, and every reading strictly between them.
-  const auto it = std::upper_bound(imu.begin(), imu.end(), t0, later);  // after t0; imu.back().t > t0
-  const ImuSample start = interpolate(*(it - 1), *it, t0);
-  const auto end_it = std::lower_bound(imu.begin(), imu.end(), t_imu, not_before);  // not the first: t_imu > t0
-  const ImuSample end = end_it->t == t_imu ? *end_it : interpolate(*(end_it - 1), *end_it, t_imu);
   const int k = newest();
   const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
-  ImuPreintegration interval(start.acc, start.gyr, ba, bg, noise_);
-  push_readings(interval, t0, it, end_it, end);
+  const ImuPreintegration interval = preintegrate_between(imu, t0, t_imu, ba, bg, noise_);
   const ImuPreintegration::Prediction next = predict_from(k, interval);
   if (!next.q.coeffs().allFinite() || !next.p.allFinite()) return out;
   const Eigen::Matrix3d R_next = next.q.toRotationMatrix();
@@ -172,7 +145,7 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
   std::size_t used = 0;
   while (used < imu_.size() && imu_[used].t <= t_imu) ++used;
   ImuSample end = used > 0 ? imu_[used - 1] : last_imu_;
-  if (used < imu_.size() && end.t < t_imu) end = interpolate(used > 0 ? imu_[used - 1] : last_imu_, imu_[used], t_imu);
+  if (used < imu_.size() && end.t < t_imu) end = interpolate_reading(used > 0 ? imu_[used - 1] : last_imu_, imu_[used], t_imu);
   // A new window's first frame needs no interval, unless a restart carries the old world frame on.
   if (!have_last_imu_ || (frames_.empty() && !continuation_)) {
     last_imu_ = end;

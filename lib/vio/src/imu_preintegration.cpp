@@ -2,7 +2,9 @@
 
 #include "es/core/so3.hpp"
 
+#include <algorithm>
 #include <array>
+#include <stdexcept>
 
 namespace es::vio {
 
@@ -172,6 +174,29 @@ Vector15d ImuPreintegration::evaluate(const Eigen::Vector3d& Pi, const Eigen::Qu
   r.segment<3>(kBa) = Baj - Bai;
   r.segment<3>(kBg) = Bgj - Bgi;
   return r;
+}
+
+ImuSample interpolate_reading(const ImuSample& a, const ImuSample& b, Nanoseconds t) {
+  const double s = b.t == a.t ? 0.0 : static_cast<double>(t - a.t) / static_cast<double>(b.t - a.t);
+  return {t, a.acc + s * (b.acc - a.acc), a.gyr + s * (b.gyr - a.gyr)};
+}
+
+ImuPreintegration preintegrate_between(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1,
+                                       const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                                       const ImuNoiseParams& noise) {
+  if (imu.empty() || !(t0 < t1) || imu.front().t > t0 || imu.back().t < t1)
+    throw std::invalid_argument("preintegrate_between: the readings do not cover the interval");
+  const auto later = [](Nanoseconds t, const ImuSample& s) { return t < s.t; };
+  const auto not_before = [](const ImuSample& s, Nanoseconds t) { return s.t < t; };
+  // The first reading after t0 (it exists: imu.back().t >= t1 > t0) and the first not before t1
+  // (not the first reading: t1 > t0 >= imu.front().t).
+  const auto it = std::upper_bound(imu.begin(), imu.end(), t0, later);
+  const ImuSample start = interpolate_reading(*(it - 1), *it, t0);
+  const auto end_it = std::lower_bound(imu.begin(), imu.end(), t1, not_before);
+  const ImuSample end = end_it->t == t1 ? *end_it : interpolate_reading(*(end_it - 1), *end_it, t1);
+  ImuPreintegration interval(start.acc, start.gyr, ba, bg, noise);
+  push_readings(interval, t0, it, end_it, end);
+  return interval;
 }
 
 }  // namespace es::vio

@@ -10,6 +10,9 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "es/core/time.hpp"
+#include "es/core/types.hpp"
+
 namespace es::vio {
 
 enum StateIndex : int { kP = 0, kR = 3, kV = 6, kBa = 9, kBg = 12 };
@@ -80,5 +83,29 @@ class ImuPreintegration {
   Eigen::Matrix<double, 18, 18> noise_cov_;
   std::vector<Reading> readings_;
 };
+
+/// The reading at t, linear between a and b (a.t <= t <= b.t; a itself when they coincide).
+ImuSample interpolate_reading(const ImuSample& a, const ImuSample& b, Nanoseconds t);
+
+/// Continues `pre`, which starts at time `t_start`, over the readings of [first, last) strictly
+/// between t_start and finish.t (time order), then to `finish`: the window's intervals and the next
+/// frame's prediction alike.
+template <typename It>
+void push_readings(ImuPreintegration& pre, Nanoseconds t_start, It first, It last, const ImuSample& finish) {
+  Nanoseconds t_prev = t_start;
+  for (; first != last; ++first) {
+    if (first->t <= t_prev || first->t >= finish.t) continue;
+    pre.push_back(to_seconds(first->t - t_prev), first->acc, first->gyr);
+    t_prev = first->t;
+  }
+  if (finish.t > t_prev) pre.push_back(to_seconds(finish.t - t_prev), finish.acc, finish.gyr);
+}
+
+/// The pre-integration of `imu` (time order) from t0 to t1, about the biases (ba, bg): the readings
+/// interpolated at both ends and every reading strictly between. std::invalid_argument unless
+/// imu.front().t <= t0 < t1 <= imu.back().t.
+ImuPreintegration preintegrate_between(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1,
+                                       const Eigen::Vector3d& ba, const Eigen::Vector3d& bg,
+                                       const ImuNoiseParams& noise);
 
 }  // namespace es::vio
