@@ -51,19 +51,25 @@ for s in "${seq_list[@]}"; do
   [[ -f $twins/$s/groundtruth.txt ]] || fail "no twin $twins/$s (its groundtruth.txt)"
 done
 
-# One run: es-vio, then es-eval; the eval file appears only once both succeeded.
-run_one() {
+# es-eval on one run's trajectory; the eval file appears only when it succeeded.
+score_one() {
   local s=$1 f=$2 run=$out/$1.$2
-  if "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" --json \
-       > "$run.json" 2> "$run.log" &&
-     "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --time-bins 5 --json > "$run.eval.tmp" 2>> "$run.log"; then
+  if "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --time-bins 5 --json > "$run.eval.tmp" 2>> "$run.log"; then
     mv "$run.eval.tmp" "$run.eval.json"
   else
-    echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
     rm -f "$run.eval.tmp"
+    return 1
   fi
 }
-export -f run_one
+# One run: es-vio, then es-eval.
+run_one() {
+  local s=$1 f=$2 run=$out/$1.$2
+  if ! { "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" --json \
+           > "$run.json" 2> "$run.log" && score_one "$s" "$f"; }; then
+    echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
+  fi
+}
+export -f score_one run_one
 export build twins frames out
 pending=()
 for f in "${draw_list[@]}"; do
@@ -84,8 +90,7 @@ for f in "${draw_list[@]}"; do
   for s in "${seq_list[@]}"; do
     run=$out/$s.$f
     if [[ -s $run.eval.json && -s $run.txt ]] && ! grep -q '"time_bins"' "$run.eval.json"; then
-      "$build/bin/es-eval" -g "$twins/$s/groundtruth.txt" -e "$run.txt" --time-bins 5 --json > "$run.eval.tmp" 2>> "$run.log" &&
-        mv "$run.eval.tmp" "$run.eval.json" || rm -f "$run.eval.tmp"
+      score_one "$s" "$f" || true
     fi
   done
 done
