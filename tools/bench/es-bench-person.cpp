@@ -11,8 +11,9 @@
 // 10:1 or more), and at least twice as far along the edge as across it.
 // The drift's signed step per frame, by time bin, says whether the tracks slip one way (a turn the
 // gyroscope does not see); its part along the true flow, whether they fall short of the scene's
-// motion (a short flow tells the estimator of a smaller translation); --drift-shift-ms scores
-// against the poses that much later (a timing probe).
+// motion (a short flow tells the estimator of a smaller translation), and the gains on the flow's
+// translational and rotational parts (bench_flow_gain.hpp; the translation's is what the scale is
+// read from); --drift-shift-ms scores against the poses that much later (a timing probe).
 //   es-bench-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--seconds S] [--bin S]
 //                   [--vio FILE] [--drift-shift-ms MS]
 #include <algorithm>
@@ -28,6 +29,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
 
+#include "bench_flow_gain.hpp"
 #include "bench_quantile.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
@@ -132,6 +134,19 @@ int main(int argc, char** argv) {
     // flow (negative: the track moved less than the scene) and that part over the flow's length.
     constexpr double kMinFlowPx = 1.0;
     std::vector<std::vector<double>> step_along_flow, step_flow_fraction, true_flow;
+    // Per bin, the tracks' gains on the translational and the rotational part of the true flow
+    // (bench_flow_gain.hpp), of steps with at least kMinTranslationFlowPx of translational flow;
+    // steps whose error exceeds kTranslationOutlierPx (hot pixels, a jump to another corner) are
+    // counted apart. The previous frame's true pose splits each step's flow.
+    constexpr double kMinTranslationFlowPx = 0.2, kTranslationOutlierPx = 3.0;
+    struct TranslationBin {
+      es::bench::FlowGainSums sums;
+      int outliers = 0;
+      std::vector<double> tf;
+    };
+    std::vector<TranslationBin> translation_bins;
+    Eigen::Matrix3d prev_R = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d prev_p = Eigen::Vector3d::Zero();
     es::vio::RunOptions options;
     options.max_seconds = seconds;
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
@@ -272,6 +287,22 @@ int main(int argc, char** argv) {
             step_along_flow[k_bin].push_back(along_flow);
             step_flow_fraction[k_bin].push_back(along_flow / flow.norm());
           }
+          const Eigen::Vector3d Xc_prev = prev_R.transpose() * (truth.X - prev_p);
+          const Eigen::Vector3d turned = drift_state.R.transpose() * prev_R * Xc_prev;
+          if (turned.z() > 0.05) {
+            const Eigen::Vector2d tf = expected - cam.project(turned);
+            if (tf.norm() >= kMinTranslationFlowPx) {
+              if (translation_bins.size() <= k_bin) translation_bins.resize(k_bin + 1);
+              TranslationBin& tb = translation_bins[k_bin];
+              const Eigen::Vector2d err = d - truth.last_d;
+              if (err.norm() > kTranslationOutlierPx) {
+                ++tb.outliers;
+              } else {
+                tb.sums.add(err, tf, cam.project(turned) - truth.last_expected);
+                tb.tf.push_back(tf.norm());
+              }
+            }
+          }
         }
         truth.last_scored = true;
         truth.last_slides = slides;
@@ -282,6 +313,8 @@ int main(int argc, char** argv) {
       }
       b.speed += state.v.norm();
       b.turn += state.omega_cam().norm();
+      prev_R = drift_state.R;
+      prev_p = drift_state.p;
     };
     const es::vio::VioRunResult result = es::vio::run(es::vio::load_run(settings, sequence_dir), options);
 
@@ -382,6 +415,18 @@ int main(int argc, char** argv) {
                 << std::setw(10) << quantile(true_flow[k], 0.5) << std::setw(10) << quantile(step_along_flow[k], 0.5)
                 << std::setw(10) << mean_along << std::setw(10) << quantile(step_flow_fraction[k], 0.5) << std::setw(10)
                 << mean_fraction << std::setw(9) << std::setprecision(2) << 100.0 * lagging / n << " %\n";
+    }
+    std::cout << "  the tracks' gains on the true flow's translational part (the flow less the turn's) and"
+                 " rotational part, fitted together (steps with >= "
+              << kMinTranslationFlowPx << " px of translational flow, errors over " << kTranslationOutlierPx
+              << " px apart), by bin: steps, translational flow median px, translational gain, rotational gain,"
+                 " outliers %\n";
+    for (std::size_t k = 0; k < translation_bins.size(); ++k) {
+      const TranslationBin& tb = translation_bins[k];
+      const Eigen::Vector2d gains = tb.sums.gains();
+      std::cout << std::setprecision(3) << std::setw(8) << k * bin_s << std::setw(8) << tb.sums.steps() << std::setw(10)
+                << quantile(tb.tf, 0.5) << std::setw(10) << gains(0) << std::setw(10) << gains(1) << std::setw(9)
+                << std::setprecision(2) << 100.0 * tb.outliers / std::max(1, tb.sums.steps() + tb.outliers) << " %\n";
     }
     std::cout << "reinitializations " << result.stats.reinitializations << ", initialized at "
               << result.stats.initialized_at_s << " s\n";
