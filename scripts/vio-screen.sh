@@ -3,7 +3,10 @@
 # es-eval (its defaults: SE3 on 3-8 s) on every twin at several draws, then per twin the draws'
 # figures, their medians and the geometric mean of the medians, and per twin the estimate's speed
 # against the truth's over the first 25 s (es-eval --time-bins 5, speed_ratio: the SE3 fit on 3-8 s
-# sits there, and it moves far less from draw to draw than the position does). A draw is the same run with
+# sits there, and it moves far less from draw to draw than the position does), and how far the
+# gyroscope bias of the first second after the initialization is from the twin's (es-vio --states
+# against sim.json's truth.gyr_bias_start: event frames start up to 0.09 rad/s off, which turns the
+# yaw for seconds; DEVELOPERS.md, session 14). A draw is the same run with
 # F_threshold moved by 1 %, which has no meaning of its own: single runs of the estimator on event
 # frames move by ~2x under it, so a setting is judged by the medians, never by one run.
 #   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
@@ -64,8 +67,8 @@ score_one() {
 # One run: es-vio, then es-eval.
 run_one() {
   local s=$1 f=$2 run=$out/$1.$2
-  if ! { "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" --json \
-           > "$run.json" 2> "$run.log" && score_one "$s" "$f"; }; then
+  if ! { "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" \
+           --states "$run.states.csv" --json > "$run.json" 2> "$run.log" && score_one "$s" "$f"; }; then
     echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
   fi
 }
@@ -97,10 +100,23 @@ done
 if ((${#pending[@]})); then
   printf '%s\n' "${pending[@]}" | xargs -P "$jobs" -L 1 bash -c 'run_one "$@"' _
 fi
-python3 - "$out" "$sequences" "$draws" "$frames" "${vio:-}" <<'PY'
-import json, math, statistics, sys
-out, seqs, draws, frames, vio = sys.argv[1], sys.argv[2].split(','), sys.argv[3].split(','), sys.argv[4], sys.argv[5]
-rows, logs, ylogs, slogs = [], [], [], []
+python3 - "$out" "$sequences" "$draws" "$frames" "${vio:-}" "$twins" <<'PY'
+import csv, json, math, statistics, sys
+out, seqs, draws, frames, vio, twins = (sys.argv[1], sys.argv[2].split(','), sys.argv[3].split(','), sys.argv[4],
+                                        sys.argv[5], sys.argv[6])
+rows, logs, ylogs, slogs, blist = [], [], [], [], []
+def initial_bias_off(s, f):
+    # |mean gyroscope bias over the first second of states - the twin's starting bias|, rad/s (None
+    # without states, as for runs made before they were written, or without the twin's truth).
+    try:
+        truth = json.load(open(f'{twins}/{s}/sim.json'))['truth']['gyr_bias_start']
+        states = list(csv.DictReader(open(f'{out}/{s}.{f}.states.csv')))
+        t0 = float(states[0]['t'])
+        first = [r for r in states if float(r['t']) - t0 < 1.0]
+        mean = [sum(float(r[k]) for r in first) / len(first) for k in ('bgx', 'bgy', 'bgz')]
+        return math.sqrt(sum((m - t) ** 2 for m, t in zip(mean, truth)))
+    except (OSError, ValueError, KeyError, IndexError, TypeError):
+        return None
 def early_speed(e):
     # The geometric mean of the 5 s bins' speed ratio over the first 25 s (None for a run scored
     # before the bins existed, or without a bin there).
@@ -108,6 +124,7 @@ def early_speed(e):
     return math.exp(sum(math.log(x) for x in r) / len(r)) if r else None
 for s in seqs:
     pos, yaw, reinit, speed = [], [], [], []
+    bias = [initial_bias_off(s, f) for f in draws]
     for f in draws:
         try:
             e = json.load(open(f'{out}/{s}.{f}.eval.json'))
@@ -127,29 +144,39 @@ for s in seqs:
     known = [x for x in speed if x is not None]
     ms = statistics.median(known) if known else None
     if ms is not None: slogs.append(abs(math.log(ms)))
+    known_bias = [x for x in bias if x is not None]
+    mb = statistics.median(known_bias) if known_bias else None
+    if mb is not None: blist.append(mb)
     rows.append({'sequence': s, 'position_pct': pos, 'yaw_deg_per_m': yaw, 'reinitializations': reinit,
                  'median_position_pct': mp, 'median_yaw_deg_per_m': my, 'speed_ratio_0_25s': speed,
-                 'median_speed_ratio_0_25s': ms})
+                 'median_speed_ratio_0_25s': ms, 'initial_gyro_bias_off_rad_s': bias,
+                 'median_initial_gyro_bias_off_rad_s': mb})
 gm = math.exp(sum(logs) / len(logs)) if all(l < math.inf for l in logs) else math.inf
 gy = math.exp(sum(ylogs) / len(ylogs)) if all(l < math.inf for l in ylogs) else math.inf
 fmt = lambda x: '-' if x is None else ('inf' if x == math.inf else f'{x:.3f}')
 md = [f'# vio-screen: {frames}, draws F_threshold {", ".join(draws)}' + (f', settings {vio}' if vio else ''), '',
-      '| sequence | position % per draw | median | yaw deg/m median | speed 0-25 s median | reinitializations |',
-      '|---|---|---|---|---|---|']
+      '| sequence | position % per draw | median | yaw deg/m median | speed 0-25 s median | gyro bias off, first s, rad/s, median | reinitializations |',
+      '|---|---|---|---|---|---|---|']
+fmt4 = lambda x: '-' if x is None else f'{x:.4f}'
 for r in rows:
     md.append(f"| {r['sequence']} | {' '.join(fmt(p) for p in r['position_pct'])} | {fmt(r['median_position_pct'])} | "
               f"{fmt(r['median_yaw_deg_per_m'])} | {fmt(r['median_speed_ratio_0_25s'])} | "
+              f"{fmt4(r['median_initial_gyro_bias_off_rad_s'])} | "
               f"{' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
 early = sum(slogs) / len(slogs) if slogs else None
+bias_median = statistics.median(blist) if blist else None
 md += ['', f'Geometric mean of the medians: position {fmt(gm)} %, yaw {fmt(gy)} deg/m.',
        f'Speed over the first 25 s (estimate / truth, es-eval --time-bins 5): mean |log| of the medians '
        f'{"-" if early is None else f"{early:.4f}"}.',
+       f'Gyroscope bias over the first second after the initialization, off the twin\'s (es-vio --states, '
+       f'sim.json): median of the medians {fmt4(bias_median)} rad/s, largest '
+       f'{fmt4(max(blist) if blist else None)}.',
        '("-": the run failed or gave no pose in the alignment window; counted as the worst draw.)']
 open(f'{out}/summary.md', 'w').write('\n'.join(md) + '\n')
 json.dump({'frames': frames, 'draws': draws, 'settings': vio, 'sequences': rows,
            'geometric_mean_position_pct': gm if gm < math.inf else None,
            'geometric_mean_yaw_deg_per_m': gy if gy < math.inf else None,
-           'mean_abs_log_speed_ratio_0_25s': early},
+           'mean_abs_log_speed_ratio_0_25s': early, 'median_initial_gyro_bias_off_rad_s': bias_median},
           open(f'{out}/summary.json', 'w'), indent=1)
 print('\n'.join(md))
 PY
