@@ -7,6 +7,8 @@
 // means the tracks tell of a smaller translation than there was (the estimator then reads a
 // smaller scale). Both regressors are fitted together, since in hand-held motion the turn and the
 // translation are correlated (a camera panning across a scene it keeps in view).
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/LU>
 
