@@ -13,6 +13,15 @@ namespace es::accumulator {
 namespace {
 
 using test::ev;
+
+TEST(MeanEventTime, IsTheExactMeanOfTheTimesAndNoneForNoEvents) {
+  // Times near 2^62 ns: a sum of the times themselves would overflow, and doubles would round.
+  const Nanoseconds base = Nanoseconds{1} << 62;
+  const Events events = {ev(base + 1, 0, 0, 1), ev(base + 2, 0, 0, 1), ev(base + 4, 0, 0, 1), ev(base + 9, 0, 0, 1)};
+  EXPECT_EQ(mean_event_time(events.data(), events.data() + events.size(), -1), base + 4);  // 16 / 4
+  EXPECT_EQ(mean_event_time(events.data(), events.data() + 3, -1), base + 2);  // 7 / 3, rounded down
+  EXPECT_EQ(mean_event_time(events.data(), events.data(), -1), -1);
+}
 using test::kMs;
 
 std::vector<Frame> all_frames(FrameGenerator& generator) {

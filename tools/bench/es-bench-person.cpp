@@ -290,7 +290,8 @@ int main(int argc, char** argv) {
           const Eigen::Vector3d Xc_prev = prev_R.transpose() * (truth.X - prev_p);
           const Eigen::Vector3d turned = drift_state.R.transpose() * prev_R * Xc_prev;
           if (turned.z() > 0.05) {
-            const Eigen::Vector2d tf = expected - cam.project(turned);
+            const Eigen::Vector2d turned_px = cam.project(turned);  // where the turn alone puts it
+            const Eigen::Vector2d tf = expected - turned_px;
             if (tf.norm() >= kMinTranslationFlowPx) {
               if (translation_bins.size() <= k_bin) translation_bins.resize(k_bin + 1);
               TranslationBin& tb = translation_bins[k_bin];
@@ -298,7 +299,7 @@ int main(int argc, char** argv) {
               if (err.norm() > kTranslationOutlierPx) {
                 ++tb.outliers;
               } else {
-                tb.sums.add(err, tf, cam.project(turned) - truth.last_expected);
+                tb.sums.add(err, tf, turned_px - truth.last_expected);
                 tb.tf.push_back(tf.norm());
               }
             }

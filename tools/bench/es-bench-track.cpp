@@ -35,6 +35,7 @@
 #include <CLI/CLI.hpp>
 
 #include "bench_quantile.hpp"
+#include "es/accumulator/frame_generator.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
 #include "es/core/paths.hpp"
@@ -61,12 +62,6 @@ struct TrackFigures {
   }
 };
 
-double mean_time_ms(const es::Event* begin, const es::Event* end) {
-  double sum = 0;
-  for (const es::Event* e = begin; e != end; ++e) sum += 1e-6 * static_cast<double>(e->t - begin->t);
-  return 1e-6 * static_cast<double>(begin->t) + sum / static_cast<double>(end - begin);
-}
-
 // The pairs of N-event frames of `events` (time order), tracked with a fresh tracker each; the
 // second frame of a pair holds the newest `shared` events of the first (0: consecutive frames).
 // The first frames are the same whatever `shared` is, so that runs with different shares compare
@@ -85,22 +80,23 @@ TrackFigures track_pairs(const es::Events& events, std::size_t n, std::size_t sh
     ++f.pairs;
     f.frame_ms.push_back(1e-6 * static_cast<double>(a[n - 1].t - a[0].t));
     f.frame_ms.push_back(1e-6 * static_cast<double>(b[n - 1].t - b[0].t));
-    const double content_ms = mean_time_ms(b, b + n) - mean_time_ms(a, a + n);
     std::vector<double> pair_flow;
-    for (const auto& r : tracker.last_klt_records())
-      if (r.found) pair_flow.push_back((r.to - r.from).norm());
-    if (!pair_flow.empty() && content_ms > 0) f.flow_px_per_ms.push_back(es::bench::quantile(pair_flow, 0.5) / content_ms);
     for (const auto& r : tracker.last_klt_records()) {
       ++f.corners;
       if (!r.found) continue;
       ++f.forward;
       f.klt_error.push_back(r.klt_error);
-      f.flow_px.push_back((r.to - r.from).norm());
+      pair_flow.push_back((r.to - r.from).norm());
       if (std::isfinite(r.backward_px)) f.backward_px.push_back(r.backward_px);
       f.pass_check += std::isfinite(r.backward_px) && r.backward_px <= options.flow_back_max_px;
       f.kept += r.kept;
       if (r.kept && std::isfinite(r.backward_px)) f.kept_backward_px.push_back(r.backward_px);
     }
+    // The frames' content times, as es-vio stamps them (accumulator::Frame::content_t).
+    const double content_ms = 1e-6 * static_cast<double>(es::accumulator::mean_event_time(b, b + n, 0) -
+                                                         es::accumulator::mean_event_time(a, a + n, 0));
+    if (!pair_flow.empty() && content_ms > 0) f.flow_px_per_ms.push_back(es::bench::quantile(pair_flow, 0.5) / content_ms);
+    f.flow_px.insert(f.flow_px.end(), pair_flow.begin(), pair_flow.end());
     if (start < step) break;
   }
   return f;

@@ -122,18 +122,13 @@ Nanoseconds FrameGenerator::frame_time(long long k) const {
   return t_start_ + static_cast<Nanoseconds>(std::llround(static_cast<double>(k) * 1e9 / settings_.frame_rate_hz));
 }
 
-namespace {
-
-/// Mean of the events' times, exact in integer nanoseconds (offsets from the first event summed
-/// in 128 bits, so no rounding and no overflow); `none` when there are no events.
-Nanoseconds mean_time(const Event* begin, const Event* end, Nanoseconds none) {
+// Offsets from the first event summed in 128 bits: no rounding and no overflow.
+Nanoseconds mean_event_time(const Event* begin, const Event* end, Nanoseconds none) {
   if (begin == end) return none;
   __int128 sum = 0;
   for (const Event* e = begin; e != end; ++e) sum += e->t - begin->t;
   return begin->t + static_cast<Nanoseconds>(sum / (end - begin));
 }
-
-}  // namespace
 
 void FrameGenerator::set_slice_warp(SliceWarp warp) {
   if (warp && settings_.decay_function != DecayFunction::step)
@@ -176,7 +171,7 @@ bool FrameGenerator::next(Frame& out) {
     return true;
   }
 
-  out.content_t = mean_time(at(slice_begin), at(slice_end), t);
+  out.content_t = mean_event_time(at(slice_begin), at(slice_end), t);
   if (settings_.decay_function == DecayFunction::step) {
     accumulator_.reset();
     if (warp_) {

@@ -118,6 +118,10 @@ class FrameGenerator {
   Nanoseconds previous_content_t_ = 0;
 };
 
+/// Mean of the events' times (Frame::content_t of a slice), exact in integer nanoseconds;
+/// `none` when there are no events.
+Nanoseconds mean_event_time(const Event* begin, const Event* end, Nanoseconds none);
+
 /// Counts over a run of frames, for stats.json and sweep logs.
 struct FrameStatistics {
   std::size_t frames = 0;
