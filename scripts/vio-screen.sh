@@ -105,11 +105,17 @@ import csv, json, math, statistics, sys
 out, seqs, draws, frames, vio, twins = (sys.argv[1], sys.argv[2].split(','), sys.argv[3].split(','), sys.argv[4],
                                         sys.argv[5], sys.argv[6])
 rows, logs, ylogs, slogs, blist = [], [], [], [], []
-def initial_bias_off(s, f):
-    # |mean gyroscope bias over the first second of states - the twin's starting bias|, rad/s (None
-    # without states, as for runs made before they were written, or without the twin's truth).
+def true_gyr_bias(s):
+    # The twin's starting gyroscope bias (sim.json), None without it.
     try:
-        truth = json.load(open(f'{twins}/{s}/sim.json'))['truth']['gyr_bias_start']
+        return json.load(open(f'{twins}/{s}/sim.json'))['truth']['gyr_bias_start']
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+def initial_bias_off(s, f, truth):
+    # |mean gyroscope bias over the first second of states - truth|, rad/s (None without states, as
+    # for runs made before they were written, or without the twin's truth).
+    if truth is None: return None
+    try:
         states = list(csv.DictReader(open(f'{out}/{s}.{f}.states.csv')))
         t0 = float(states[0]['t'])
         first = [r for r in states if float(r['t']) - t0 < 1.0]
@@ -117,6 +123,9 @@ def initial_bias_off(s, f):
         return math.sqrt(sum((m - t) ** 2 for m, t in zip(mean, truth)))
     except (OSError, ValueError, KeyError, IndexError, TypeError):
         return None
+def median_known(values):
+    known = [x for x in values if x is not None]
+    return statistics.median(known) if known else None
 def early_speed(e):
     # The geometric mean of the 5 s bins' speed ratio over the first 25 s (None for a run scored
     # before the bins existed, or without a bin there).
@@ -124,7 +133,8 @@ def early_speed(e):
     return math.exp(sum(math.log(x) for x in r) / len(r)) if r else None
 for s in seqs:
     pos, yaw, reinit, speed = [], [], [], []
-    bias = [initial_bias_off(s, f) for f in draws]
+    truth = true_gyr_bias(s)
+    bias = [initial_bias_off(s, f, truth) for f in draws]
     for f in draws:
         try:
             e = json.load(open(f'{out}/{s}.{f}.eval.json'))
@@ -141,11 +151,8 @@ for s in seqs:
     my = statistics.median([math.inf if y is None else y for y in yaw])
     logs.append(math.log(mp) if 0 < mp < math.inf else math.inf)
     ylogs.append(math.log(my) if 0 < my < math.inf else math.inf)
-    known = [x for x in speed if x is not None]
-    ms = statistics.median(known) if known else None
+    ms, mb = median_known(speed), median_known(bias)
     if ms is not None: slogs.append(abs(math.log(ms)))
-    known_bias = [x for x in bias if x is not None]
-    mb = statistics.median(known_bias) if known_bias else None
     if mb is not None: blist.append(mb)
     rows.append({'sequence': s, 'position_pct': pos, 'yaw_deg_per_m': yaw, 'reinitializations': reinit,
                  'median_position_pct': mp, 'median_yaw_deg_per_m': my, 'speed_ratio_0_25s': speed,
@@ -164,10 +171,10 @@ for r in rows:
               f"{fmt4(r['median_initial_gyro_bias_off_rad_s'])} | "
               f"{' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
 early = sum(slogs) / len(slogs) if slogs else None
-bias_median = statistics.median(blist) if blist else None
+bias_median = median_known(blist)
 md += ['', f'Geometric mean of the medians: position {fmt(gm)} %, yaw {fmt(gy)} deg/m.',
        f'Speed over the first 25 s (estimate / truth, es-eval --time-bins 5): mean |log| of the medians '
-       f'{"-" if early is None else f"{early:.4f}"}.',
+       f'{fmt4(early)}.',
        f'Gyroscope bias over the first second after the initialization, off the twin\'s (es-vio --states, '
        f'sim.json): median of the medians {fmt4(bias_median)} rad/s, largest '
        f'{fmt4(max(blist) if blist else None)}.',
