@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
       j["restarts"] = nlohmann::ordered_json::array();
       for (const auto& r : s.restarts) j["restarts"].push_back({{"t_s", r.t_s}, {"reason", r.reason}});
       j["tracks_lost_per_frame"] = s.tracks_lost_per_frame;
+      j["tracks_lost_per_frame_by_check"] = s.tracks_lost_per_frame_by_check;
       j["stage_ms"] = s.stage_ms;
       std::cout << j.dump(2) << "\n";
     } else {

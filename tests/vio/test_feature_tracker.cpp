@@ -5,6 +5,7 @@
 #include <iostream>
 #include <random>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -283,6 +284,9 @@ TEST(FeatureTracker, FundamentalMatrixRansacRejectsAPatchMovingAgainstTheScene) 
   ASSERT_GT(patch_corners, 8) << "the patch must hold corners for the test to mean anything";
   EXPECT_GT(scene_tracks, 60);
   EXPECT_EQ(patch_tracks, 0);
+  const es::vio::TrackLosses& losses = tracker.losses();
+  EXPECT_GE(losses.epipolar, 8u) << "the patch's tracks end at the epipolar check";
+  EXPECT_NEAR(static_cast<double>(losses.total()), 2 * tracker.lost_per_frame(), 1e-9);
 }
 
 TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
@@ -310,12 +314,19 @@ TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
       ++survived;
       wrong += (f.pixel - before->pixel - Eigen::Vector2d(9.0, -7.0)).norm() > 0.5;
     }
-    return std::make_pair(survived, wrong);
+    // Every track lost has its check, and the two calls' losses add up to lost_per_frame's.
+    const es::vio::TrackLosses& losses = tracker.losses();
+    EXPECT_NEAR(static_cast<double>(losses.total()), 2 * tracker.lost_per_frame(), 1e-9);
+    EXPECT_EQ(static_cast<int>(losses.total()), static_cast<int>(first.features.size()) - survived);
+    return std::make_tuple(survived, wrong, losses.backward);
   };
-  const auto [with_back, wrong_with_back] = survivors(true);
-  const auto [without_back, wrong_without_back] = survivors(false);
+  const auto [with_back, wrong_with_back, backward_with] = survivors(true);
+  const auto [without_back, wrong_without_back, backward_without] = survivors(false);
   EXPECT_LT(with_back, without_back);
   EXPECT_LE(wrong_with_back, wrong_without_back);
+  EXPECT_EQ(backward_without, 0u);
+  EXPECT_GE(static_cast<int>(backward_with), (without_back - with_back) / 2)
+      << "the backward check ends most of the tracks that it costs";
 }
 
 TEST(FeatureTracker, SameFramesGiveBitIdenticalFeatures) {

@@ -50,8 +50,13 @@ int main(int argc, char** argv) {
       sum += ms;
     }
     std::cout << "    " << std::left << std::setw(18) << "total" << std::right << std::setw(8) << sum << "\n";
-    std::cout << "  tracks lost per frame " << s.tracks_lost_per_frame << ", reinitializations " << s.reinitializations
-              << "\n";
+    std::cout << "  tracks lost per frame " << s.tracks_lost_per_frame << " (";
+    const char* separator = "";
+    for (const auto& [check, per_frame] : s.tracks_lost_per_frame_by_check) {
+      std::cout << separator << check << " " << per_frame;
+      separator = ", ";
+    }
+    std::cout << "), reinitializations " << s.reinitializations << "\n";
     for (const std::string& failure : s.failures) std::cout << "    " << failure << "\n";
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);

@@ -84,6 +84,7 @@ struct FeatureTracker::State {
   std::vector<StaticCheck> static_checks;
   std::vector<KltRecord> klt_records;
   std::size_t lost = 0;
+  TrackLosses losses;
   double total_ms = 0;
   std::size_t calls = 0;
 
@@ -261,8 +262,14 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     }
     // Those the turn takes out are not tracked; the backward check runs on those found forward.
     status = predicted_inside;
+    const auto count_zero = [](const std::vector<unsigned char>& v) {
+      return static_cast<std::size_t>(std::count(v.begin(), v.end(), 0));
+    };
+    const std::size_t out_of_view = count_zero(status);
+    s.losses.out_of_view += out_of_view;
     std::vector<float> klt_errors(s.pixels.size(), std::numeric_limits<float>::quiet_NaN());
     track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags, &klt_errors);
+    s.losses.klt += count_zero(status) - out_of_view;
     for (std::size_t i = 0; i < status.size(); ++i) {
       s.klt_records.push_back({s.ids[i], Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y),
                                Eigen::Vector2d(tracked[i].x, tracked[i].y), status[i] != 0, klt_errors[i],
@@ -271,15 +278,26 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     if (options_.flow_back) {
       // The round trip must come home: a point that KLT would track back elsewhere is ambiguous.
       std::vector<cv::Point2f> back = s.pixels;
+      const std::size_t lost_forward = count_zero(status);
       track_points(pyramid, s.previous_pyramid, tracked, back, status,
                    std::min(options_.flow_back_pyramid_levels, options_.pyramid_levels), cv::OPTFLOW_USE_INITIAL_FLOW,
                    nullptr);
+      s.losses.backward += count_zero(status) - lost_forward;  // not found on the way back
       for (std::size_t i = 0; i < status.size(); ++i) {
-        if (status[i]) s.klt_records[i].backward_px = cv::norm(back[i] - s.pixels[i]);
-        status[i] = status[i] && cv::norm(back[i] - s.pixels[i]) <= options_.flow_back_max_px;
+        if (!status[i]) continue;
+        s.klt_records[i].backward_px = cv::norm(back[i] - s.pixels[i]);
+        if (s.klt_records[i].backward_px > options_.flow_back_max_px) {
+          status[i] = 0;
+          ++s.losses.backward;
+        }
       }
     }
-    for (std::size_t i = 0; i < status.size(); ++i) status[i] = status[i] && in_border(tracked[i], image.size(), 1.0f);
+    for (std::size_t i = 0; i < status.size(); ++i) {
+      if (status[i] && !in_border(tracked[i], image.size(), 1.0f)) {
+        status[i] = 0;
+        ++s.losses.border;
+      }
+    }
     if (options_.anchor_refine_max_px > 0 && !repeated) refine_against_anchors(pyramid, tracked, status);
     s.pixels = tracked;
     std::vector<Eigen::Vector2d> previous_normalized = s.normalized;
@@ -290,8 +308,12 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
       s.histories[i].push_back(s.normalized[i]);
       while (s.histories[i].size() > static_cast<std::size_t>(options_.static_check_frames) + 1) s.histories[i].pop_front();
     }
+    std::size_t before = s.ids.size();
     reject_moving_on_their_own(previous_normalized);
+    s.losses.moving += before - s.ids.size();
+    before = s.ids.size();
     reject_with_fundamental_matrix(previous_normalized);
+    s.losses.epipolar += before - s.ids.size();
     const double dt = to_seconds(t - s.previous_t);
     for (std::size_t i = 0; i < s.ids.size(); ++i) {
       s.velocities[i] = (s.normalized[i] - previous_normalized[i]) / dt;
@@ -299,7 +321,9 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     }
   }
 
+  const std::size_t before_spacing = s.ids.size();
   keep_longest_tracks_apart(image.size());
+  s.losses.spacing += before_spacing - s.ids.size();
   s.lost += previous_tracks - s.ids.size();
   add_new_corners(image);
 
@@ -512,6 +536,8 @@ void FeatureTracker::remove_tracks(const std::vector<int>& ids) {
   for (std::size_t i = 0; i < s.ids.size(); ++i) keep[i] = std::find(ids.begin(), ids.end(), s.ids[i]) == ids.end();
   s.keep(keep);
 }
+
+const TrackLosses& FeatureTracker::losses() const { return state_->losses; }
 
 double FeatureTracker::lost_per_frame() const {
   return state_->calls == 0 ? 0.0 : static_cast<double>(state_->lost) / static_cast<double>(state_->calls);

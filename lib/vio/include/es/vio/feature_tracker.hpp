@@ -81,6 +81,19 @@ inline constexpr double kStaticCheckSpeedMargin = 1.5;
 /// `image` (CV_8UC1) with every non-zero pixel that has no non-zero 8-neighbour set to 0.
 cv::Mat remove_isolated_pixels(const cv::Mat& image);
 
+/// Where the tracks of the previous frame ended, summed over the calls of track(): each track that
+/// lost_per_frame counts, under the check that dropped it (in the order they run).
+struct TrackLosses {
+  std::size_t out_of_view = 0;  ///< the predicted place (the turn's, or the IMU's) is outside the image
+  std::size_t klt = 0;          ///< forward KLT found no match
+  std::size_t backward = 0;     ///< backward KLT lost it, or did not come home within flow_back_max_px
+  std::size_t border = 0;       ///< tracked to within a pixel of the border
+  std::size_t moving = 0;       ///< the static-scene check
+  std::size_t epipolar = 0;     ///< the fundamental-matrix RANSAC
+  std::size_t spacing = 0;      ///< within min_dist of a longer track
+  std::size_t total() const { return out_of_view + klt + backward + border + moving + epipolar + spacing; }
+};
+
 class FeatureTracker {
  public:
   FeatureTracker(const PinholeRadtan& camera, const TrackerOptions& options);
@@ -104,6 +117,8 @@ class FeatureTracker {
   double mean_ms() const;
   /// Tracks of the previous frame lost per call (KLT, backward check, border, RANSAC, spacing).
   double lost_per_frame() const;
+  /// The same tracks by the check that ended them, summed over the calls.
+  const TrackLosses& losses() const;
   /// Where, in the last call's image (raw pixels), the tracks lie that the epipolar check dropped,
   /// and those the static-scene check dropped.
   const std::vector<Eigen::Vector2d>& last_epipolar_rejects() const;

@@ -44,6 +44,9 @@ struct VioRunStats {
   };
   std::vector<Restart> restarts;  ///< the same failures, structured
   double tracks_lost_per_frame = 0;  ///< the front end's tracks lost per frame
+  /// The same, by the check that ended them (TrackLosses): out_of_view, klt, backward_check,
+  /// border, static_scene, epipolar, spacing; they sum to tracks_lost_per_frame.
+  std::map<std::string, double> tracks_lost_per_frame_by_check;
   /// Mean CPU ms per frame by stage: event_reading (event frames: the events pulled from the file
   /// as the frames need them), frame_generation (the accumulator), tracking, preintegration,
   /// initialization, triangulation, optimization, marginalization, and other (the rest of cpu_s);
