@@ -10,19 +10,22 @@
 # F_threshold moved by 1 %, which has no meaning of its own: single runs of the estimator on event
 # frames move by ~2x under it, so a setting is judged by the medians, never by one run.
 #   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
-#                         [--draws 0.99,1.00,1.01] [--out DIR] [-j N]
+#                         [--draws 0.99,1.00,1.01] [--out DIR] [--against DIR] [-j N]
 #     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/vio-acceptance.sh --twins)
 #     --vio FILE        estimator settings (VINS names, top level) put under each draw's F_threshold
 #     --frames          events (default) or images
 #     --sequences a,b   default: the 10 of sequences.yaml
 #     --draws a,b,c     F_threshold of each draw (default 0.99,1.00,1.01)
 #     --out DIR         default build/screen; summary.md and summary.json land there
+#     --against DIR     also compare with the screen in DIR (scripts/screen_compare.py: the mean
+#                       over the twins of each twin's mean log error, as a ratio with one standard
+#                       error from the draws' spread); added to summary.md
 # Finished runs are kept: a second call with the same settings and out dir reruns nothing.
 # ES_BUILD_DIR (default build) holds the binaries. Exit 2 on bad arguments, 1 if a run gave no result.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
-twins="" vio="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
+twins="" vio="" against="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
 sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
 fail() { echo "vio-screen.sh: $*" >&2; exit 2; }
 while (($#)); do
@@ -33,6 +36,7 @@ while (($#)); do
     --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
     --draws) draws=${2:?--draws needs F_threshold values}; shift 2 ;;
     --out) out=${2:?--out needs a directory}; shift 2 ;;
+    --against) against=${2:?--against needs a screen directory}; shift 2 ;;
     -j) jobs=${2:?-j needs a number}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) usage >&2; fail "unknown argument '$1'" ;;
@@ -41,6 +45,7 @@ done
 [[ -n $twins ]] || fail "--twins DIR is required"
 [[ $frames == events || $frames == images ]] || fail "--frames: expected events or images, got '$frames'"
 [[ -z $vio || -f $vio ]] || fail "--vio: no file '$vio'"
+[[ -z $against || -f $against/summary.json ]] || fail "--against: no screen summary '$against/summary.json'"
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || fail "-j: expected a positive integer, got '$jobs'"
 build=${ES_BUILD_DIR:-build}
 for tool in es-vio es-eval; do
@@ -187,5 +192,9 @@ json.dump({'frames': frames, 'draws': draws, 'settings': vio, 'sequences': rows,
           open(f'{out}/summary.json', 'w'), indent=1)
 print('\n'.join(md))
 PY
+if [[ -n $against ]]; then
+  comparison=$(python3 scripts/screen_compare.py "$against" "$out")
+  printf '\n%s\n' "$comparison" | tee -a "$out/summary.md"
+fi
 # Exit 1 when a run gave no result (its figures are counted as the worst, and the log says why).
 for s in "${seq_list[@]}"; do for f in "${draw_list[@]}"; do [[ -s $out/$s.$f.eval.json ]] || exit 1; done; done

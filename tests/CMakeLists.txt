@@ -14,3 +14,9 @@ get_property(es_benches DIRECTORY ${PROJECT_SOURCE_DIR}/tools/bench PROPERTY BUI
 add_test(NAME cli_bad_flags_exit_2
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches})
 set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)
+
+# The scripts' own helpers (Python's unittest, the system python3 that CI installs).
+find_program(ES_SCRIPTS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME scripts_screen_compare
+         COMMAND ${ES_SCRIPTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_screen_compare.py)
+set_tests_properties(scripts_screen_compare PROPERTIES LABELS unit)
