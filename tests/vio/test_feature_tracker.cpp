@@ -286,7 +286,9 @@ TEST(FeatureTracker, FundamentalMatrixRansacRejectsAPatchMovingAgainstTheScene) 
   EXPECT_EQ(patch_tracks, 0);
   const es::vio::TrackLosses& losses = tracker.losses();
   EXPECT_GE(losses.epipolar, 8u) << "the patch's tracks end at the epipolar check";
-  EXPECT_NEAR(static_cast<double>(losses.total()), 2 * tracker.lost_per_frame(), 1e-9);
+  std::size_t continued = 0;
+  for (const FeatureObservation& f : second.features) continued += find_id(first, f.id) != nullptr;
+  EXPECT_EQ(losses.total(), first.features.size() - continued) << "every track that ends has its check";
 }
 
 TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
@@ -314,9 +316,8 @@ TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
       ++survived;
       wrong += (f.pixel - before->pixel - Eigen::Vector2d(9.0, -7.0)).norm() > 0.5;
     }
-    // Every track lost has its check, and the two calls' losses add up to lost_per_frame's.
+    // Every track that does not reach the second frame is counted under one check.
     const es::vio::TrackLosses& losses = tracker.losses();
-    EXPECT_NEAR(static_cast<double>(losses.total()), 2 * tracker.lost_per_frame(), 1e-9);
     EXPECT_EQ(static_cast<int>(losses.total()), static_cast<int>(first.features.size()) - survived);
     return std::make_tuple(survived, wrong, losses.backward);
   };

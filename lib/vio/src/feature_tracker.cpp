@@ -83,8 +83,7 @@ struct FeatureTracker::State {
   std::vector<Eigen::Vector2d> static_rejects;
   std::vector<StaticCheck> static_checks;
   std::vector<KltRecord> klt_records;
-  std::size_t lost = 0;
-  TrackLosses losses;
+  TrackLosses losses;  // every track that ends, by the check that ended it
   double total_ms = 0;
   std::size_t calls = 0;
 
@@ -212,7 +211,6 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
 
   std::vector<cv::Mat> pyramid;
   cv::buildOpticalFlowPyramid(image, pyramid, window, options_.pyramid_levels, true);
-  const std::size_t previous_tracks = s.has_previous ? s.ids.size() : 0;
   s.epipolar_rejects.clear();
   s.static_rejects.clear();
   s.static_checks.clear();
@@ -324,7 +322,6 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   const std::size_t before_spacing = s.ids.size();
   keep_longest_tracks_apart(image.size());
   s.losses.spacing += before_spacing - s.ids.size();
-  s.lost += previous_tracks - s.ids.size();
   add_new_corners(image);
 
   FeatureFrame frame;
@@ -540,7 +537,7 @@ void FeatureTracker::remove_tracks(const std::vector<int>& ids) {
 const TrackLosses& FeatureTracker::losses() const { return state_->losses; }
 
 double FeatureTracker::lost_per_frame() const {
-  return state_->calls == 0 ? 0.0 : static_cast<double>(state_->lost) / static_cast<double>(state_->calls);
+  return state_->calls == 0 ? 0.0 : static_cast<double>(state_->losses.total()) / static_cast<double>(state_->calls);
 }
 
 Eigen::Matrix3d gyro_camera_rotation(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1, const Eigen::Vector3d& bg,

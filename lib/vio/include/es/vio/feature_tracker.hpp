@@ -115,9 +115,9 @@ class FeatureTracker {
 
   /// Mean milliseconds per call of track(), for run statistics.
   double mean_ms() const;
-  /// Tracks of the previous frame lost per call (KLT, backward check, border, RANSAC, spacing).
+  /// Tracks of the previous frame lost per call: losses().total() over the calls.
   double lost_per_frame() const;
-  /// The same tracks by the check that ended them, summed over the calls.
+  /// The tracks lost, by the check that ended them, summed over the calls.
   const TrackLosses& losses() const;
   /// Where, in the last call's image (raw pixels), the tracks lie that the epipolar check dropped,
   /// and those the static-scene check dropped.
