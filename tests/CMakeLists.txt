@@ -2,6 +2,10 @@
 add_library(es_test_main STATIC common/test_main.cpp)
 target_link_libraries(es_test_main PUBLIC GTest::gtest)
 
+# The system python3 (where Debian's python3-rosbag lives): tests/io writes bags with it, and the
+# scripts' own helpers run their unittest under it.
+find_program(ES_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+
 foreach(module core io accumulator eval sim realism vio sweep bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
@@ -15,8 +19,7 @@ add_test(NAME cli_bad_flags_exit_2
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches})
 set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)
 
-# The scripts' own helpers (Python's unittest, the system python3 that CI installs).
-find_program(ES_SCRIPTS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# The scripts' own helpers.
 add_test(NAME scripts_screen_compare
-         COMMAND ${ES_SCRIPTS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_screen_compare.py)
+         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_screen_compare.py)
 set_tests_properties(scripts_screen_compare PROPERTIES LABELS unit)

@@ -5,10 +5,9 @@ es_add_test(test_io_sequence
 if(TARGET es-info)
   add_dependencies(test_io_sequence es-info)
 endif()
-# The three forms of a sequence: bags are written at test time by Debian's python3-rosbag (the
-# system python3, where the ROS packages live), zips by libzip.
+# The three forms of a sequence: bags are written at test time by Debian's python3-rosbag (with
+# ES_SYSTEM_PYTHON, tests/CMakeLists.txt), zips by libzip.
 find_library(ES_TEST_ZIP_LIBRARY zip REQUIRED)
-find_program(ES_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 es_add_test(test_io_formats SOURCES test_formats.cpp DEPS es_io es_sim ${ES_TEST_ZIP_LIBRARY})
 target_compile_definitions(test_io_formats PRIVATE ES_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ES_MAKE_BAG="${CMAKE_CURRENT_SOURCE_DIR}/make_bag.py" ES_SYSTEM_PYTHON="${ES_SYSTEM_PYTHON}")
