@@ -3,8 +3,10 @@
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -316,9 +318,15 @@ TEST(FeatureTracker, FlowBackDropsTracksThatDoNotRoundTrip) {
       ++survived;
       wrong += (f.pixel - before->pixel - Eigen::Vector2d(9.0, -7.0)).norm() > 0.5;
     }
-    // Every track that does not reach the second frame is counted under one check.
+    // Every track that does not reach the second frame is counted under one check; per call, by name.
     const es::vio::TrackLosses& losses = tracker.losses();
     EXPECT_EQ(static_cast<int>(losses.total()), static_cast<int>(first.features.size()) - survived);
+    const std::map<std::string, double> per_frame = tracker.lost_per_frame_by_check();
+    EXPECT_EQ(per_frame.size(), 7u);
+    EXPECT_DOUBLE_EQ(per_frame.at("backward_check"), losses.backward / 2.0);
+    double sum = 0;
+    for (const auto& [check, value] : per_frame) sum += value;
+    EXPECT_NEAR(sum, tracker.lost_per_frame(), 1e-12);
     return std::make_tuple(survived, wrong, losses.backward);
   };
   const auto [with_back, wrong_with_back, backward_with] = survivors(true);

@@ -540,6 +540,17 @@ double FeatureTracker::lost_per_frame() const {
   return state_->calls == 0 ? 0.0 : static_cast<double>(state_->losses.total()) / static_cast<double>(state_->calls);
 }
 
+std::map<std::string, double> FeatureTracker::lost_per_frame_by_check() const {
+  const TrackLosses& l = state_->losses;
+  const double calls = state_->calls == 0 ? 1.0 : static_cast<double>(state_->calls);
+  std::map<std::string, double> per_frame;
+  for (const auto& [check, count] :
+       {std::pair<const char*, std::size_t>{"out_of_view", l.out_of_view}, {"klt", l.klt}, {"backward_check", l.backward},
+        {"border", l.border}, {"static_scene", l.moving}, {"epipolar", l.epipolar}, {"spacing", l.spacing}})
+    per_frame[check] = static_cast<double>(count) / calls;
+  return per_frame;
+}
+
 Eigen::Matrix3d gyro_camera_rotation(const ImuSamples& imu, Nanoseconds t0, Nanoseconds t1, const Eigen::Vector3d& bg,
                                      const Eigen::Matrix3d& R_body_cam) {
   if (imu.empty() || t1 <= t0 || imu.front().t > t0 || imu.back().t < t1) return Eigen::Matrix3d::Identity();

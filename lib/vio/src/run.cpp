@@ -187,13 +187,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
   result.stats.failures = estimator.failures();
   for (const Estimator::Restart& r : estimator.restarts()) result.stats.restarts.push_back({to_seconds(r.t), r.reason});
   result.stats.tracks_lost_per_frame = tracker.lost_per_frame();
-  const TrackLosses& losses = tracker.losses();
-  const double calls = result.stats.frames > 0 ? static_cast<double>(result.stats.frames) : 1.0;
-  for (const auto& [check, count] :
-       {std::pair<const char*, std::size_t>{"out_of_view", losses.out_of_view}, {"klt", losses.klt},
-        {"backward_check", losses.backward}, {"border", losses.border}, {"static_scene", losses.moving},
-        {"epipolar", losses.epipolar}, {"spacing", losses.spacing}})
-    result.stats.tracks_lost_per_frame_by_check[check] = static_cast<double>(count) / calls;
+  result.stats.tracks_lost_per_frame_by_check = tracker.lost_per_frame_by_check();
   result.stats.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   result.stats.cpu_s = (thread_cpu_ms() - cpu_start_ms) * 1e-3;
   result.stats.sequence_s = result.stats.frames > 1 ? to_seconds(last_t - first_t) + 1.0 / config.frame_rate_hz : 0;

@@ -7,6 +7,7 @@
 // so that fast turns stay within its reach. Tracks the back end has a depth for may instead start
 // where it predicts them (VINS-Fusion's predictPtsInNextFrame; Estimator::predict_tracks).
 #include <map>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -119,6 +120,9 @@ class FeatureTracker {
   double lost_per_frame() const;
   /// The tracks lost, by the check that ended them, summed over the calls.
   const TrackLosses& losses() const;
+  /// The same per call, by name: out_of_view, klt, backward_check, border, static_scene, epipolar,
+  /// spacing (they sum to lost_per_frame).
+  std::map<std::string, double> lost_per_frame_by_check() const;
   /// Where, in the last call's image (raw pixels), the tracks lie that the epipolar check dropped,
   /// and those the static-scene check dropped.
   const std::vector<Eigen::Vector2d>& last_epipolar_rejects() const;
