@@ -14,8 +14,7 @@ RotationCompensation::RotationCompensation(const PinholeRadtan& camera, const Ei
   bearing_.resize(static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height));
   for (int y = 0; y < camera.height; ++y)
     for (int x = 0; x < camera.width; ++x)
-      bearing_[static_cast<std::size_t>(y) * camera.width + x] =
-          camera.pixel_to_normalized(Eigen::Vector2d(x, y)).homogeneous();
+      bearing_[static_cast<std::size_t>(y) * camera.width + x] = camera.pixel_to_normalized(Eigen::Vector2d(x, y));
 }
 
 void RotationCompensation::warp(const Event* begin, const Event* end, Nanoseconds t_ref, Events& out) {
@@ -48,11 +47,19 @@ void RotationCompensation::warp(const Event* begin, const Event* end, Nanosecond
 
   out.reserve(static_cast<std::size_t>(end - begin));
   std::size_t j = 0;
+  // Events of a slice are scattered over the sensor: the table row of the event kPrefetch ahead
+  // is asked for while this one is warped.
+  constexpr std::ptrdiff_t kPrefetch = 16;
   for (const Event* e = begin; e != end; ++e) {
+    if (end - e > kPrefetch) {
+      const Event* ahead = e + kPrefetch;
+      __builtin_prefetch(&bearing_[static_cast<std::size_t>(ahead->y) * camera_.width + ahead->x]);
+    }
     const Nanoseconds t = e->t + td_;
     while (j + 1 < n && imu_[i0 + j + 1].t <= t) ++j;
     // Within a reading's interval (<= 1 ms, a few mrad) the first-order turn is exact to ~1e-5 rad.
-    const Eigen::Vector3d& f = bearing_[static_cast<std::size_t>(e->y) * camera_.width + e->x];
+    const Eigen::Vector2d& b = bearing_[static_cast<std::size_t>(e->y) * camera_.width + e->x];
+    const Eigen::Vector3d f(b.x(), b.y(), 1.0);
     const Eigen::Vector3d v = R_ref_[j] * (f + to_seconds(t - imu_[i0 + j].t) * rate_[j].cross(f));
     if (v.z() <= 1e-6) continue;
     const Eigen::Vector2d d = camera_.distort(v.head<2>() / v.z());

@@ -30,7 +30,10 @@ class RotationCompensation {
   Eigen::Matrix3d R_cam_body_;
   const ImuSamples& imu_;
   Nanoseconds td_;
-  std::vector<Eigen::Vector3d> bearing_;  ///< per pixel (row-major): its undistorted ray, z = 1
+  /// Per pixel (row-major): its undistorted ray's x and y at z = 1. Two doubles, not three: the
+  /// table (691 KB at 240 x 180) then stays in a 1 MB L2 cache beside the frame, where the lookups
+  /// of scattered events were the warp's main cost (half its time waited on this load).
+  std::vector<Eigen::Vector2d> bearing_;
   /// For the slice being warped, per reading from the last one at or before its first event: the
   /// camera rotation from the reading's time to the camera at t_ref, and its rate in the camera frame.
   std::vector<Eigen::Matrix3d> R_ref_;
