@@ -6,6 +6,9 @@ render cache keys, the targets of issues 5 and 12 and the report). Subcommands:
   key SEQUENCES_YAML CONFIG DURATION ES_SIM   the render cache key of one twin
   blackout CONFIG                       'start end' (s) of the config's first blackout
   report SEQUENCES_YAML OUT_DIR         results.csv, results.json, table.md from OUT_DIR/runs/
+  paper-draws SEQUENCES_YAML SCREEN...  per twin of each scripts/vio-screen.sh directory, how many
+                                        draws meet the event frames' targets (the paper's figures):
+                                        one run of a chaotic estimator is one draw of many
 Needs /usr/bin/python3 with PyYAML (Debian's python3-yaml)."""
 import csv
 import hashlib
@@ -100,6 +103,41 @@ def paper_figures(catalog_file):
     return figures
 
 
+def event_targets(paper_position, paper_yaw):
+    """Issue 12's position and yaw targets for event frames from the paper's figures (None: none)."""
+    return paper_position, None if paper_yaw is None else max(paper_yaw, YAW_FLOOR_DEG_PER_M)
+
+
+def paper_draws(catalog_file, screens):
+    """A markdown table per screen: for each twin the draws whose position, and whose position and
+    yaw, meet event_targets; a draw without a result meets none."""
+    paper = paper_figures(catalog_file)
+    for screen in screens:
+        path = os.path.join(screen, "summary.json")
+        summary = read_json(path)
+        if summary is None:
+            fail(f"{path}: cannot read it as JSON (is {screen} a scripts/vio-screen.sh directory?)")
+        try:
+            rows = [(e["sequence"], list(e["position_pct"]), list(e["yaw_deg_per_m"])) for e in summary["sequences"]]
+        except (TypeError, KeyError):
+            rows = None
+        if rows is None or any(len(position) != len(yaw) for _, position, yaw in rows):
+            fail(f"{path}: expected scripts/vio-screen.sh's summary: sequences, each with position_pct and "
+                 "yaw_deg_per_m lists of one value per draw")
+        print(f"{screen} ({summary.get('frames', '?')}): draws meeting the event frames' targets\n")
+        print("| twin | draws | position | position and yaw | targets pos / yaw |")
+        print("|---|---:|---:|---:|---|")
+        for name, position, yaw in rows:
+            position_target, yaw_target = event_targets(*paper.get(name, (None, None)))
+            if position_target is None:
+                print(f"| {name} | {len(position)} | - | - | no paper figures |")
+                continue
+            meets = [p is not None and p <= position_target for p in position]
+            both = [m and y is not None and y <= yaw_target for m, y in zip(meets, yaw)]
+            print(f"| {name} | {len(position)} | {sum(meets)} | {sum(both)} | {position_target:g} / {yaw_target:g} |")
+        print()
+
+
 def read_json(path):
     try:
         with open(path) as f:
@@ -160,8 +198,7 @@ def run_row(runs, name, frames, paper, events=None):
     paper_position, paper_yaw = paper.get(name, (None, None))
     row["paper_position_pct"], row["paper_yaw_deg_per_m"] = paper_position, paper_yaw
     if frames == "events":
-        position_target = paper_position
-        yaw_target = None if paper_yaw is None else max(paper_yaw, YAW_FLOOR_DEG_PER_M)
+        position_target, yaw_target = event_targets(paper_position, paper_yaw)
     else:
         position_target = (events or {}).get("position_pct")
         yaw_target = (events or {}).get("yaw_deg_per_m")
@@ -304,6 +341,8 @@ def main(argv):
         blackout(args[0])
     elif command == "report" and len(args) == 2:
         report(args[0], args[1])
+    elif command == "paper-draws" and len(args) >= 2:
+        paper_draws(args[0], args[1:])
     else:
         fail(__doc__)
 
