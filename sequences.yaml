@@ -121,10 +121,16 @@ estimator:
   # (session 12), geometric mean of the medians 0.152 -> 0.119 %, 0.028 -> 0.021 deg/m, better on 9
   # of 10. On event frames 0.501 -> 0.492 % and 0.060 -> 0.067 deg/m over five draws
   # (dynamic_translation 1.99 -> 2.72 %): not there. DEVELOPERS.md has the figures.
+  # On images only, VINS-Mono's paper's keyframe rule (keyframe_parallax_derotated): the parallax
+  # that makes a keyframe is measured with the gyroscope's turn between the two frames taken out (its
+  # code compares the raw points). Nine draws of the 10 twins (session 16): position x0.814 +- 0.025
+  # (screen_compare.py), yaw x0.971 +- 0.059; the paper's position met in all 90 runs (dynamic_6dof
+  # 0.569 -> 0.130 %, poster_6dof 0.084 -> 0.142). On event frames x1.069 +- 0.053, yaw x1.22: not
+  # there. DEVELOPERS.md has the figures.
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
            compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}
-  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy}
+  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy, keyframe_parallax_derotated: true}
 
 evaluation:
   align: se3

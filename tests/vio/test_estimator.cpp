@@ -26,6 +26,7 @@ struct RunOutput {
   std::vector<std::string> failures;
   Nanoseconds initialized_at = -1;
   double max_acc_bias = 0;  ///< largest |ba| while initialized
+  int keyframes = 0;
 };
 
 /// What the frames of a gap show: nothing, or the last features before the gap again (a frozen
@@ -56,6 +57,7 @@ RunOutput run(const SyntheticScene& scene, const VioConfig& config, Nanoseconds 
   }
   out.reinitializations = estimator.reinitializations();
   out.failures = estimator.failures();
+  out.keyframes = estimator.keyframes();
   return out;
 }
 
@@ -86,6 +88,26 @@ TEST(Estimator, TracksNoiseFreeSyntheticTracksWithNearZeroError) {
   EXPECT_EQ(out.reinitializations, 0) << (out.failures.empty() ? "" : out.failures.front());
   ASSERT_GT(out.estimated.size(), 60u);
   const auto [max_p, max_r] = max_errors(scene, out.estimated);
+  EXPECT_LT(max_p, 0.02);
+  EXPECT_LT(max_r, 0.01);
+}
+
+// keyframe_parallax_derotated (VINS-Mono's paper's keyframe rule): the scene turns and translates;
+// with the turn taken out of the parallax fewer frames are keyframes, and the tracks are followed
+// as closely.
+TEST(Estimator, ADerotatedParallaxMakesFewerKeyframesOfTheSameMotion) {
+  SceneOptions options;
+  options.duration_s = 4.0;
+  options.num_landmarks = 300;
+  const SyntheticScene scene(options);
+  VioConfig config = config_for(scene);
+  const RunOutput raw = run(scene, config);
+  config.keyframe_parallax_derotated = true;
+  const RunOutput derotated = run(scene, config);
+  ASSERT_GE(derotated.initialized_at, 0) << "never initialized";
+  EXPECT_EQ(derotated.reinitializations, 0) << (derotated.failures.empty() ? "" : derotated.failures.front());
+  EXPECT_LT(derotated.keyframes, raw.keyframes) << "keyframes derotated " << derotated.keyframes << ", raw " << raw.keyframes;
+  const auto [max_p, max_r] = max_errors(scene, derotated.estimated);
   EXPECT_LT(max_p, 0.02);
   EXPECT_LT(max_r, 0.01);
 }

@@ -74,6 +74,43 @@ TEST(FeatureManager, MeanParallaxOverTracksSeenInBothFrames) {
   EXPECT_EQ(count, 0);
 }
 
+// keyframe_parallax_derotated: with the turn between the frames given, a point that moved by the
+// turn alone has no parallax; the identity gives the raw parallax exactly.
+TEST(FeatureManager, MeanParallaxWithTheTurnTakenOut) {
+  // Camera b is camera a turned by 0.05 rad about y: a's bearings f_a seen from b are R_ab^T f_a
+  // (R_ab: b's orientation in a), put back on the normalized plane.
+  const Eigen::Matrix3d R_ab = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const auto seen_from_b = [&](double x, double y) {
+    const Eigen::Vector3d f = R_ab.transpose() * Eigen::Vector3d(x, y, 1.0);
+    return Eigen::Vector2d(f.x() / f.z(), f.y() / f.z());
+  };
+  const Eigen::Vector2d b1 = seen_from_b(0.1, -0.2), b2 = seen_from_b(-0.3, 0.05);
+  FeatureManager m(kRbc, kPbc);
+  m.add_frame(0, frame_of({observation(1, 0.1, -0.2), observation(2, -0.3, 0.05), observation(3, 0.2, 0.2)}));
+  // Track 3 also moves by 0.04 in x beyond the turn.
+  const Eigen::Vector2d b3 = seen_from_b(0.2, 0.2) + Eigen::Vector2d(0.04, 0);
+  m.add_frame(1, frame_of({observation(1, b1.x(), b1.y()), observation(2, b2.x(), b2.y()), observation(3, b3.x(), b3.y())}));
+  int count = 0;
+  const double raw = m.mean_parallax(0, 1, count);
+  EXPECT_EQ(count, 3);
+  EXPECT_GT(raw, 0.03);  // the turn alone moves tracks 1 and 2 by about 0.05 on the normalized plane
+  // Turned back, tracks 1 and 2 are where they were; track 3 keeps (about) its own 0.04, changed
+  // a little by the turn of its displaced bearing.
+  const Eigen::Vector3d f3 = R_ab * b3.homogeneous();
+  const double own = (Eigen::Vector2d(0.2, 0.2) - f3.head<2>() / f3.z()).norm();
+  EXPECT_NEAR(own, 0.04, 0.005);
+  const double derotated = m.mean_parallax(0, 1, count, &R_ab);
+  EXPECT_NEAR(derotated, own / 3, 1e-12);
+  EXPECT_EQ(count, 3);
+  EXPECT_GT(raw, 2 * derotated);
+  const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+  EXPECT_EQ(m.mean_parallax(0, 1, count, &identity), raw);
+  // A turn that takes b's bearings behind camera a leaves them out.
+  const Eigen::Matrix3d behind = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_EQ(m.mean_parallax(0, 1, count, &behind), 0.0);
+  EXPECT_EQ(count, 0);
+}
+
 TEST(FeatureManager, TriangulatesAKnownPointAndHandsItsDepthOnWhenTheAnchorLeaves) {
   const WindowPoses poses = moving_window(5);
   const Eigen::Vector3d world = poses.R[0] * (kRbc * Eigen::Vector3d(0.2, -0.1, 2.0) + kPbc) + poses.P[0];

@@ -49,6 +49,15 @@ TEST(VioConfig, TheFrameKindsMapGoesOverTheBlock) {
   EXPECT_EQ(resolve(catalog(), "shapes_translation", RunOverrides{}).vio.sfm_gyro_bias, for_events);
 }
 
+// The catalog takes VINS-Mono's paper's keyframe rule for images only (session 16's screens).
+TEST(VioConfig, TheKeyframeParallaxIsDerotatedOnImagesOnly) {
+  EXPECT_FALSE(VioConfig{}.keyframe_parallax_derotated);
+  EXPECT_TRUE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").keyframe_parallax_derotated);
+  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").keyframe_parallax_derotated);
+  const YAML::Node off = YAML::Load("{keyframe_parallax_derotated: false}");
+  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", off, "vio.yaml", "images").keyframe_parallax_derotated);
+}
+
 TEST(VioConfig, OverridesReplaceTheDefaults) {
   const YAML::Node overrides =
       YAML::Load("{max_cnt: 150, function_tolerance: 1.0e-6, flow_back: false, td: 0.01, sfm_gyro_bias: false}");

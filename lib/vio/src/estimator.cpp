@@ -167,7 +167,14 @@ bool Estimator::is_keyframe(const FeatureFrame& frame) const {
   if (frames_.size() < 2) return true;
   if (features_.continued(frame) < kMinTrackedForParallax) return true;
   int count = 0;
-  const double parallax = features_.mean_parallax(newest() - 1, newest(), count);
+  // With keyframe_parallax_derotated, the gyroscope's turn over that interval (its pre-integration,
+  // at the bias it was integrated with: 0.01 rad/s off moves a point 0.15 px at 460 over a frame)
+  // is taken out first; without readings over the interval, the raw parallax.
+  const ImuPreintegration* interval = frames_[newest()].preintegration.get();
+  Eigen::Matrix3d R_prev_newest;
+  const bool derotate = config_.keyframe_parallax_derotated && interval && interval->sum_dt > 0;
+  if (derotate) R_prev_newest = R_bc_.transpose() * interval->delta_q.toRotationMatrix() * R_bc_;
+  const double parallax = features_.mean_parallax(newest() - 1, newest(), count, derotate ? &R_prev_newest : nullptr);
   if (count == 0) return true;
   return parallax * kVirtualFocal >= config_.keyframe_parallax;
 }

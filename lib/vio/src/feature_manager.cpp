@@ -6,6 +6,13 @@
 #include <Eigen/SVD>
 
 namespace es::vio {
+namespace {
+
+// A bearing turned to z at or below this (about 90 degrees off the optical axis) has no place on
+// the normalized plane.
+constexpr double kMinTurnedBearingZ = 1e-6;
+
+}  // namespace
 
 void FeatureManager::add_frame(int k, const FeatureFrame& frame) {
   for (const FeatureObservation& f : frame.features) {
@@ -45,7 +52,7 @@ int FeatureManager::continued(const FeatureFrame& frame) const {
   return n;
 }
 
-double FeatureManager::mean_parallax(int a, int b, int& count) const {
+double FeatureManager::mean_parallax(int a, int b, int& count, const Eigen::Matrix3d* R_a_b) const {
   double sum = 0;
   count = 0;
   for (const auto& [id, track] : tracks_) {
@@ -56,7 +63,13 @@ double FeatureManager::mean_parallax(int a, int b, int& count) const {
       if (o.frame == b) ob = &o;
     }
     if (!oa || !ob) continue;
-    sum += (oa->point.head<2>() - ob->point.head<2>()).norm();
+    if (R_a_b) {
+      const Eigen::Vector3d turned = *R_a_b * ob->point;
+      if (turned.z() <= kMinTurnedBearingZ) continue;
+      sum += (oa->point.head<2>() - turned.head<2>() / turned.z()).norm();
+    } else {
+      sum += (oa->point.head<2>() - ob->point.head<2>()).norm();
+    }
     ++count;
   }
   return count == 0 ? 0.0 : sum / count;

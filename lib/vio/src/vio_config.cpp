@@ -14,7 +14,8 @@ const std::set<std::string>& vio_setting_keys() {
       "body_T_cam", "frame_rate_hz", "function_tolerance", "sfm_gyro_bias",
       "klt_window_px", "klt_pyramid_levels", "flow_back_max_px", "quality_level", "block_size", "blur_sigma_px",
       "anchor_refine_max_px", "outlier_reprojection_px", "predict_with_depth",
-      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px", "reprojection_loss", "equalize"};
+      "track_min_observations", "track_start_margin", "compensate_rotation", "pixel_sigma_px", "reprojection_loss", "equalize",
+      "keyframe_parallax_derotated"};
   return keys;
 }
 
@@ -87,6 +88,8 @@ void apply_keys(VioConfig& c, const YAML::Node& map, const std::string& file) {
   c.predict_with_depth = io::yaml_get_or<bool>(file, map, "predict_with_depth", c.predict_with_depth);
   c.compensate_rotation = io::yaml_get_or<bool>(file, map, "compensate_rotation", c.compensate_rotation);
   c.equalize = io::yaml_get_or<bool>(file, map, "equalize", c.equalize);
+  c.keyframe_parallax_derotated =
+      io::yaml_get_or<bool>(file, map, "keyframe_parallax_derotated", c.keyframe_parallax_derotated);
   c.td = io::yaml_get_or<double>(file, map, "td", c.td);
   if (map["reprojection_loss"]) {
     c.reprojection_loss = io::yaml_get<std::string>(file, map, "reprojection_loss");
@@ -163,6 +166,7 @@ YAML::Node to_yaml(const VioConfig& c) {
   n["F_threshold"] = c.F_threshold;
   n["flow_back"] = c.flow_back;
   n["keyframe_parallax"] = c.keyframe_parallax;
+  n["keyframe_parallax_derotated"] = c.keyframe_parallax_derotated;
   n["pixel_sigma_px"] = c.pixel_sigma_px;
   n["max_num_iterations"] = c.max_num_iterations;
   n["function_tolerance"] = c.function_tolerance;

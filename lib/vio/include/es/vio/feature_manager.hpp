@@ -57,8 +57,10 @@ class FeatureManager {
   /// How many of `frame`'s features continue a track.
   int continued(const FeatureFrame& frame) const;
   /// Mean distance on the normalized plane between frames a and b over the tracks seen in both;
-  /// `count` is how many there were (0: the mean is 0).
-  double mean_parallax(int a, int b, int& count) const;
+  /// `count` is how many there were (0: the mean is 0). With `R_a_b` (camera b's orientation in
+  /// camera a) each of b's bearings is turned into camera a first, so that a turn alone gives no
+  /// parallax; a bearing that the turn takes behind camera a is left out.
+  double mean_parallax(int a, int b, int& count, const Eigen::Matrix3d* R_a_b = nullptr) const;
   /// Tracks with an observation in frame k and at least one before it.
   int tracked_in(int k) const;
 

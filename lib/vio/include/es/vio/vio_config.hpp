@@ -21,6 +21,12 @@ struct VioConfig {
   double F_threshold = 1.0;
   bool flow_back = true;
   double keyframe_parallax = 10;
+  /// Whether the keyframe rule's parallax has the gyroscope's turn between the two frames taken out,
+  /// as VINS-Mono's paper describes its keyframe selection ("we use short-term integration of
+  /// gyroscope measurements to compensate rotation when calculating parallax"; its code does not:
+  /// compensatedParallax2 compares the raw points). A turn alone then makes no keyframe, and the
+  /// window spans more of the translation. The catalog sets it for images.
+  bool keyframe_parallax_derotated = false;
   /// The reprojection factors' noise, px of VINS-Mono's 460 px virtual camera: their weight is
   /// 460 / pixel_sigma_px (VINS-Mono's FOCAL_LENGTH / 1.5). Ours as a key, so that event frames,
   /// whose tracks are 4-6x noisier after one frame than image tracks, can weigh less.
