@@ -11,7 +11,7 @@
 # frames move by ~2x under it, so a setting is judged by the medians, never by one run.
 #   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
 #                         [--draws 0.99,1.00,1.01] [--out DIR] [--against DIR] [-j N]
-#     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/vio-acceptance.sh --twins)
+#     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/acceptance.sh --twins)
 #     --vio FILE        estimator settings (VINS names, top level) put under each draw's F_threshold
 #     --frames          events (default) or images
 #     --sequences a,b   default: the 10 of sequences.yaml

@@ -23,6 +23,6 @@ set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)
 add_test(NAME scripts_screen_compare
          COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_screen_compare.py)
 set_tests_properties(scripts_screen_compare PROPERTIES LABELS unit)
-add_test(NAME scripts_vio_acceptance_draws
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_vio_acceptance_draws.py)
-set_tests_properties(scripts_vio_acceptance_draws PROPERTIES LABELS unit)
+add_test(NAME scripts_acceptance_report_draws
+         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_acceptance_report_draws.py)
+set_tests_properties(scripts_acceptance_report_draws PROPERTIES LABELS unit)

@@ -1,7 +1,7 @@
 # The poster_6dof twin with a 2 s blackout of events (seconds 4 to 6): the camera keeps moving and
 # the IMU keeps reporting, but no events arrive, as when a sensor stalls or its USB link drops. It
 # tests issue 5's blackout item: the estimator must report the failure, reinitialize once events
-# return and carry on (tests/vio/test_e2e_blackout.cpp, scripts/vio-acceptance.sh). Everything
+# return and carry on (tests/vio/test_e2e_blackout.cpp, scripts/acceptance.sh). Everything
 # but the blackout is configs/sim/poster_6dof.yaml. Render into a directory named poster_6dof so
 # that es-vio takes the sequence's Table 2 accumulator settings:
 #   es-sim --config configs/sim/poster_6dof_blackout.yaml --out DIR/poster_6dof --duration 9

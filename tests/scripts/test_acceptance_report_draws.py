@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""scripts/vio_acceptance.py paper-draws against counts worked out by hand."""
+"""scripts/acceptance_report.py paper-draws against counts worked out by hand."""
 import json
 import os
 import subprocess
@@ -7,7 +7,7 @@ import sys
 import tempfile
 import unittest
 
-SCRIPT = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts', 'vio_acceptance.py')
+SCRIPT = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts', 'acceptance_report.py')
 
 CATALOG = """sequences:
   a: {table1: {proposed: {position_pct: 0.2, yaw_deg_per_m: 0.02}}}

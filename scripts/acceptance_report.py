@@ -1,12 +1,14 @@
 #!/usr/bin/python3
-"""The Python half of scripts/vio-acceptance.sh (bash runs the tools; this knows the catalog, the
+"""The Python half of scripts/acceptance.sh (bash runs the tools; this knows the catalog, the
 render cache keys, the targets of issues 5 and 12 and the report). Subcommands:
   twins SEQUENCES_YAML [NAME...]        'name config seconds' per twin (all of the catalog's, or
                                         NAME...; seconds: the twin's own duration_s)
   key SEQUENCES_YAML CONFIG DURATION ES_SIM   the render cache key of one twin
   blackout CONFIG                       'start end' (s) of the config's first blackout
   report SEQUENCES_YAML OUT_DIR         results.csv, results.json, table.md from OUT_DIR/runs/
-  paper-draws SEQUENCES_YAML SCREEN...  per twin of each scripts/vio-screen.sh directory, how many
+  publish OUT_DIR REPORT_MD             the dated report: REPORT_MD (the header of
+                                        scripts/report.py, then table.md) and its .json
+  paper-draws SEQUENCES_YAML SCREEN...  per twin of each vio-screen.sh directory, how many
                                         draws meet the event frames' targets (the paper's figures):
                                         one run of a chaotic estimator is one draw of many
 Needs /usr/bin/python3 with PyYAML (Debian's python3-yaml)."""
@@ -18,6 +20,8 @@ import os
 import sys
 
 import yaml
+
+import report as reports  # scripts/report.py: the header every generated report starts with
 
 # The targets, all of them here. Issue 12, on the full-length replay twins, Table 2 settings,
 # es-eval defaults: event frames at most MAX_REINITIALIZATIONS restarts, position at or below the
@@ -33,7 +37,7 @@ STAGES = ("tracking", "preintegration", "optimization", "marginalization")
 
 
 def fail(message):
-    print("vio_acceptance.py: " + message, file=sys.stderr)
+    print("acceptance_report.py: " + message, file=sys.stderr)
     sys.exit(2)
 
 
@@ -116,13 +120,13 @@ def paper_draws(catalog_file, screens):
         path = os.path.join(screen, "summary.json")
         summary = read_json(path)
         if summary is None:
-            fail(f"{path}: cannot read it as JSON (is {screen} a scripts/vio-screen.sh directory?)")
+            fail(f"{path}: cannot read it as JSON (is {screen} a research/screening/vio-screen.sh directory?)")
         try:
             rows = [(e["sequence"], list(e["position_pct"]), list(e["yaw_deg_per_m"])) for e in summary["sequences"]]
         except (TypeError, KeyError):
             rows = None
         if rows is None or any(len(position) != len(yaw) for _, position, yaw in rows):
-            fail(f"{path}: expected scripts/vio-screen.sh's summary: sequences, each with position_pct and "
+            fail(f"{path}: expected research/screening/vio-screen.sh's summary: sequences, each with position_pct and "
                  "yaw_deg_per_m lists of one value per draw")
         print(f"{screen} ({summary.get('frames', '?')}): draws meeting the event frames' targets\n")
         print("| twin | draws | position | position and yaw | targets pos / yaw |")
@@ -265,7 +269,8 @@ def report(catalog_file, out):
     determinism = read_json(os.path.join(runs, "determinism.json"))
     black = blackout_result(runs)
 
-    lines = [f"# VIO acceptance, issues 5 and 12 ({meta.get('revision', '?')}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
+    commit = (meta.get("provenance") or {}).get("commit", "?")
+    lines = [f"# VIO acceptance, issues 5 and 12 ({commit}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
              "", "| twin | frames | pos % | yaw deg/m | paper pos / yaw | reinit | sim3 s | init s | poses | RT x CPU (wall) | ms/frame: track pre opt marg other | verdict |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
@@ -316,6 +321,24 @@ def report(catalog_file, out):
     sys.stdout.write(table)
 
 
+def publish(out, report_md):
+    summary = read_json(os.path.join(out, "results.json"))
+    table = reports.read(os.path.join(out, "table.md"))
+    if not summary or not table:
+        fail(f"{out}: no results.json or table.md (run the report first)")
+    provenance = summary["meta"].get("provenance") or {}
+    lines = reports.header_lines("The estimator's acceptance", provenance)
+    lines += ["es-vio on every twin's event frames (Table 2 settings) and rendered images, scored by es-eval "
+              "(SE3 on 3-8 s; sim3 for the scale), against the paper's proposed column (a reference: see the "
+              "README's known limits), with one twin run twice for bit-identity and the event blackout twin. "
+              "One run per twin is one draw of a chaotic process. The targets are at the top of "
+              "scripts/acceptance_report.py.", ""]
+    lines += ["#" + l if l.startswith("# ") else l for l in table.rstrip().splitlines()]
+    reports.write_atomic(report_md, "\n".join(lines) + "\n")
+    base = report_md[:-3] if report_md.endswith(".md") else report_md
+    reports.write_atomic(base + ".json", json.dumps({"provenance": provenance, **summary}, indent=2) + "\n")
+
+
 def write_csv(f, columns, rows):
     w = csv.DictWriter(f, fieldnames=columns, extrasaction="ignore", lineterminator="\n")
     w.writeheader()
@@ -341,6 +364,8 @@ def main(argv):
         blackout(args[0])
     elif command == "report" and len(args) == 2:
         report(args[0], args[1])
+    elif command == "publish" and len(args) == 2:
+        publish(*args)
     elif command == "paper-draws" and len(args) >= 2:
         paper_draws(args[0], args[1:])
     else:

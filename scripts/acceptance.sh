@@ -3,13 +3,18 @@
 # full length (cached), runs es-vio on event frames (Table 2 settings) and on the rendered images,
 # scores them with es-eval (its defaults: SE3, 3-8 s; sim3 for the scale), checks two runs for
 # bit-identity and runs the event blackout twin. Prints a Markdown table (with the paper's figures
-# and the reinitializations) and writes results.csv, results.json and table.md to the output
-# directory. The targets live at the top of scripts/vio_acceptance.py, the paper's figures in
-# sequences.yaml.
+# and the reinitializations), writes results.csv, results.json and table.md to the output
+# directory, and the dated report (date, command, commit, machine, load) to results/acceptance.md
+# and .json (with that default, it also refreshes the README's results block). The targets live at the top of
+# scripts/acceptance_report.py, the paper's figures in sequences.yaml.
+# Full length it renders 10 twins of 60 s (about 100 s of CPU each, cached) and makes 22 es-vio
+# runs; --duration 20 is a quick look (its figures are not the full-length ones).
 # It measures: it exits 0 when targets fail (the gate is scripts/regression.sh), 1 on a tool error,
 # 2 on bad arguments.
-#   scripts/vio-acceptance.sh [--out DIR] [--duration S] [--sequences a,b] [--twins DIR] [-j N]
-#     --out DIR         results (default $ES_ACCEPTANCE_OUT or BUILD/acceptance)
+#   scripts/acceptance.sh [--out DIR] [--report FILE] [--duration S] [--sequences a,b] [--twins DIR] [-j N]
+#     --out DIR         the runs and tables (default $ES_ACCEPTANCE_OUT or BUILD/acceptance)
+#     --report FILE     the dated report, FILE and FILE's .json (default results/acceptance.md;
+#                       --report none writes none)
 #     --duration S      seconds to render (default: each twin's own duration_s, its full length;
 #                       the blackout twin to 2 s after its blackout, or S if that is longer)
 #     --sequences a,b   some twins only (catalog names; default all 10 of sequences.yaml)
@@ -23,15 +28,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
-die() { echo "vio-acceptance.sh: $*" >&2; exit 2; }
-
-duration="" sequences="" twins_dir="" jobs=1 blackout=1
+source scripts/report_frame.sh
+duration="" sequences="" twins_dir="" jobs=1 blackout=1 report=results/acceptance.md
 build=${ES_BUILD_DIR:-build}
 out=${ES_ACCEPTANCE_OUT:-${build}/acceptance}
 while (($#)); do
   case $1 in
     --out) out=${2:?--out needs a directory}; shift 2 ;;
+    --report) report=${2:?--report needs a file or none}; shift 2 ;;
     --duration) duration=${2:?--duration needs seconds}; shift 2 ;;
     --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
     --twins) twins_dir=${2:?--twins needs a directory}; shift 2 ;;
@@ -47,7 +51,7 @@ done
 [[ -z $twins_dir || -d $twins_dir ]] || die "--twins: '$twins_dir' is not a directory"
 
 py=/usr/bin/python3
-helper=scripts/vio_acceptance.py
+helper=scripts/acceptance_report.py
 catalog=sequences.yaml
 bin=${build}/bin
 if [[ ! -x ${bin}/es-sim || ! -x ${bin}/es-vio || ! -x ${bin}/es-eval ]]; then
@@ -69,7 +73,7 @@ for line in "${twin_lines[@]}"; do
   names+=("${name}")
   config_of[${name}]=${config}
   seconds_of[${name}]=${duration:-${own_seconds}}
-  echo "vio-acceptance: twin ${name} from $(basename "${config}") ($(grep -q 'type: replay' "${config}" && echo replayed || echo analytic) motion, ${seconds_of[${name}]} s)" >&2
+  echo "acceptance: twin ${name} from $(basename "${config}") ($(grep -q 'type: replay' "${config}" && echo replayed || echo analytic) motion, ${seconds_of[${name}]} s)" >&2
 done
 
 # A cached render of CONFIG for SECONDS as directory NAME (so es-vio takes NAME's Table 2
@@ -127,18 +131,18 @@ measure() {
   done
 }
 
-# The revision measured (the tools are those of ${build}, built from it unless rebuilt since).
-revision=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-git diff --quiet HEAD 2>/dev/null || revision="${revision}+changes"
+# What is measured, and where: the commit (the tools are those of ${build}, built from it unless
+# rebuilt since), the machine and its load now.
+provenance=$("${py}" scripts/report.py provenance "${invocation}" "${loadavg}")
 length=${duration:+${duration} s}
 length=${length:-full-length}
-echo "vio-acceptance: ${#names[@]} twins, ${twins_dir:-${length} renders in ${cache}}, -j ${jobs} -> ${out}" >&2
+echo "acceptance: ${#names[@]} twins, ${twins_dir:-${length} renders in ${cache}}, -j ${jobs} -> ${out}" >&2
 for name in "${names[@]}"; do
   if [[ -n ${twins_dir} ]]; then
     seq_dir[${name}]=${twins_dir}/${name}
     [[ -f ${twins_dir}/${name}/groundtruth.txt ]] || die "--twins: no ${twins_dir}/${name}/groundtruth.txt"
   else
-    echo "vio-acceptance: render ${name}" >&2
+    echo "acceptance: render ${name}" >&2
     seq_dir[${name}]=$(render "${config_of[${name}]}" "${name}" "${seconds_of[${name}]}") || exit 1
   fi
 done
@@ -147,13 +151,13 @@ if ((blackout)); then
   read -r blackout_start blackout_end < <("${py}" "${helper}" blackout "${blackout_config}")
   # Long enough for the blackout and 2 s after it, whatever --duration says.
   blackout_seconds=$("${py}" -c "print('%g' % max(float('${duration:-0}'), float('${blackout_end}') + 2.0))")
-  echo "vio-acceptance: render the blackout twin (${blackout_seconds} s)" >&2
+  echo "acceptance: render the blackout twin (${blackout_seconds} s)" >&2
   blackout_dir=$(render "${blackout_config}" poster_6dof "${blackout_seconds}") || exit 1
 fi
 
 for name in "${names[@]}"; do
   for frames in events images; do
-    echo "vio-acceptance: es-vio ${name} ${frames}" >&2
+    echo "acceptance: es-vio ${name} ${frames}" >&2
     spawn measure "${name}.${frames}" "${seq_dir[${name}]}" "${frames}"
   done
 done
@@ -184,10 +188,17 @@ printf '{"sequence": "%s", "identical": %s, "difference": "%s"}\n' "${determinis
   "$([[ -z ${difference} ]] && echo true || echo false)" "${difference}" >"${runs}/determinism.json"
 
 twins_json=$(printf '"%s",' "${names[@]}")
-printf '{"revision": "%s", "duration": "%s", "jobs": %d, "twins": [%s]}\n' "${revision}" \
+printf '{"provenance": %s, "duration": "%s", "jobs": %d, "twins": [%s]}\n' "${provenance}" \
   "${twins_dir:-${length}}" "${jobs}" "${twins_json%,}" >"${out}/meta.json"
 "${py}" "${helper}" report "${catalog}" "${out}"
+if [[ ${report} != none ]]; then
+  mkdir -p "$(dirname "${report}")"
+  "${py}" "${helper}" publish "${out}" "${report}"
+  # The README's results block reads results/: refreshed only when the report is there.
+  [[ ${report} != results/acceptance.md ]] || "${py}" scripts/report.py readme README.md results
+  echo "acceptance: wrote ${report} and ${report%.md}.json" >&2
+fi
 if ((tool_errors)); then
-  echo "vio-acceptance: ${tool_errors} tool error(s); see ${runs}/*.log" >&2
+  echo "acceptance: ${tool_errors} tool error(s); see ${runs}/*.log" >&2
   exit 1
 fi

@@ -1,0 +1,275 @@
+#!/usr/bin/python3
+"""The Python half of scripts/report.sh and scripts/acceptance.sh: the header every generated
+report starts with, the benchmark logs turned into results/benchmarks.md and .json, and the
+README's results block. Subcommands:
+  header TITLE COMMAND LOADAVG            the Markdown header of a report (date, command, commit,
+                                          machine, load at the start)
+  provenance COMMAND LOADAVG              the same as JSON
+  benchmarks LOG_DIR COMMAND LOADAVG OUT  OUT.md and OUT.json from the benches' logs in LOG_DIR
+                                          (KEY.log each, commands.tsv: KEY<tab>command)
+  realism REALISM_MD COMMAND LOADAVG OUT  OUT.md: es-realism's table under the header
+  readme README RESULTS_DIR               rewrites README's block between the results markers
+                                          from RESULTS_DIR/*.json (idempotent)
+Needs /usr/bin/python3 only."""
+import datetime
+import json
+import os
+import re
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
+
+
+def fail(message):
+    print("report.py: " + message, file=sys.stderr)
+    sys.exit(2)
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def commit():
+    try:
+        return subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def provenance(command, loadavg):
+    """What produced a report; the date is SOURCE_DATE_EPOCH's when set (reproducible output)."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    now = (datetime.datetime.fromtimestamp(int(epoch), datetime.timezone.utc) if epoch
+           else datetime.datetime.now(datetime.timezone.utc))
+    return {"date_utc": now.strftime("%Y-%m-%d %H:%M UTC"), "command": command, "commit": commit(),
+            "nproc": os.cpu_count(), "cpu": cpu_model(), "loadavg_at_start": loadavg.strip()}
+
+
+def header_lines(title, p):
+    load = p["loadavg_at_start"].split()
+    load_text = " ".join(load[:3]) if len(load) >= 3 else p["loadavg_at_start"]
+    return [f"# {title}", "",
+            f"- date: {p['date_utc']}",
+            f"- command: `{p['command']}`",
+            f"- commit: `{p['commit']}`",
+            f"- machine: {p['nproc']} cores, {p['cpu']}",
+            f"- load at the start (1, 5, 15 min): {load_text}. Wall times on a loaded machine say more about "
+            "its other jobs than about es; CPU times are the figures to compare, and they too rise with the load.",
+            ""]
+
+
+def write_atomic(path, text):
+    tmp = f"{path}.tmp.{os.getpid()}"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+def read(path):
+    try:
+        with open(path) as f:
+            return f.read()
+    except OSError:
+        return ""
+
+
+def number(text):
+    return float(text) if text not in ("nan", "inf", "-nan") else None
+
+
+# es-bench-io: "<what> <thread> wall S s R M events/s M MB/s | cpu S s R M events/s M MB/s"
+IO_LINE = re.compile(r"^(?P<what>.+?)\s+(?P<thread>yes|no|-)\s+wall\s+(?P<wall_s>[\d.]+) s\s+(?P<wall_meps>[\d.]+) M events/s"
+                     r"\s+[\d.]+ MB/s \| cpu\s+(?P<cpu_s>[\d.]+) s\s+(?P<cpu_meps>[\d.]+) M events/s")
+# es-bench-accumulator: "decay polarity inner [wall] production [wall] frames/s real-timex"
+ACC_LINE = re.compile(r"^(?P<decay>\w+)\s+(?P<polarity>rectify|keep)\s+(?P<inner>[\d.e+]+) \[\s*(?P<inner_wall>[\d.e+]+)\]"
+                      r"\s+(?P<production>[\d.e+]+) \[\s*(?P<production_wall>[\d.e+]+)\]\s+(?P<frames_per_s>[\d.]+)\s+(?P<realtime>[\d.]+)x")
+# es-bench-vio
+VIO_RT = re.compile(r"real-time factor (?P<wall>[\d.]+) \(wall\), (?P<cpu>[\d.]+) \(CPU\)")
+VIO_STAGE = re.compile(r"^\s{4}(?P<stage>\w+)\s+(?P<ms>[\d.]+)$")
+VIO_RSS = re.compile(r"peak RSS (?P<mb>[\d.]+) MB")
+
+
+def parse_io(text):
+    rows = []
+    for line in text.splitlines():
+        m = IO_LINE.match(line)
+        if m:
+            rows.append({"form": m["what"].strip(), "reader_thread": m["thread"],
+                         **{k: number(m[k]) for k in ("wall_s", "wall_meps", "cpu_s", "cpu_meps")}})
+    return rows
+
+
+def parse_accumulator(text):
+    return [{k: (m[k] if k in ("decay", "polarity") else number(m[k])) for k in ACC_LINE.groupindex}
+            for m in map(ACC_LINE.match, text.splitlines()) if m]
+
+
+def parse_sim(text):
+    lines = [l.split() for l in text.splitlines() if l.strip()]
+    if not lines or lines[0][0] != "twin":
+        return []
+    names = lines[0]
+    return [dict(zip(names, [l[0]] + [number(v) for v in l[1:]])) for l in lines[1:] if len(l) == len(names)]
+
+
+def parse_vio(text):
+    m = VIO_RT.search(text)
+    if not m:
+        return None
+    stages = {s["stage"]: number(s["ms"]) for s in map(VIO_STAGE.match, text.splitlines()) if s}
+    rss = VIO_RSS.search(text)
+    return {"realtime_factor_wall": number(m["wall"]), "realtime_factor_cpu": number(m["cpu"]), "ms_per_frame": stages,
+            "peak_rss_mb": number(rss["mb"]) if rss else None}
+
+
+def benchmarks(log_dir, command, loadavg, out):
+    p = provenance(command, loadavg)
+    commands = dict(l.split("\t", 1) for l in read(os.path.join(log_dir, "commands.tsv")).splitlines() if "\t" in l)
+    data = {"provenance": p, "commands": commands,
+            "io": parse_io(read(os.path.join(log_dir, "io.log"))),
+            "accumulator": parse_accumulator(read(os.path.join(log_dir, "accumulator.log"))),
+            "sim": parse_sim(read(os.path.join(log_dir, "sim.log"))), "vio": []}
+    for name in sorted(os.listdir(log_dir)):
+        m = re.match(r"vio\.(?P<twin>.+)\.(?P<frames>events|images)\.log$", name)
+        if m:
+            parsed = parse_vio(read(os.path.join(log_dir, name)))
+            if parsed:
+                data["vio"].append({"twin": m["twin"], "frames": m["frames"], **parsed})
+    lines = header_lines("Benchmarks", p)
+    lines += ["Each section is one program's output, as printed, under the command that ran it "
+              "(tools/bench/; the machine-readable figures are in benchmarks.json).", ""]
+    for key, title in (("io", "Reading events (es-bench-io)"), ("accumulator", "Accumulating (es-bench-accumulator)"),
+                       ("sim", "Rendering twins (es-bench-sim)")):
+        lines += [f"## {title}", "", f"`{commands.get(key, '?')}`", "", "```",
+                  read(os.path.join(log_dir, f"{key}.log")).rstrip(), "```", ""]
+    lines += ["## The estimator (es-bench-vio)", ""]
+    for name in sorted(os.listdir(log_dir)):
+        m = re.match(r"vio\.(?P<twin>.+)\.(?P<frames>events|images)\.log$", name)
+        if m:
+            lines += [f"`{commands.get(name[:-4], '?')}`", "", "```", read(os.path.join(log_dir, name)).rstrip(), "```", ""]
+    write_atomic(out + ".md", "\n".join(lines))
+    write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
+
+
+def realism(realism_md, command, loadavg, out):
+    p = provenance(command, loadavg)
+    body = read(realism_md)
+    if not body:
+        fail(f"{realism_md}: empty or missing")
+    lines = header_lines("Realism: the twins against real DAVIS240C windows", p)
+    lines += ["es-realism renders each twin of configs/realism.yaml over the half second before the end of a real "
+              "event window of the shared data (same recording time) and compares the last 10,000 events of both. "
+              "Ratios are twin / real; the translation windows are held to the target range, the rotation "
+              "recordings have no ground truth here, so their twins move otherwise and carry no target.", ""]
+    # es-realism's own title becomes a section under the report's.
+    for l in body.rstrip().splitlines():
+        m = re.match(r"^### (\S+) ", l)
+        lines.append(re.sub(r"^### ", "## ", l))
+        if m:  # es-realism --out writes one picture per case: the real frame left, the twin's right
+            lines += ["", f"![real (left) and twin (right), {m[1]}](realism/{m[1]}.png)"]
+    write_atomic(out + ".md", "\n".join(lines) + "\n")
+    write_atomic(out + ".provenance.json", json.dumps(p, indent=2) + "\n")
+
+
+def fmt(value, digits=2):
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def readme_block(results):
+    """The README's results table: a few headline figures per report, each linked to its report."""
+    rows = []
+    bench = json.loads(read(os.path.join(results, "benchmarks.json")) or "null")
+    if bench:
+        when = f"{bench['provenance']['date_utc']}, `{bench['provenance']['commit']}`"
+        forms = {r["form"]: r for r in bench["io"]}
+        for form, r in forms.items():
+            if form.startswith("events.txt") or "deflated" in form:
+                rows.append(("reading events", f"{form} ({'reader thread' if r['reader_thread'] == 'yes' else 'one thread'})",
+                             f"{fmt(r['cpu_meps'], 1)} M events/s by CPU, {fmt(r['wall_meps'], 1)} by wall",
+                             "benchmarks.md", when))
+        for r in bench["accumulator"][:1]:
+            rows.append(("accumulating", f"{r['decay']} decay, {r['polarity']}", f"{r['inner']:.3g} events/s by CPU",
+                         "benchmarks.md", when))
+        for r in bench["sim"]:
+            rows.append(("rendering a twin", f"{r['twin']}, {fmt(r.get('seconds'), 0)} s",
+                         f"{fmt(r.get('x_real'), 2)}x real time by CPU, {fmt(r.get('rss_MB'), 0)} MB peak",
+                         "benchmarks.md", when))
+        for r in bench["vio"]:
+            rows.append(("es-vio", f"{r['twin']}, {r['frames']}", f"{fmt(r['realtime_factor_cpu'], 2)}x real time by CPU",
+                         "benchmarks.md", when))
+    real = json.loads(read(os.path.join(results, "realism.json")) or "null")
+    real_p = json.loads(read(os.path.join(results, "realism.provenance.json")) or "null")
+    if real:
+        when = f"{real_p['date_utc']}, `{real_p['commit']}`" if real_p else "-"
+        low, high = real.get("target", [None, None])
+        for case in real.get("cases", []):
+            if case.get("checked"):
+                figures = ", ".join(f"{f['name']} {fmt(f['ratio'])}" for f in case.get("figures", []))
+                verdict = "within" if case.get("pass") else "NOT within"
+                rows.append(("realism", f"{case.get('sample')}, twin / real",
+                             f"{figures}: {verdict} {fmt(low)}-{fmt(high)}", "realism.md", when))
+    acc = json.loads(read(os.path.join(results, "acceptance.json")) or "null")
+    if acc:
+        p = acc.get("provenance", {})
+        when = f"{p.get('date_utc', '-')}, `{p.get('commit', '-')}`"
+        length = acc.get("meta", {}).get("duration", "?")
+        for frames in ("events", "images"):
+            runs = [r for r in acc.get("runs", []) if r.get("frames") == frames and r.get("position_pct") is not None]
+            if runs:
+                met = sum(1 for r in runs if r["position_pct"] <= r["paper_position_pct"])
+                restarts = sum(int(r.get("reinitializations") or 0) for r in runs)
+                rows.append(("acceptance", f"{len(runs)} twins, {frames}, {length}",
+                             f"paper's position met on {met} of {len(runs)}; {restarts} restarts in all",
+                             "acceptance.md", when))
+        rows.append(("acceptance", "all checks", f"{acc.get('passed')} of {acc.get('checks')} passed", "acceptance.md", when))
+    lines = [BEGIN,
+             "<!-- written by scripts/report.sh readme from results/*.json; edit the reports, not this table -->",
+             "| what | measured on | figure | report | when, commit |", "|---|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | [{d}](results/{d}) | {e} |" for a, b, c, d, e in rows]
+    if not rows:
+        lines.append("| (no report yet) | | | | |")
+    lines.append(END)
+    return "\n".join(lines)
+
+
+def readme(readme_path, results):
+    text = read(readme_path)
+    if BEGIN not in text or END not in text:
+        fail(f"{readme_path}: no {BEGIN} ... {END} block")
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    new = head + readme_block(results) + tail
+    if new != text:
+        write_atomic(readme_path, new)
+
+
+def main(argv):
+    if len(argv) < 2:
+        fail(__doc__)
+    command, args = argv[1], argv[2:]
+    if command == "header" and len(args) == 3:
+        print("\n".join(header_lines(args[0], provenance(args[1], args[2]))))
+    elif command == "provenance" and len(args) == 2:
+        print(json.dumps(provenance(args[0], args[1])))
+    elif command == "benchmarks" and len(args) == 4:
+        benchmarks(*args)
+    elif command == "realism" and len(args) == 4:
+        realism(*args)
+    elif command == "readme" and len(args) == 2:
+        readme(*args)
+    else:
+        fail(__doc__)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

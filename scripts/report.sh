@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# Writes the generated reports of results/: figures that change with the code and the machine are
+# measured here, never typed by hand. Each report starts with its date (UTC), this command, the
+# commit (git describe --always --dirty), the machine and its load at the start; each run also
+# refreshes the README's results block (between <!-- results:begin --> and <!-- results:end -->).
+#   scripts/report.sh benchmarks [--full]   es-bench-io, -accumulator, -sim and -vio, a quick setting
+#                                           by default (about two minutes of CPU; --full: the
+#                                           benches' own defaults and 60 s twins, about half an hour)
+#                                           -> results/benchmarks.md, results/benchmarks.json
+#   scripts/report.sh realism               es-realism over configs/realism.yaml (needs ../shared or
+#                                           $ES_SHARED_DIR) -> results/realism.md, .json, realism/*.png
+#   scripts/report.sh readme                only the README's results block, from results/*.json
+# The acceptance writes its own report: scripts/acceptance.sh -> results/acceptance.md.
+# ES_BUILD_DIR (default build) holds the tools (built if missing); ES_RESULTS_DIR (default results)
+# is where reports go; scratch renders go to a temporary directory, removed at the end.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+source scripts/report_frame.sh
+py=/usr/bin/python3
+helper=scripts/report.py
+build=${ES_BUILD_DIR:-build}
+bin=${build}/bin
+results=${ES_RESULTS_DIR:-results}
+
+(($#)) || { usage >&2; exit 2; }
+what=$1
+shift
+full=0
+while (($#)); do
+  case $1 in
+    --full) full=1; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) die "unknown argument '$1' (see --help)" ;;
+  esac
+done
+
+need() {
+  local missing=()
+  for tool in "$@"; do [[ -x ${bin}/${tool} ]] || missing+=("${tool}"); done
+  if ((${#missing[@]})); then
+    cmake -S . -B "${build}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake --build "${build}" -j2 --target "${missing[@]}"
+  fi
+}
+
+work=""
+cleanup() { [[ -z ${work} ]] || rm -rf "${work}"; }
+trap cleanup EXIT
+scratch() { work=$(mktemp -d "${TMPDIR:-/tmp}/es-report.XXXXXX"); }
+
+# Runs a command with its output in LOG_DIR/KEY.log and the command line in LOG_DIR/commands.tsv.
+logged() {
+  local key=$1
+  shift
+  printf '%s\t%s\n' "${key}" "$*" >>"${work}/logs/commands.tsv"
+  echo "report.sh: $*" >&2
+  "$@" >"${work}/logs/${key}.log" 2>&1 || { cat "${work}/logs/${key}.log" >&2; die "'$*' failed"; }
+}
+
+benchmarks() {
+  need es-bench-io es-bench-accumulator es-bench-sim es-bench-vio es-sim es-info
+  scratch
+  mkdir -p "${work}/logs" "${work}/twins"
+  local events=5000000 repeats=1 sim_seconds=5 vio_seconds=10
+  ((full)) && events=30000000 repeats=3 sim_seconds=60 vio_seconds=60
+  # The event cache of these runs is their own, so a user's cache is neither used nor filled.
+  export ES_CACHE_DIR=${work}/cache
+  logged io "${bin}/es-bench-io" --events "${events}" --repeats "${repeats}" --work-dir "${work}/io"
+  logged accumulator "${bin}/es-bench-accumulator" --events "${events}" --repeats "${repeats}"
+  logged sim "${bin}/es-bench-sim" --twins poster_6dof boxes_translation --duration "${sim_seconds}" --dir "${work}"
+  for twin in poster_6dof boxes_translation; do
+    # A directory named after its sequence takes that sequence's Table 2 settings.
+    "${bin}/es-sim" --config "configs/sim/${twin}.yaml" --out "${work}/twins/${twin}" --duration "${vio_seconds}" \
+      >"${work}/logs/render.${twin}" 2>&1 || { cat "${work}/logs/render.${twin}" >&2; die "es-sim ${twin} failed"; }
+    "${bin}/es-info" "${work}/twins/${twin}" >/dev/null  # the binary event cache, as a second run finds it
+    for frames in events images; do
+      logged "vio.${twin}.${frames}" "${bin}/es-bench-vio" "${work}/twins/${twin}" --frames "${frames}"
+    done
+  done
+  mkdir -p "${results}"
+  "${py}" "${helper}" benchmarks "${work}/logs" "${invocation}" "${loadavg}" "${results}/benchmarks"
+  echo "report.sh: wrote ${results}/benchmarks.md and .json" >&2
+}
+
+realism() {
+  need es-realism
+  scratch
+  local dir=${work}/realism
+  mkdir -p "${work}/logs"
+  echo "report.sh: ${bin}/es-realism --out ${dir}" >&2
+  "${bin}/es-realism" --out "${dir}" >"${work}/logs/realism.log" 2>&1 ||
+    { cat "${work}/logs/realism.log" >&2; die "es-realism failed"; }
+  mkdir -p "${results}/realism"
+  cp "${dir}"/*.png "${results}/realism/"
+  cp "${dir}/realism.json" "${results}/realism.json"
+  "${py}" "${helper}" realism "${dir}/realism.md" "${invocation}" "${loadavg}" "${results}/realism"
+  echo "report.sh: wrote ${results}/realism.md, realism.json and realism/*.png" >&2
+}
+
+case ${what} in
+  benchmarks) benchmarks ;;
+  realism) realism ;;
+  readme) ;;
+  -h|--help) usage; exit 0 ;;
+  *) die "unknown report '${what}' (benchmarks, realism, readme)" ;;
+esac
+"${py}" "${helper}" readme README.md "${results}"
