@@ -97,6 +97,7 @@ ACC_LINE = re.compile(r"^(?P<decay>\w+)\s+(?P<polarity>rectify|keep)\s+(?P<inner
 VIO_RT = re.compile(r"real-time factor (?P<wall>[\d.]+) \(wall\), (?P<cpu>[\d.]+) \(CPU\)")
 VIO_STAGE = re.compile(r"^\s{4}(?P<stage>\w+)\s+(?P<ms>[\d.]+)$")
 VIO_RSS = re.compile(r"peak RSS (?P<mb>[\d.]+) MB")
+VIO_SPAN = re.compile(r"sequence (?P<s>[\d.]+) s")
 
 
 def parse_io(text):
@@ -127,8 +128,8 @@ def parse_vio(text):
     if not m:
         return None
     stages = {s["stage"]: number(s["ms"]) for s in map(VIO_STAGE.match, text.splitlines()) if s}
-    rss = VIO_RSS.search(text)
-    return {"realtime_factor_wall": number(m["wall"]), "realtime_factor_cpu": number(m["cpu"]), "ms_per_frame": stages,
+    rss, span = VIO_RSS.search(text), VIO_SPAN.search(text)
+    return {"sequence_s": number(span["s"]) if span else None, "realtime_factor_wall": number(m["wall"]), "realtime_factor_cpu": number(m["cpu"]), "ms_per_frame": stages,
             "peak_rss_mb": number(rss["mb"]) if rss else None}
 
 
@@ -147,7 +148,8 @@ def benchmarks(log_dir, command, loadavg, out):
                 data["vio"].append({"twin": m["twin"], "frames": m["frames"], **parsed})
     lines = header_lines("Benchmarks", p)
     lines += ["Each section is one program's output, as printed, under the command that ran it "
-              "(tools/bench/; the machine-readable figures are in benchmarks.json).", ""]
+              "(tools/bench/; the machine-readable figures are in benchmarks.json); $SCRATCH is the run's temporary "
+              "directory, removed afterwards.", ""]
     for key, title in (("io", "Reading events (es-bench-io)"), ("accumulator", "Accumulating (es-bench-accumulator)"),
                        ("sim", "Rendering twins (es-bench-sim)")):
         lines += [f"## {title}", "", f"`{commands.get(key, '?')}`", "", "```",
@@ -191,12 +193,14 @@ def readme_block(results):
     bench = json.loads(read(os.path.join(results, "benchmarks.json")) or "null")
     if bench:
         when = f"{bench['provenance']['date_utc']}, `{bench['provenance']['commit']}`"
-        forms = {r["form"]: r for r in bench["io"]}
-        for form, r in forms.items():
-            if form.startswith("events.txt") or "deflated" in form:
-                rows.append(("reading events", f"{form} ({'reader thread' if r['reader_thread'] == 'yes' else 'one thread'})",
-                             f"{fmt(r['cpu_meps'], 1)} M events/s by CPU, {fmt(r['wall_meps'], 1)} by wall",
-                             "benchmarks.md", when))
+        # The forms a user reads, each as es reads it by default: a directory's text, a deflated zip
+        # (with its reader thread), a bag, and the binary cache of a second read.
+        headline = ("directory: events.txt stream", "entry (default)", "bag (lz4): /dvs/events stream",
+                    "cache stream (directory, cache hit)")
+        for r in bench["io"]:
+            if any(r["form"].endswith(h) for h in headline) and (r["reader_thread"] != "yes" or "(default)" in r["form"]):
+                form = r["form"].replace(" (default)", "") + (", reader thread" if r["reader_thread"] == "yes" else "")
+                rows.append(("reading events", form, f"{fmt(r['cpu_meps'], 1)} M events/s by CPU", "benchmarks.md", when))
         for r in bench["accumulator"][:1]:
             rows.append(("accumulating", f"{r['decay']} decay, {r['polarity']}", f"{r['inner']:.3g} events/s by CPU",
                          "benchmarks.md", when))
@@ -205,7 +209,8 @@ def readme_block(results):
                          f"{fmt(r.get('x_real'), 2)}x real time by CPU, {fmt(r.get('rss_MB'), 0)} MB peak",
                          "benchmarks.md", when))
         for r in bench["vio"]:
-            rows.append(("es-vio", f"{r['twin']}, {r['frames']}", f"{fmt(r['realtime_factor_cpu'], 2)}x real time by CPU",
+            rows.append(("es-vio", f"{r['twin']} ({fmt(r.get('sequence_s'), 0)} s), {r['frames']}",
+                         f"{fmt(r['realtime_factor_cpu'], 2)}x real time by CPU",
                          "benchmarks.md", when))
     real = json.loads(read(os.path.join(results, "realism.json")) or "null")
     real_p = json.loads(read(os.path.join(results, "realism.provenance.json")) or "null")

@@ -53,7 +53,7 @@ scratch() { work=$(mktemp -d "${TMPDIR:-/tmp}/es-report.XXXXXX"); }
 logged() {
   local key=$1
   shift
-  printf '%s\t%s\n' "${key}" "$*" >>"${work}/logs/commands.tsv"
+  printf '%s\t%s\n' "${key}" "${*//${work}/\$SCRATCH}" >>"${work}/logs/commands.tsv"
   echo "report.sh: $*" >&2
   "$@" >"${work}/logs/${key}.log" 2>&1 || { cat "${work}/logs/${key}.log" >&2; die "'$*' failed"; }
 }
