@@ -172,7 +172,8 @@ def realism(realism_md, command, loadavg, out):
     lines += ["es-realism renders each twin of configs/realism.yaml over the half second before the end of a real "
               "event window of the shared data (same recording time) and compares the last 10,000 events of both. "
               "Ratios are twin / real; the translation windows are held to the target range, the rotation "
-              "recordings have no ground truth here, so their twins move otherwise and carry no target.", ""]
+              "recordings have no ground truth here, so their twins move otherwise and carry no target. "
+              "The pictures' real halves are derived from the ECD (CC BY-NC-SA 3.0).", ""]
     # es-realism's own title becomes a section under the report's.
     for l in body.rstrip().splitlines():
         m = re.match(r"^### (\S+) ", l)
@@ -219,7 +220,7 @@ def readme_block(results):
         low, high = real.get("target", [None, None])
         for case in real.get("cases", []):
             if case.get("checked"):
-                figures = ", ".join(f"{f['name']} {fmt(f['ratio'])}" for f in case.get("figures", []))
+                figures = ", ".join(f"{re.sub(r' [(].*[)]', '', f['name'])} {fmt(f['ratio'])}" for f in case.get("figures", []))
                 verdict = "within" if case.get("pass") else "NOT within"
                 rows.append(("realism", f"{case.get('sample')}, twin / real",
                              f"{figures}: {verdict} {fmt(low)}-{fmt(high)}", "realism.md", when))

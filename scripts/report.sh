@@ -9,6 +9,8 @@
 #                                           -> results/benchmarks.md, results/benchmarks.json
 #   scripts/report.sh realism               es-realism over configs/realism.yaml (needs ../shared or
 #                                           $ES_SHARED_DIR) -> results/realism.md, .json, realism/*.png
+#   scripts/report.sh figures               the README's pictures of one run: es-vio --plot on a 10 s
+#                                           poster_6dof twin -> docs/figures/poster_6dof_{trajectory,errors}.png
 #   scripts/report.sh readme                only the README's results block, from results/*.json
 # The acceptance writes its own report: scripts/acceptance.sh -> results/acceptance.md.
 # ES_BUILD_DIR (default build) holds the tools (built if missing); ES_RESULTS_DIR (default results)
@@ -98,11 +100,27 @@ realism() {
   echo "report.sh: wrote ${results}/realism.md, realism.json and realism/*.png" >&2
 }
 
+figures() {
+  need es-sim es-vio
+  scratch
+  local config=configs/sim/poster_6dof.yaml
+  # The replay twin needs the recording's ground truth; the analytic twin stands in without it.
+  [[ -d ${ES_SHARED_DIR:-../shared} ]] || config=configs/sim/poster_6dof_analytic.yaml
+  echo "report.sh: ${bin}/es-sim --config ${config} --duration 10, then es-vio --plot" >&2
+  "${bin}/es-sim" --config "${config}" --out "${work}/poster_6dof" --duration 10 >"${work}/render.log" 2>&1 ||
+    { cat "${work}/render.log" >&2; die "es-sim failed"; }
+  ES_CACHE_DIR=${work}/cache "${bin}/es-vio" "${work}/poster_6dof" --out "${work}/traj.txt" --plot "${work}/figs" \
+    >/dev/null 2>"${work}/vio.log" || { cat "${work}/vio.log" >&2; die "es-vio failed"; }
+  for figure in trajectory errors; do cp "${work}/figs/${figure}.png" "docs/figures/poster_6dof_${figure}.png"; done
+  echo "report.sh: wrote docs/figures/poster_6dof_trajectory.png and _errors.png" >&2
+}
+
 case ${what} in
   benchmarks) benchmarks ;;
   realism) realism ;;
+  figures) figures ;;
   readme) ;;
   -h|--help) usage; exit 0 ;;
-  *) die "unknown report '${what}' (benchmarks, realism, readme)" ;;
+  *) die "unknown report '${what}' (benchmarks, realism, figures, readme)" ;;
 esac
 "${py}" "${helper}" readme README.md "${results}"
