@@ -38,10 +38,19 @@ def cpu_model():
     return "unknown CPU"
 
 
+# What the reports themselves write: a change there does not change what is measured, so it does
+# not make the commit "dirty" (one report after another would otherwise name the tree dirty).
+GENERATED = ("README.md", "results", "docs")
+
+
 def commit():
+    """git describe --always, and -dirty when a tracked file other than the generated ones differs."""
     try:
-        return subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
-                              text=True, check=True).stdout.strip()
+        name = subprocess.run(["git", "-C", ROOT, "describe", "--always"], capture_output=True, text=True,
+                              check=True).stdout.strip()
+        changed = subprocess.run(["git", "-C", ROOT, "diff", "--quiet", "HEAD", "--", "."] +
+                                 [f":(exclude){g}" for g in GENERATED], capture_output=True)
+        return name + ("-dirty" if changed.returncode else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 
@@ -61,7 +70,8 @@ def header_lines(title, p):
     return [f"# {title}", "",
             f"- date: {p['date_utc']}",
             f"- command: `{p['command']}`",
-            f"- commit: `{p['commit']}`",
+            f"- commit: `{p['commit']}` (git describe; -dirty when a tracked file other than README.md, results/ "
+            "and docs/ differs)",
             f"- machine: {p['nproc']} cores, {p['cpu']}",
             f"- load at the start (1, 5, 15 min): {load_text}. Wall times on a loaded machine say more about "
             "its other jobs than about es; CPU times are the figures to compare, and they too rise with the load.",
