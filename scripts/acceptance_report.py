@@ -333,6 +333,10 @@ def publish(out, report_md):
               "README's known limits), with one twin run twice for bit-identity and the event blackout twin. "
               "One run per twin is one draw of a chaotic process. The targets are at the top of "
               "scripts/acceptance_report.py.", ""]
+    duration = summary["meta"].get("duration", "full-length")
+    if duration.endswith(" s"):  # --duration S; otherwise "full-length" or the --twins directory
+        lines += [f"These runs are {duration} of each twin (`--duration`), not the full-length acceptance: a quick "
+                  "look, whose errors are not comparable with full-length ones.", ""]
     lines += ["#" + l if l.startswith("# ") else l for l in table.rstrip().splitlines()]
     reports.write_atomic(report_md, "\n".join(lines) + "\n")
     base = report_md[:-3] if report_md.endswith(".md") else report_md
