@@ -80,7 +80,7 @@ estimator:
   # off (bas-relief: a short window of a camera sliding past a plane trades rotation for
   # translation, and event tracks are 2-4x noisier than image tracks). Over the 10 full-length
   # twins false gave the smaller error on 7 of 10 on events (shapes_translation 2.83 -> 0.40 %) and
-  # true on 8 of 10 on images (dynamic_translation 3 restarts -> 0): DEVELOPERS.md has the figures.
+  # true on 8 of 10 on images (dynamic_translation 3 restarts -> 0): The commit that set it has the figures (git log -S on the key).
   sfm_gyro_bias: true
   # Ours: the KLT backward check's bound on event frames, px (VINS-Fusion's 0.5 px is set for 752 px
   # images; the DAVIS240C's are 240 px wide). Event tracks are 4-6x further off their true place than
@@ -89,44 +89,44 @@ estimator:
   # error was smaller on 6 of 10 (geometric mean x0.90, x0.87; hdr_poster 5.5 -> 3.1 %; poster_6dof
   # and hdr_boxes worse); on the twins re-rendered with the measured refractory period, the median
   # of three draws per twin gave a geometric mean of 0.636 % against 0.688. Images keep 0.5 (0.25
-  # did not help them). DEVELOPERS.md has the figures.
+  # did not help them). The commit that set it has the figures (git log -S on the key).
   # Ours: event tracks are refined against their first frame's patch where the frame-to-frame
   # place is within 1 px of it (anchor_refine_max_px; frame-to-frame KLT random-walks on event
   # frames: drift against the twins' truth 1.59 -> 1.30 px over all observations, 5.67 -> 4.09 px at
   # 16+ frames; over three draws of the 10 twins the geometric mean of the medians 0.636 -> 0.531 %,
   # better on 6 of 10; 2 px drifts less but one hdr_poster draw did not initialize before 16 s).
-  # DEVELOPERS.md has the figures. Images are not screened with it.
+  # The commit that set it has the figures (git log -S on the key). Images are not screened with it.
   # Ours, on images only: VINS-Fusion's post-solve outlier rejection (outliersRejection) at 5 px (x 460
   # on the normalized plane; VINS-Fusion's is 3). Two screens of three draws of the 10 twins, median
-  # per twin: geometric mean 0.154 -> 0.133 % (session 8) and 0.158 -> 0.132 % (session 9, the twins
+  # per twin: geometric mean 0.154 -> 0.133 % and 0.158 -> 0.132 % (the twins
   # of the new sampler), position better on 7 and 8 of 10, dynamic_translation 0.575 -> 0.209, no
   # restart. On event frames it did not help (0.636 -> 0.607, position better on 4 of 10).
   # VINS-Fusion's predictPtsInNextFrame from the IMU-propagated pose (predict_with_depth) on event
   # frames: over five draws of the 10 twins (F_threshold 0.98-1.02) the geometric mean of the
   # medians 0.593 -> 0.547 %, 0.098 -> 0.082 deg/m, better on 7 of 10 in each, no restart (most of
   # it hdr_poster, 1.02 -> 0.61 %; 0.558 -> 0.540 % without it). Images: no change (0.158 -> 0.156 %,
-  # 5 of 10), so off there. DEVELOPERS.md has the figures of both.
+  # 5 of 10), so off there. The commits that set them have the figures (git log -S on the key).
   # Event frames drawn with the gyroscope's turn taken out of each slice (compensate_rotation, step
   # decay only: with another decay the run takes its frames as they are and says so), blurred by
   # 1 px before corners and KLT, and VINS-Mono's rule for which tracks enter the solve (2
   # observations, a start 2 frames before the window's end). On the twins with the poster at the
-  # real poster's density (session 11), five draws of the 10: geometric mean of the medians 0.540
+  # real poster's density, five draws of the 10: geometric mean of the medians 0.540
   # -> 0.454 %, 0.081 -> 0.062 deg/m, better on 7 of 10, no restart in 100 runs (on the earlier
   # poster twins, whose frames were smeared 4x, 0.547 -> 0.531 and the poster twins doubled).
-  # DEVELOPERS.md has the figures.
+  # The commit that set it has the figures (git log -S on the key).
   # On images only, VINS-Mono's Cauchy loss on the reprojections (reprojection_loss: cauchy), each
   # window's first 5 s after its initialization under Huber: from an initialization the person of
   # dynamic_* has corrupted, Cauchy let the IMU run away with the window (one of three draws of
   # dynamic_translation, 638 %), which the convex start prevents. Five draws of the 10 twins
-  # (session 12), geometric mean of the medians 0.152 -> 0.119 %, 0.028 -> 0.021 deg/m, better on 9
+  #, geometric mean of the medians 0.152 -> 0.119 %, 0.028 -> 0.021 deg/m, better on 9
   # of 10. On event frames 0.501 -> 0.492 % and 0.060 -> 0.067 deg/m over five draws
-  # (dynamic_translation 1.99 -> 2.72 %): not there. DEVELOPERS.md has the figures.
+  # (dynamic_translation 1.99 -> 2.72 %): not there. The commit that set it has the figures (git log -S on the key).
   # On images only, VINS-Mono's paper's keyframe rule (keyframe_parallax_derotated): the parallax
   # that makes a keyframe is measured with the gyroscope's turn between the two frames taken out (its
-  # code compares the raw points). Nine draws of the 10 twins (session 16): position x0.814 +- 0.025
+  # code compares the raw points). Nine draws of the 10 twins: position x0.814 +- 0.025
   # (screen_compare.py), yaw x0.971 +- 0.059; the paper's position met in all 90 runs (dynamic_6dof
   # 0.569 -> 0.130 %, poster_6dof 0.084 -> 0.142). On event frames x1.069 +- 0.053, yaw x1.22: not
-  # there. DEVELOPERS.md has the figures.
+  # there. The commit that set it has the figures (git log -S on the key).
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
            compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}

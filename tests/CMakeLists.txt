@@ -26,3 +26,6 @@ set_tests_properties(scripts_screen_compare PROPERTIES LABELS unit)
 add_test(NAME scripts_acceptance_report_draws
          COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_acceptance_report_draws.py)
 set_tests_properties(scripts_acceptance_report_draws PROPERTIES LABELS unit)
+add_test(NAME scripts_report
+         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.py)
+set_tests_properties(scripts_report PROPERTIES LABELS unit)

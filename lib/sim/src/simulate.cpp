@@ -153,7 +153,7 @@ SimResult simulate(const SimConfig& config, const EventSink& sink) {
           // takes it as rendered (a shorter step never breaks the bound), and the step after it
           // grows from the step taken, whose change it measured. ~40 % fewer steps retried,
           // and at max_log_change 0.6 as close to a 4x finer render as without it at 0.5
-          // (DEVELOPERS.md, "es-sim: the sampling controller").
+          // (DEVELOPERS.md, "The sampling controller").
           std::int64_t kept_slot = -1;
           float kept_value = 0;
           std::uint8_t kept_surface = 0;
