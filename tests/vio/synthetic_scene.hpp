@@ -422,7 +422,7 @@ inline VioConfig config_for(const SyntheticScene& scene) {
   c.body_T_cam = scene.body_T_cam();
   c.estimate_td = false;
   c.td = scene.options().td_s;
-  c.g_norm = scene.options().g_norm;
+  c.imu.g_norm = scene.options().g_norm;
   return c;
 }
 

@@ -102,7 +102,7 @@ TEST(Estimator, ADerotatedParallaxMakesFewerKeyframesOfTheSameMotion) {
   const SyntheticScene scene(options);
   VioConfig config = config_for(scene);
   const RunOutput raw = run(scene, config);
-  config.keyframe_parallax_derotated = true;
+  config.window.keyframe_parallax_derotated = true;
   const RunOutput derotated = run(scene, config);
   ASSERT_GE(derotated.initialized_at, 0) << "never initialized";
   EXPECT_EQ(derotated.reinitializations, 0) << (derotated.failures.empty() ? "" : derotated.failures.front());
@@ -122,7 +122,7 @@ TEST(Estimator, TheCauchyLossWaitsFiveSecondsAfterTheInitialization) {
   const SyntheticScene scene(options);
   for (const std::string loss : {"huber", "cauchy"}) {
     VioConfig config = config_for(scene);
-    config.reprojection_loss = loss;
+    config.window.reprojection_loss = loss;
     Estimator estimator(config);
     std::size_t next_imu = 0;
     Nanoseconds initialized_at = -1;

@@ -28,7 +28,7 @@ Score run_and_score(const SceneOptions& options, const VioConfig& base) {
   VioConfig config = base;
   config.camera = scene.camera();
   config.body_T_cam = scene.body_T_cam();
-  config.g_norm = options.g_norm;
+  config.imu.g_norm = options.g_norm;
   Estimator estimator(config);
   Trajectory estimated, truth;
   std::size_t next_imu = 0;

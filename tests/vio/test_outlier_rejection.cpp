@@ -71,15 +71,15 @@ const Eigen::Vector3d kPointAhead(0.3, -0.2, 2.5);  // in front of every camera 
 
 TEST(OutlierRejection, TheKeyIsReadOffByDefaultOnForImagesAndNeverNegative) {
   const io::Catalog& catalog = io::Catalog::load_default();
-  EXPECT_EQ(VioConfig{}.outlier_reprojection_px, 0.0);
+  EXPECT_EQ(VioConfig{}.window.outlier_reprojection_px, 0.0);
   EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Load("{outlier_reprojection_px: 3}"), "vio.yaml")
-                .outlier_reprojection_px,
+                .window.outlier_reprojection_px,
             3.0);
   EXPECT_THROW(make_vio_config(catalog, "DAVIS240C", YAML::Load("{outlier_reprojection_px: -1}"), "vio.yaml"),
                InputError);
   // The catalog turns it on for images only (sequences.yaml's estimator `images:` map).
-  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "images").outlier_reprojection_px, 5.0);
-  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "events").outlier_reprojection_px, 0.0);
+  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "images").window.outlier_reprojection_px, 5.0);
+  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "events").window.outlier_reprojection_px, 0.0);
 }
 
 TEST(OutlierRejection, TheMeanReprojectionErrorIsTheMeanOffsetOfTheNonAnchorObservations) {
@@ -133,8 +133,8 @@ CorruptedRun run_with_a_corrupted_track() {
   VioConfig config;
   config.camera = scene.camera();
   config.body_T_cam = scene.body_T_cam();
-  config.g_norm = scene.options().g_norm;
-  config.outlier_reprojection_px = 3;
+  config.imu.g_norm = scene.options().g_norm;
+  config.window.outlier_reprojection_px = 3;
   const Nanoseconds t_bad = scene.frames().front().t + from_seconds(2.0);
   CorruptedRun out;
   Estimator estimator(config);

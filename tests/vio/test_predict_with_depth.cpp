@@ -1,4 +1,4 @@
-// VINS-Fusion's predictPtsInNextFrame (VioConfig::predict_with_depth): the estimator's prediction
+// VINS-Fusion's predictPtsInNextFrame (TrackerOptions::predict_with_depth): the estimator's prediction
 // of where each track with a depth is in the next frame, against the synthetic scene's own
 // projection of the true landmark at the true pose; and the tracker taking it as KLT's initial
 // guess (a shift beyond a pyramid-less KLT's reach is found only with it), but not on a repeated
@@ -102,7 +102,7 @@ TEST(PredictWithDepth, NoPredictionWithoutReadingsOverTheInterval) {
 }
 
 TEST(PredictWithDepth, IsASettingOffByDefault) {
-  EXPECT_FALSE(VioConfig{}.predict_with_depth);
+  EXPECT_FALSE(VioConfig{}.tracker.predict_with_depth);
   EXPECT_TRUE(vio_setting_keys().count("predict_with_depth"));
   EXPECT_TRUE(to_yaml(VioConfig{})["predict_with_depth"]);
 }

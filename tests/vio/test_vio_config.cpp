@@ -22,10 +22,10 @@ const io::Catalog& catalog() {
 TEST(VioConfig, DefaultsComeFromTheCatalog) {
   const VioConfig c = make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "");
   const YAML::Node& estimator = catalog().estimator();
-  EXPECT_EQ(c.max_cnt, estimator["max_cnt"].as<int>());
-  EXPECT_EQ(c.max_num_iterations, estimator["max_num_iterations"].as<int>());
-  EXPECT_DOUBLE_EQ(c.function_tolerance, estimator["function_tolerance"].as<double>());
-  EXPECT_DOUBLE_EQ(c.keyframe_parallax, estimator["keyframe_parallax"].as<double>());
+  EXPECT_EQ(c.tracker.max_cnt, estimator["max_cnt"].as<int>());
+  EXPECT_EQ(c.window.max_num_iterations, estimator["max_num_iterations"].as<int>());
+  EXPECT_DOUBLE_EQ(c.window.function_tolerance, estimator["function_tolerance"].as<double>());
+  EXPECT_DOUBLE_EQ(c.window.keyframe_parallax, estimator["keyframe_parallax"].as<double>());
   EXPECT_EQ(c.camera.width, 240);
   EXPECT_EQ(c.camera.height, 180);
 }
@@ -38,41 +38,42 @@ TEST(VioConfig, TheFrameKindsMapGoesOverTheBlock) {
   const bool common = estimator["sfm_gyro_bias"].as<bool>();
   const bool for_events = estimator["events"]["sfm_gyro_bias"].as<bool>();
   ASSERT_NE(common, for_events) << "the test needs the events: map to change sfm_gyro_bias";
-  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").sfm_gyro_bias, for_events);
-  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").sfm_gyro_bias, common);
+  auto sfm_gyro_bias = [](const VioConfig& c) { return c.initialization.sfm.estimate_gyro_bias; };
+  EXPECT_EQ(sfm_gyro_bias(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events")), for_events);
+  EXPECT_EQ(sfm_gyro_bias(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images")), common);
   const YAML::Node overrides = YAML::Load(common ? "{sfm_gyro_bias: true}" : "{sfm_gyro_bias: false}");
-  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml", "events").sfm_gyro_bias, common);
+  EXPECT_EQ(sfm_gyro_bias(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml", "events")), common);
   RunOverrides image_frames;
   image_frames.frames = FrameKind::images;
   const RunSettings images = resolve(catalog(), "shapes_translation", image_frames);
-  EXPECT_EQ(images.vio.sfm_gyro_bias, common);
-  EXPECT_EQ(resolve(catalog(), "shapes_translation", RunOverrides{}).vio.sfm_gyro_bias, for_events);
+  EXPECT_EQ(sfm_gyro_bias(images.vio), common);
+  EXPECT_EQ(sfm_gyro_bias(resolve(catalog(), "shapes_translation", RunOverrides{}).vio), for_events);
 }
 
 // The catalog takes VINS-Mono's paper's keyframe rule for images only (session 16's screens).
 TEST(VioConfig, TheKeyframeParallaxIsDerotatedOnImagesOnly) {
-  EXPECT_FALSE(VioConfig{}.keyframe_parallax_derotated);
-  EXPECT_TRUE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").keyframe_parallax_derotated);
-  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").keyframe_parallax_derotated);
+  EXPECT_FALSE(VioConfig{}.window.keyframe_parallax_derotated);
+  EXPECT_TRUE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").window.keyframe_parallax_derotated);
+  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").window.keyframe_parallax_derotated);
   const YAML::Node off = YAML::Load("{keyframe_parallax_derotated: false}");
-  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", off, "vio.yaml", "images").keyframe_parallax_derotated);
+  EXPECT_FALSE(make_vio_config(catalog(), "DAVIS240C", off, "vio.yaml", "images").window.keyframe_parallax_derotated);
 }
 
 TEST(VioConfig, OverridesReplaceTheDefaults) {
   const YAML::Node overrides =
       YAML::Load("{max_cnt: 150, function_tolerance: 1.0e-6, flow_back: false, td: 0.01, sfm_gyro_bias: false}");
   const VioConfig c = make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml");
-  EXPECT_FALSE(c.sfm_gyro_bias);
-  EXPECT_EQ(c.max_cnt, 150);
-  EXPECT_DOUBLE_EQ(c.function_tolerance, 1e-6);
-  EXPECT_FALSE(c.flow_back);
+  EXPECT_FALSE(c.initialization.sfm.estimate_gyro_bias);
+  EXPECT_EQ(c.tracker.max_cnt, 150);
+  EXPECT_DOUBLE_EQ(c.window.function_tolerance, 1e-6);
+  EXPECT_FALSE(c.tracker.flow_back);
   EXPECT_DOUBLE_EQ(c.td, 0.01);
 }
 
 // The front end's keys reach the tracker as they are given; unset, the tracker keeps its own defaults.
 TEST(VioConfig, TrackerKeysReachTheTracker) {
   const TrackerOptions defaults;
-  const TrackerOptions unset = tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images"));
+  const TrackerOptions unset = make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").tracker;
   EXPECT_EQ(unset.window_px, defaults.window_px);
   EXPECT_EQ(unset.pyramid_levels, defaults.pyramid_levels);
   EXPECT_EQ(unset.block_size, defaults.block_size);
@@ -83,7 +84,7 @@ TEST(VioConfig, TrackerKeysReachTheTracker) {
   const YAML::Node overrides = YAML::Load(
       "{klt_window_px: 15, klt_pyramid_levels: 4, flow_back_max_px: 0.3, quality_level: 0.02, block_size: 5, "
       "blur_sigma_px: 0.8, equalize: true}");
-  const TrackerOptions t = tracker_options_for(make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml"));
+  const TrackerOptions t = make_vio_config(catalog(), "DAVIS240C", overrides, "vio.yaml").tracker;
   EXPECT_EQ(t.window_px, 15);
   EXPECT_EQ(t.pyramid_levels, 4);
   EXPECT_EQ(t.block_size, 5);
@@ -98,9 +99,9 @@ TEST(VioConfig, EventFramesHoldTheirOwnBackwardCheck) {
   const YAML::Node& estimator = catalog().estimator();
   ASSERT_TRUE(estimator["events"]["flow_back_max_px"]) << "the events: map has no flow_back_max_px";
   const double for_events = estimator["events"]["flow_back_max_px"].as<double>();
-  EXPECT_DOUBLE_EQ(tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events")).flow_back_max_px,
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").tracker.flow_back_max_px,
                    for_events);
-  EXPECT_DOUBLE_EQ(tracker_options_for(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images")).flow_back_max_px,
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "images").tracker.flow_back_max_px,
                    TrackerOptions{}.flow_back_max_px);
 }
 
@@ -134,8 +135,9 @@ TEST(VioConfig, NonPositiveToleranceIsAnError) {
 
 // The reprojection weight is 460 / pixel_sigma_px; VINS-Mono's 1.5 unless set, and positive.
 TEST(VioConfig, ThePixelSigmaIsVinsMonosUnlessSetAndPositive) {
-  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").pixel_sigma_px, 1.5);
-  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Load("{pixel_sigma_px: 3}"), "vio.yaml").pixel_sigma_px, 3.0);
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").window.pixel_sigma_px, 1.5);
+  const YAML::Node three = YAML::Load("{pixel_sigma_px: 3}");
+  EXPECT_DOUBLE_EQ(make_vio_config(catalog(), "DAVIS240C", three, "vio.yaml").window.pixel_sigma_px, 3.0);
   const CaughtError e = error_for("{pixel_sigma_px: 0}");
   ASSERT_TRUE(e.thrown) << "no error";
   EXPECT_NE(e.message.find("pixel_sigma_px"), std::string::npos) << e.message;
@@ -144,9 +146,9 @@ TEST(VioConfig, ThePixelSigmaIsVinsMonosUnlessSetAndPositive) {
 
 // Huber unless set; VINS-Mono's Cauchy by name; anything else an error naming the key and the choices.
 TEST(VioConfig, TheReprojectionLossIsHuberOrCauchy) {
-  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").reprojection_loss, "huber");
-  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Load("{reprojection_loss: cauchy}"), "vio.yaml").reprojection_loss,
-            "cauchy");
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", YAML::Node(), "", "events").window.reprojection_loss, "huber");
+  const YAML::Node cauchy = YAML::Load("{reprojection_loss: cauchy}");
+  EXPECT_EQ(make_vio_config(catalog(), "DAVIS240C", cauchy, "vio.yaml").window.reprojection_loss, "cauchy");
   const CaughtError e = error_for("{reprojection_loss: tukey}");
   ASSERT_TRUE(e.thrown) << "no error";
   EXPECT_NE(e.message.find("reprojection_loss"), std::string::npos) << e.message;
@@ -166,8 +168,8 @@ TEST(VioConfig, BadTrackerKeysAreErrors) {
 TEST(VioConfig, TheSolvableTrackRuleKeysAreCheckedAgainstTheWindow) {
   const VioConfig c = make_vio_config(catalog(), "DAVIS240C", YAML::Load("{track_min_observations: 2, track_start_margin: 2}"),
                                       "vio.yaml");
-  EXPECT_EQ(c.track_min_observations, 2);
-  EXPECT_EQ(c.track_start_margin, 2);
+  EXPECT_EQ(c.window.track_min_observations, 2);
+  EXPECT_EQ(c.window.track_start_margin, 2);
   EXPECT_EQ(to_yaml(c)["track_min_observations"].as<int>(), 2);
   for (const char* bad : {"{track_min_observations: 1}", "{track_start_margin: -1}",
                           "{window_size: 6, track_start_margin: 5}"}) {

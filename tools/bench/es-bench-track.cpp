@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
     for (const auto& which : es::realism::selected_cases(cases, only)) {
       const es::vio::RunSettings settings = es::vio::resolve(
           catalog, which.sequence, es::vio::overrides_from_files(es::vio::FrameKind::events, "", vio_file));
-      const es::vio::TrackerOptions options = es::vio::tracker_options_for(settings.vio);
+      const es::vio::TrackerOptions& options = settings.vio.tracker;
       const std::size_t n = static_cast<std::size_t>(settings.accumulator.event_window_size);
       const std::size_t pair_step = step > 0 ? step : std::max<std::size_t>(1, n / 4);
       const auto shared = static_cast<std::size_t>(std::lround(shared_fraction * static_cast<double>(n)));

@@ -137,7 +137,7 @@ void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const 
   const es::vio::VioConfig& vio = input.settings.vio;
   const Eigen::Matrix3d R_b_c = vio.body_T_cam.topLeftCorner<3, 3>();
   const Eigen::Vector3d p_b_c = vio.body_T_cam.topRightCorner<3, 1>();
-  const es::vio::ImuNoiseParams noise{vio.acc_n, vio.gyr_n, vio.acc_w, vio.gyr_w};
+  const es::vio::ImuNoiseParams& noise = vio.imu.noise;
   std::vector<std::unique_ptr<es::vio::ImuPreintegration>> intervals;
   std::vector<es::vio::AlignmentFrame> frames(window.size());
   for (std::size_t k = 0; k < window.size(); ++k) {
@@ -152,7 +152,7 @@ void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const 
         es::vio::preintegrate_between(input.sequence.imu, window[k - 1].t, window[k].t, ba, bg_true, noise)));
     frames[k].preintegration = intervals.back().get();
   }
-  const es::vio::AlignmentResult oracle = es::vio::align_visual_inertial(frames, p_b_c, R_b_c, vio.g_norm);
+  const es::vio::AlignmentResult oracle = es::vio::align_visual_inertial(frames, p_b_c, R_b_c, vio.imu.g_norm);
   if (!oracle.success) {
     std::cout << "alignment of the true poses with this IMU (" << label << "): " << oracle.failure << "\n";
     return;

@@ -17,51 +17,15 @@ namespace es::vio {
 
 namespace {
 
-// VINS-Mono measures parallax and weighs reprojections in pixels of a virtual 460 px camera.
-constexpr double kVirtualFocal = 460.0;
-constexpr int kMinTrackedForParallax = 20;
-constexpr double kMinDepth = FeatureManager::kMinDepth;
-// A frame whose features all stay within kFrozenViewMaxMotionPx of the previous frame while the
-// IMU moved them by more than kFrozenViewMinImuMotionPx (virtual px: normalized plane x 460)
-// repeats the previous image: a moving camera cannot see that. Event frames sliced by number repeat
-// when no events arrive (a blackout). 0.01 px is far below what KLT returns on a moving image (the
-// poster twin's smallest per-frame maximum is ~3.6 px, a repeated frame gives 1e-5 px); 2 px (a
-// turn of 0.25 deg per frame) stays above what a still camera's IMU noise and a gyroscope bias
-// error of 0.1 rad/s predict.
-constexpr double kFrozenViewMaxMotionPx = 0.01;
-constexpr double kFrozenViewMinImuMotionPx = 2.0;
-constexpr int kFrozenViewMinTracks = 10;
-// VINS-Mono's failure thresholds: biases no real IMU has, and jumps between consecutive solves
-// that no hand-held motion makes in a frame period.
-constexpr double kMaxAccBias = 2.5;              // m/s^2
-constexpr double kMaxGyrBias = 1.0;              // rad/s
-constexpr double kMaxPositionJump = 5.0;         // m
-constexpr double kMaxVerticalJump = 1.0;         // m
-constexpr double kMaxRotationJump = 50.0 * M_PI / 180.0;
-// Until a marginalization prior exists nothing but the pre-integrations holds the accelerometer
-// bias, and over a short window it trades freely against the gravity direction: with noisy tracks
-// the first solves after initialization then push it to metres per second squared. A weak prior
-// (zero mean; real IMUs stay well inside this) keeps it plausible; marginalization carries it on.
-constexpr double kAccBiasPriorSigma = 0.2;  // m/s^2
-// After a failed initialization the next attempt waits this long (frame time): the window changes
-// little from one frame to the next, and an attempt costs a bundle adjustment (VINS-Mono: 0.1 s).
-constexpr Nanoseconds kInitializationRetryPeriod = 100'000'000;
-
 // The reprojection factors' robust loss, at 1 unit (pixel_sigma_px): Cauchy or Huber.
 std::unique_ptr<ceres::LossFunction> make_reprojection_loss(bool cauchy) {
   if (cauchy) return std::make_unique<ceres::CauchyLoss>(1.0);
   return std::make_unique<ceres::HuberLoss>(1.0);
 }
-// reprojection_loss: cauchy solves each initialized window under Huber for its first
-// kConvexPhase. A redescending loss needs a starting point near the truth (graduated
-// non-convexity): from an initialization the moving person has corrupted, Cauchy weighs every
-// far-off track down and the IMU runs away with the window, where Huber, convex, pulls the state
-// back within 3-4 s (DEVELOPERS.md, "VINS-Mono's Cauchy loss").
-constexpr Nanoseconds kConvexPhase = 5'000'000'000;
-
-ceres::NormalPrior* make_acc_bias_prior() {
+// WindowOptions::acc_bias_prior_sigma's prior on the oldest frame's accelerometer bias.
+ceres::NormalPrior* make_acc_bias_prior(double sigma) {
   ceres::Matrix A = ceres::Matrix::Zero(3, kSpeedBiasSize);
-  A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / kAccBiasPriorSigma;
+  A.block<3, 3>(0, 3) = Eigen::Matrix3d::Identity() / sigma;
   return new ceres::NormalPrior(A, ceres::Vector::Zero(kSpeedBiasSize));
 }
 
@@ -72,23 +36,19 @@ Estimator::Estimator(const VioConfig& config)
       // An orthonormal extrinsic rotation: the catalog has 8 digits.
       R_bc_(Eigen::Quaterniond(Eigen::Matrix3d(config.body_T_cam.topLeftCorner<3, 3>())).normalized().toRotationMatrix()),
       p_bc_(config.body_T_cam.topRightCorner<3, 1>()),
-      g_world_(0, 0, -config.g_norm),
-      features_(R_bc_, p_bc_,
-                {static_cast<std::size_t>(config.track_min_observations), config.window_size - config.track_start_margin}),
-      pose_(config.window_size + 1),
-      speed_bias_(config.window_size + 1) {
-  noise_.acc_n = config.acc_n;
-  noise_.gyr_n = config.gyr_n;
-  noise_.acc_w = config.acc_w;
-  noise_.gyr_w = config.gyr_w;
+      g_world_(0, 0, -config.imu.g_norm),
+      features_(R_bc_, p_bc_, config.window.solvable_track_rule()),
+      pose_(config.window.window_size + 1),
+      speed_bias_(config.window.window_size + 1) {
   td_[0] = config.td;
   for (auto& p : pose_) p = {0, 0, 0, 0, 0, 0, 1};
   for (auto& sb : speed_bias_) sb.fill(0);
-  frames_.reserve(config.window_size + 2);
+  frames_.reserve(config.window.window_size + 2);
 }
 
 bool Estimator::cauchy_active() const {
-  return initialized_ && config_.reprojection_loss == "cauchy" && newest_t_ - initialized_at_t_ >= kConvexPhase;
+  return initialized_ && config_.window.reprojection_loss == "cauchy" &&
+         newest_t_ - initialized_at_t_ >= config_.window.cauchy_convex_phase;
 }
 
 Eigen::Matrix3d Estimator::R(int k) const {
@@ -119,7 +79,7 @@ std::vector<TrackPrediction> Estimator::predict_tracks(const ImuSamples& imu, Na
   if (imu.empty() || t_imu <= t0 || imu.front().t > t0 || imu.back().t < t_imu) return out;
   const int k = newest();
   const Eigen::Vector3d ba(speed_bias_[k].data() + 3), bg(speed_bias_[k].data() + 6);
-  const ImuPreintegration interval = preintegrate_between(imu, t0, t_imu, ba, bg, noise_);
+  const ImuPreintegration interval = preintegrate_between(imu, t0, t_imu, ba, bg, config_.imu.noise);
   const ImuPreintegration::Prediction next = predict_from(k, interval);
   if (!next.q.coeffs().allFinite() || !next.p.allFinite()) return out;
   const Eigen::Matrix3d R_next = next.q.toRotationMatrix();
@@ -155,7 +115,7 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
   }
   const Eigen::Vector3d ba = frames_.empty() ? continuation_->from.ba : acc_bias();
   const Eigen::Vector3d bg = frames_.empty() ? continuation_->from.bg : gyr_bias();
-  auto pre = std::make_unique<ImuPreintegration>(last_imu_.acc, last_imu_.gyr, ba, bg, noise_);
+  auto pre = std::make_unique<ImuPreintegration>(last_imu_.acc, last_imu_.gyr, ba, bg, config_.imu.noise);
   push_readings(*pre, last_imu_.t, imu_.begin(), imu_.begin() + static_cast<long>(used), end);
   last_imu_ = end;
   imu_.erase(imu_.begin(), imu_.begin() + static_cast<long>(used));
@@ -165,18 +125,18 @@ std::unique_ptr<ImuPreintegration> Estimator::integrate_to(Nanoseconds t_imu) {
 bool Estimator::is_keyframe(const FeatureFrame& frame) const {
   // Average parallax between the two previous frames over features that the new frame keeps.
   if (frames_.size() < 2) return true;
-  if (features_.continued(frame) < kMinTrackedForParallax) return true;
+  if (features_.continued(frame) < config_.window.keyframe_min_tracks) return true;
   int count = 0;
   // With keyframe_parallax_derotated, the gyroscope's turn over that interval (its pre-integration,
   // at the bias it was integrated with: 0.01 rad/s off moves a point 0.15 px at 460 over a frame)
   // is taken out first; without readings over the interval, the raw parallax.
   const ImuPreintegration* interval = frames_[newest()].preintegration.get();
   Eigen::Matrix3d R_prev_newest;
-  const bool derotate = config_.keyframe_parallax_derotated && interval && interval->sum_dt > 0;
+  const bool derotate = config_.window.keyframe_parallax_derotated && interval && interval->sum_dt > 0;
   if (derotate) R_prev_newest = R_bc_.transpose() * interval->delta_q.toRotationMatrix() * R_bc_;
   const double parallax = features_.mean_parallax(newest() - 1, newest(), count, derotate ? &R_prev_newest : nullptr);
   if (count == 0) return true;
-  return parallax * kVirtualFocal >= config_.keyframe_parallax;
+  return parallax * kVirtualFocalPx >= config_.window.keyframe_parallax;
 }
 
 void Estimator::add_features(const FeatureFrame& frame) {
@@ -214,7 +174,7 @@ void Estimator::add_features(const FeatureFrame& frame) {
   if (keyframe_of_previous) ++keyframes_;
 
   if (!initialized_) {
-    if (k == config_.window_size) {
+    if (k == config_.window.window_size) {
       if (initialize()) {
         initialized_ = true;
         initialized_at_t_ = newest_t_;
@@ -246,21 +206,23 @@ void Estimator::add_features(const FeatureFrame& frame) {
   optimize();
   // VINS-Fusion's outliersRejection: a track the solve cannot bring within the threshold on average
   // is a bad track (an event track drifts with its age), not noise for the loss to absorb.
-  if (config_.outlier_reprojection_px > 0)
-    removed_outliers_ = features_.remove_outliers(window_poses(), config_.outlier_reprojection_px / kVirtualFocal);
+  if (config_.window.outlier_reprojection_px > 0)
+    removed_outliers_ =
+        features_.remove_outliers(window_poses(), config_.window.outlier_reprojection_px / kVirtualFocalPx);
   std::string reason;
   if (detect_failure(reason)) {
     reset(reason, frame.t);
     return;
   }
   remember_good_state();
-  if (k == config_.window_size) marginalize_and_slide(keyframe_of_previous);
+  if (k == config_.window.window_size) marginalize_and_slide(keyframe_of_previous);
 }
 
 bool Estimator::initialize() {
   // A failed attempt is not repeated on every frame: the window changes little in a frame period.
   const Nanoseconds t = frames_.back().features.t;
-  if (timing_.initialization_attempts > 0 && t - last_initialization_attempt_t_ < kInitializationRetryPeriod) return false;
+  if (timing_.initialization_attempts > 0 && t - last_initialization_attempt_t_ < config_.initialization.retry_period)
+    return false;
   last_initialization_attempt_t_ = t;
   StageClock clock(timing_.initialization_ms);
   ++timing_.initialization_attempts;
@@ -279,9 +241,7 @@ bool Estimator::initialize() {
       frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), linearized_bg);
   std::vector<FeatureFrame> window;
   for (const Frame& f : frames_) window.push_back(f.features);
-  SfmOptions sfm_options;
-  sfm_options.estimate_gyro_bias = config_.sfm_gyro_bias;
-  const SfmResult sfm = solve_initial_sfm(window, sfm_options, gyro_intervals());
+  const SfmResult sfm = solve_initial_sfm(window, config_.initialization.sfm, gyro_intervals());
   if (!sfm.success) {
     init_failure_ = "structure from motion: " + sfm.failure;
     return false;
@@ -296,7 +256,7 @@ bool Estimator::initialize() {
   }
   const Eigen::Vector3d bg = linearized_bg + sfm.gyro_bias_correction;
   for (std::size_t k = 1; k < frames_.size(); ++k) frames_[k].preintegration->repropagate(Eigen::Vector3d::Zero(), bg);
-  const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.g_norm);
+  const AlignmentResult result = align_visual_inertial(align, p_bc_, R_bc_, config_.imu.g_norm);
   if (!result.success) {
     init_failure_ = "visual-inertial alignment: " + result.failure;
     return false;
@@ -365,7 +325,8 @@ void Estimator::update_factor_cache() {
         entry.factors.push_back(std::move(previous[c]));
         next = c + 1;
       } else {
-        entry.factors.push_back(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_, kVirtualFocal / config_.pixel_sigma_px));
+        entry.factors.push_back(std::make_unique<ReprojectionFactor>(oa, ob, R_bc_, p_bc_,
+                                                                     kVirtualFocalPx / config_.window.pixel_sigma_px));
       }
     }
     cache.push_back(std::move(entry));
@@ -376,11 +337,14 @@ void Estimator::update_factor_cache() {
 void Estimator::optimize() {
   StageClock clock(timing_.optimization_ms);
   // Pre-integrations far from the current bias estimates are integrated again.
+  const WindowOptions& window = config_.window;
   for (int k = 1; k <= newest(); ++k) {
     ImuPreintegration* p = frames_[k].preintegration.get();
     if (!p) continue;
     const Eigen::Vector3d ba(speed_bias_[k - 1].data() + 3), bg(speed_bias_[k - 1].data() + 6);
-    if ((ba - p->linearized_ba).norm() > 0.1 || (bg - p->linearized_bg).norm() > 0.01) p->repropagate(ba, bg);
+    if ((ba - p->linearized_ba).norm() > window.repropagate_acc_bias_change ||
+        (bg - p->linearized_bg).norm() > window.repropagate_gyr_bias_change)
+      p->repropagate(ba, bg);
   }
 
   ceres::Problem::Options problem_options;
@@ -409,12 +373,12 @@ void Estimator::optimize() {
     problem.AddResidualBlock(owned.back().get(), nullptr, prior_->blocks);
   } else {
     problem.SetParameterBlockConstant(pose_[0].data());
-    owned.emplace_back(make_acc_bias_prior());
+    owned.emplace_back(make_acc_bias_prior(config_.window.acc_bias_prior_sigma));
     problem.AddResidualBlock(owned.back().get(), nullptr, speed_bias_[0].data());
   }
   for (int k = 1; k <= newest(); ++k) {
     const ImuPreintegration* p = frames_[k].preintegration.get();
-    if (!p || p->sum_dt <= 0 || p->sum_dt > 10.0) continue;
+    if (!p || p->sum_dt <= 0 || p->sum_dt > window.max_imu_interval_s) continue;
     problem.AddResidualBlock(&imu_factor(k), nullptr, pose_[k - 1].data(), speed_bias_[k - 1].data(),
                              pose_[k].data(), speed_bias_[k].data());
   }
@@ -447,8 +411,8 @@ void Estimator::optimize() {
   options.linear_solver_type = ceres::DENSE_SCHUR;
   if (!inv_depths.empty()) options.linear_solver_ordering = ordering;
   options.trust_region_strategy_type = ceres::DOGLEG;
-  options.max_num_iterations = config_.max_num_iterations;
-  options.function_tolerance = config_.function_tolerance;
+  options.max_num_iterations = window.max_num_iterations;
+  options.function_tolerance = window.function_tolerance;
   options.num_threads = 1;
   options.logging_type = ceres::SILENT;
   const Eigen::Matrix3d R0_before = R(0);
@@ -525,39 +489,41 @@ bool Estimator::detect_failure(std::string& reason) const {
     ++tracked;
     const TrackObservation& previous = obs[obs.size() - 2];
     if (previous.frame != k - 1) continue;
-    max_motion_px = std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocal);
+    max_motion_px =
+        std::max(max_motion_px, (obs.back().point.head<2>() - previous.point.head<2>()).norm() * kVirtualFocalPx);
     if (!newest_imu || track.inv_depth <= 0) continue;
     const int a = obs.front().frame;
     const Eigen::Vector3d cam = features_.in_camera(features_.world_point(track, R(a), P(a)), R_imu, p_imu);
-    if (cam.z() <= kMinDepth) continue;
-    predicted_sum_px += (cam.head<2>() / cam.z() - previous.point.head<2>()).norm() * kVirtualFocal;
+    if (cam.z() <= FeatureManager::kMinDepth) continue;
+    predicted_sum_px += (cam.head<2>() / cam.z() - previous.point.head<2>()).norm() * kVirtualFocalPx;
     ++predicted;
   }
   // The gyroscope alone moves every feature by the turn, whatever the depths (and the velocity).
-  const double turn_px = newest_imu ? rotation_angle(R(k - 1).transpose() * R_imu) * kVirtualFocal : 0.0;
+  const double turn_px = newest_imu ? rotation_angle(R(k - 1).transpose() * R_imu) * kVirtualFocalPx : 0.0;
   const double imu_motion_px = std::max(turn_px, predicted > 0 ? predicted_sum_px / predicted : 0.0);
   // Few tracks are no failure (VINS-Mono): the IMU and the prior carry the window while the front
   // end detects new corners. Only with enough tracks can a still view be told from a thin one.
   std::ostringstream why;
   const Eigen::Vector3d p_last = last_good_.p;
   const Eigen::Matrix3d R_last = last_good_.q.toRotationMatrix();
+  const FailureOptions& failure = config_.failure;
   if (!window_finite()) {
     why << "non-finite state";
-  } else if (tracked >= kFrozenViewMinTracks && imu_motion_px > kFrozenViewMinImuMotionPx &&
-             max_motion_px < kFrozenViewMaxMotionPx) {
+  } else if (tracked >= failure.frozen_view_min_tracks && imu_motion_px > failure.frozen_view_min_imu_motion_px &&
+             max_motion_px < failure.frozen_view_max_motion_px) {
     // A repeated frame, as an event camera without events gives (its frames keep showing the last
     // events): vision would hold the pose still while the IMU says the camera moved.
     why << "frozen view: no feature moved (max " << max_motion_px << " px) while the IMU moved them "
         << imu_motion_px << " px";
-  } else if (acc_bias().norm() > kMaxAccBias) {
+  } else if (acc_bias().norm() > failure.max_acc_bias) {
     why << "accelerometer bias " << acc_bias().norm() << " m/s^2";
-  } else if (gyr_bias().norm() > kMaxGyrBias) {
+  } else if (gyr_bias().norm() > failure.max_gyr_bias) {
     why << "gyroscope bias " << gyr_bias().norm() << " rad/s";
-  } else if ((P(k) - p_last).norm() > kMaxPositionJump) {
+  } else if ((P(k) - p_last).norm() > failure.max_position_jump_m) {
     why << "position jump " << (P(k) - p_last).norm() << " m";
-  } else if (std::abs(P(k).z() - p_last.z()) > kMaxVerticalJump) {
+  } else if (std::abs(P(k).z() - p_last.z()) > failure.max_vertical_jump_m) {
     why << "vertical jump " << std::abs(P(k).z() - p_last.z()) << " m";
-  } else if (rotation_angle(R_last.transpose() * R(k)) > kMaxRotationJump) {
+  } else if (rotation_angle(R_last.transpose() * R(k)) > failure.max_rotation_jump_rad) {
     why << "rotation jump " << rotation_angle(R_last.transpose() * R(k)) * 180.0 / M_PI << " deg";
   } else {
     return false;
@@ -578,11 +544,12 @@ void Estimator::marginalize_and_slide(bool keyframe) {
       if (prior_) {
         marginalizer.add_prior(prior_, {pose_[0].data(), speed_bias_[0].data()});
       } else {
-        marginalizer.add_factor(std::unique_ptr<ceres::CostFunction>(make_acc_bias_prior()), nullptr,
-                                {speed_bias_[0].data()}, {0});
+        marginalizer.add_factor(
+            std::unique_ptr<ceres::CostFunction>(make_acc_bias_prior(config_.window.acc_bias_prior_sigma)), nullptr,
+            {speed_bias_[0].data()}, {0});
       }
       const ImuPreintegration* p = frames_[1].preintegration.get();
-      if (p && p->sum_dt > 0 && p->sum_dt <= 10.0) {
+      if (p && p->sum_dt > 0 && p->sum_dt <= config_.window.max_imu_interval_s) {
         marginalizer.add_factor(&imu_factor(1), nullptr,
                                 {pose_[0].data(), speed_bias_[0].data(), pose_[1].data(), speed_bias_[1].data()},
                                 {0, 1});

@@ -87,23 +87,6 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
   return run_vio(input.settings.vio, memory_frame_source(images), sequence.imu, options);
 }
 
-TrackerOptions tracker_options_for(const VioConfig& config) {
-  TrackerOptions options;
-  options.max_cnt = config.max_cnt;
-  options.min_dist = config.min_dist;
-  options.F_threshold = config.F_threshold;
-  options.flow_back = config.flow_back;
-  options.window_px = config.klt_window_px;
-  options.pyramid_levels = config.klt_pyramid_levels;
-  options.flow_back_max_px = config.flow_back_max_px;
-  options.quality_level = config.quality_level;
-  options.block_size = config.block_size;
-  options.blur_sigma_px = config.blur_sigma_px;
-  options.equalize = config.equalize;
-  options.anchor_refine_max_px = config.anchor_refine_max_px;
-  return options;
-}
-
 void write_states_csv(const std::string& file, const std::vector<VioFrameState>& states) {
   std::ostringstream out;
   out.precision(9);
@@ -126,7 +109,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
                      const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start_ms = thread_cpu_ms();
-  FeatureTracker tracker(config.camera, tracker_options_for(config));
+  FeatureTracker tracker(config.camera, config.tracker);
   const Eigen::Matrix3d R_bc = config.body_T_cam.topLeftCorner<3, 3>();
   Estimator estimator(config);
 
@@ -162,7 +145,8 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
       }
       // VINS-Fusion's predictPtsInNextFrame: the tracks with a depth where the IMU puts them.
       std::vector<TrackPrediction> predicted;
-      if (config.predict_with_depth && result.stats.frames > 1) predicted = estimator.predict_tracks(imu, frame.t + td);
+      if (config.tracker.predict_with_depth && result.stats.frames > 1)
+        predicted = estimator.predict_tracks(imu, frame.t + td);
       features = tracker.track(frame.t, frame.gray, result.stats.frames > 1 ? &turn : nullptr,
                                near_depth > 0 ? &prior : nullptr, predicted.empty() ? nullptr : &predicted);
     }

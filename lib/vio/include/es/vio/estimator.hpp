@@ -77,8 +77,8 @@ class Estimator {
   Eigen::Vector3d gyr_bias() const;
   double td() const { return td_[0]; }
   /// Whether the window's solve and marginalization weigh their reprojections with the Cauchy loss
-  /// now (reprojection_loss: cauchy, once the window is kConvexPhase past its initialization;
-  /// Huber before and otherwise).
+  /// now (reprojection_loss: cauchy, once the window is WindowOptions::cauchy_convex_phase past its
+  /// initialization; Huber before and otherwise).
   bool cauchy_active() const;
 
   /// VINS-Fusion's predictPtsInNextFrame, with the IMU's pose for its constant-velocity one: the
@@ -90,7 +90,7 @@ class Estimator {
 
   int keyframes() const { return keyframes_; }
   const FeatureManager& feature_manager() const { return features_; }
-  /// The ids of the tracks the latest frame's solve rejected (VioConfig::outlier_reprojection_px),
+  /// The ids of the tracks the latest frame's solve rejected (WindowOptions::outlier_reprojection_px),
   /// in order: they left the window, and the front end is to end them too (VINS-Fusion's
   /// featureTracker.removeOutliers), so that it detects anew where they were.
   const std::vector<int>& removed_outliers() const { return removed_outliers_; }
@@ -157,7 +157,6 @@ class Estimator {
   Eigen::Matrix3d R_bc_;
   Eigen::Vector3d p_bc_;
   Eigen::Vector3d g_world_;
-  ImuNoiseParams noise_;
 
   std::vector<ImuSample> imu_;  ///< unconsumed readings
   bool have_last_imu_ = false;

@@ -18,54 +18,9 @@
 #include "es/core/camera.hpp"
 #include "es/core/types.hpp"
 #include "es/vio/feature_frame.hpp"
+#include "es/vio/tracker_options.hpp"
 
 namespace es::vio {
-
-struct TrackerOptions {
-  int max_cnt = 100;
-  double min_dist = 10;      ///< px between corners
-  double F_threshold = 1.0;  ///< px, RANSAC on undistorted points projected with fx, fy
-  bool flow_back = true;
-  int pyramid_levels = 3;
-  int window_px = 21;
-  double flow_back_max_px = 0.5;
-  /// Pyramid levels above the base for the backward check. It starts from the original corners, so
-  /// a good track needs no coarse levels to come home; one, as VINS-Fusion uses, makes the check
-  /// about a third of the tracking time instead of half.
-  int flow_back_pyramid_levels = 1;
-  double quality_level = 0.01;  ///< Shi-Tomasi: minimum corner response relative to the strongest
-  int block_size = 3;           ///< Shi-Tomasi: neighbourhood of the structure tensor, px
-  /// Gaussian blur before corners and KLT (0 = off): widens the thin edges of event frames so that
-  /// KLT has a gradient to follow over more than a pixel.
-  double blur_sigma_px = 0;
-  /// VINS-Mono's EQUALIZE: contrast-limited adaptive histogram equalization (OpenCV's CLAHE, clip
-  /// 3, 8 x 8 tiles, as its feature tracker) of the image before anything else, so that corners
-  /// and KLT find texture in its dark and bright parts alike.
-  bool equalize = false;
-  /// Clears lit pixels none of whose 8 neighbours is lit before anything else (an event frame's
-  /// background activity and hot pixels; a no-op on an APS image, whose pixels are all lit). Real
-  /// DAVIS240C frames of 10,000 events (../shared/ecd_event_samples) have 2-7 % of their active
-  /// pixels so isolated; as corners they are features that do not move with the scene.
-  bool remove_isolated_pixels = true;
-  /// The static-scene check (given a StaticScenePrior): over its last `static_check_frames` frames
-  /// (0 = off), once the gyroscope's turn is taken out, a track must have moved as the camera's
-  /// translation moves a static point no nearer than the window's near depth: along the segment
-  /// from where the turn alone puts it (infinitely far) to where it would be at the near depth,
-  /// within `static_check_px` + (kStaticCheckSpeedMargin - 1) x its parallax. A track that moves
-  /// otherwise moves on its own (a person in the view) and is dropped. The epipolar check cannot
-  /// see this when the moving body is the majority, or when the camera barely translates (every
-  /// track then fits any translation).
-  int static_check_frames = 10;
-  /// Anchored refinement (0 = off): after the frame-to-frame KLT, each track older than one frame
-  /// is tracked again, on the base level only, from its first frame's patch to this frame starting
-  /// at the frame-to-frame result, and takes that place when the two agree within this many px.
-  /// Frame-to-frame tracking adds each frame's error to the last (a random walk: event tracks
-  /// drift about linearly with their age); against the first patch the error stays one frame's.
-  double anchor_refine_max_px = 0;
-  /// ~ F_threshold x sqrt(static_check_frames): the epipolar check's 1 px per frame pair, as a
-  /// random walk over the horizon.
-  double static_check_px = 3.0;
-};
 
 /// What the back end knows of the camera's translation since the previous frame, for the
 /// static-scene check: the current camera centre in the previous camera's frame (velocity x dt

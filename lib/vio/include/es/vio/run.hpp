@@ -23,10 +23,6 @@
 
 namespace es::vio {
 
-/// The front end's options from the VINS names of `config` (max_cnt, min_dist, F_threshold,
-/// flow_back); the rest keep TrackerOptions' defaults.
-TrackerOptions tracker_options_for(const VioConfig& config);
-
 struct VioRunStats {
   std::size_t frames = 0;
   std::size_t keyframes = 0;

@@ -1,0 +1,45 @@
+#include "es/vio/tracker_options.hpp"
+
+#include "option_keys.hpp"
+
+namespace es::vio {
+
+const std::set<std::string>& TrackerOptions::keys() {
+  static const std::set<std::string> names = option_keys::key_names(TrackerOptions{});
+  return names;
+}
+
+void TrackerOptions::read(const YAML::Node& map, const std::string& file) {
+  using namespace option_keys;
+  read_positive(file, map, "max_cnt", max_cnt);
+  read_positive(file, map, "min_dist", min_dist);
+  read_positive(file, map, "F_threshold", F_threshold);
+  option_keys::read(file, map, "flow_back", flow_back);
+  read_at_least(file, map, "klt_pyramid_levels", 0, pyramid_levels);
+  read_at_least(file, map, "klt_window_px", 3, window_px);
+  read_positive(file, map, "flow_back_max_px", flow_back_max_px);
+  read_positive(file, map, "quality_level", quality_level);
+  read_positive(file, map, "block_size", block_size);
+  read_non_negative(file, map, "blur_sigma_px", blur_sigma_px);
+  option_keys::read(file, map, "equalize", equalize);
+  read_non_negative(file, map, "anchor_refine_max_px", anchor_refine_max_px);
+  option_keys::read(file, map, "predict_with_depth", predict_with_depth);
+}
+
+void TrackerOptions::write(YAML::Node& map) const {
+  map["max_cnt"] = max_cnt;
+  map["min_dist"] = min_dist;
+  map["F_threshold"] = F_threshold;
+  map["flow_back"] = flow_back;
+  map["klt_pyramid_levels"] = pyramid_levels;
+  map["klt_window_px"] = window_px;
+  map["flow_back_max_px"] = flow_back_max_px;
+  map["quality_level"] = quality_level;
+  map["block_size"] = block_size;
+  map["blur_sigma_px"] = blur_sigma_px;
+  map["equalize"] = equalize;
+  map["anchor_refine_max_px"] = anchor_refine_max_px;
+  map["predict_with_depth"] = predict_with_depth;
+}
+
+}  // namespace es::vio
