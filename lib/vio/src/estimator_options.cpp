@@ -15,34 +15,34 @@ const std::set<std::string>& WindowOptions::keys() {
 
 void WindowOptions::read(const YAML::Node& map, const std::string& file) {
   using namespace option_keys;
-  read_at_least(file, map, "window_size", 4, window_size);
   read_positive(file, map, "keyframe_parallax", keyframe_parallax);
   option_keys::read(file, map, "keyframe_parallax_derotated", keyframe_parallax_derotated);
   read_positive(file, map, "pixel_sigma_px", pixel_sigma_px);
+  read_positive(file, map, "max_num_iterations", max_num_iterations);
+  read_positive(file, map, "function_tolerance", function_tolerance);
+  read_at_least(file, map, "window_size", 4, window_size);
+  read_non_negative(file, map, "outlier_reprojection_px", outlier_reprojection_px);
+  read_at_least(file, map, "track_min_observations", 2, track_min_observations);
+  read_at_least(file, map, "track_start_margin", 0, track_start_margin);
   if (map["reprojection_loss"]) {
     const std::string loss = io::yaml_get<std::string>(file, map, "reprojection_loss");
     if (loss != "huber" && loss != "cauchy")
       io::yaml_fail(file, map["reprojection_loss"], "reprojection_loss", "huber or cauchy");
     reprojection_loss = loss;
   }
-  read_positive(file, map, "max_num_iterations", max_num_iterations);
-  read_positive(file, map, "function_tolerance", function_tolerance);
-  read_non_negative(file, map, "outlier_reprojection_px", outlier_reprojection_px);
-  read_at_least(file, map, "track_min_observations", 2, track_min_observations);
-  read_at_least(file, map, "track_start_margin", 0, track_start_margin);
 }
 
 void WindowOptions::write(YAML::Node& map) const {
-  map["window_size"] = window_size;
   map["keyframe_parallax"] = keyframe_parallax;
   map["keyframe_parallax_derotated"] = keyframe_parallax_derotated;
   map["pixel_sigma_px"] = pixel_sigma_px;
-  map["reprojection_loss"] = reprojection_loss;
   map["max_num_iterations"] = max_num_iterations;
   map["function_tolerance"] = function_tolerance;
+  map["window_size"] = window_size;
   map["outlier_reprojection_px"] = outlier_reprojection_px;
   map["track_min_observations"] = track_min_observations;
   map["track_start_margin"] = track_start_margin;
+  map["reprojection_loss"] = reprojection_loss;
 }
 
 const std::set<std::string>& ImuOptions::keys() {

@@ -10,7 +10,8 @@ namespace es::vio {
 
 namespace {
 
-/// The rig's keys of `c` (the camera is not a key: it is written apart).
+/// The rig's keys of `c`, written as a component writes its own (the camera is not a key: to_yaml
+/// writes it apart).
 struct RigKeys {
   const VioConfig& c;
   void write(YAML::Node& map) const {

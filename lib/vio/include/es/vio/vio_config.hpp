@@ -51,8 +51,8 @@ VioConfig make_vio_config(const io::Catalog& catalog, const std::string& sensor,
 YAML::Node read_vio_overrides(const std::string& file);
 
 /// Every setting, resolved (the camera as its parameters), as a map that records a run: what its
-/// key hashes and its manifest shows. The camera and the rig's keys first, then the components',
-/// each in its own order. Numbers are written with 17 significant digits.
+/// key hashes and its manifest shows. The camera and the rig's keys first, then the tracker's, the
+/// window's, the IMU's and the initialization's. Numbers are written with 17 significant digits.
 YAML::Node to_yaml(const VioConfig& config);
 
 }  // namespace es::vio
