@@ -72,7 +72,7 @@ estimator:
   frame_rate_hz: 30
   # Ours, not the authors' (VINS stops on its 8-10 iterations or a time budget): Ceres' relative cost
   # change at which a solve stops. 1e-3 scores like 1e-6 on the twins with 40-60 % fewer
-  # iterations (lib/vio/include/es/vio/run.hpp).
+  # iterations (lib/vio/include/es/vio/estimator_options.hpp).
   function_tolerance: 1.0e-3
   # Ours: whether the initial SfM's bundle adjustment estimates a gyroscope bias correction (true)
   # or takes the gyroscope's rotations as they are and leaves the bias to the window solves
