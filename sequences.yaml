@@ -153,6 +153,21 @@ accumulator_defaults:
 # sim_twin: the es-sim twin, replaying the sequence's recorded motion (its ground truth in the shared
 # data); sim_twin_fallback: the analytic-motion twin taken when the shared data is absent
 # (es::sweep::choose_twin; es-sweep render-twins and es-eval --paper say which one ran).
+# table1: the paper's Table 1, on the recording. vins_fusion: the paper's estimator on the twin, what
+# es-vio is held to (scripts/acceptance_report.py): VINS-Fusion with the authors' DAVIS240C
+# configuration (mono + IMU, multiple_thread 0, td fixed at 0, no solver time limit), run offline by
+# the peer runner in ../shared/peers/vins-fusion (draws.sh) on main at 31698dd, on that commit's
+# full-length replay twins: on the Table 2 event frames es-accumulate writes (events) and on the
+# rendered images (images). Mean position error % and mean yaw error deg/m as es-eval scores them.
+# events: the median of three draws, keyframe_parallax 10.0, 9.9 and 10.1 (a 1 % nudge; VINS-Fusion
+# never calls rejectWithF, so F_threshold draws are one run). Their per-draw yaw was kept only as a
+# range, [lowest, highest] (yaw_deg_per_m_range): where the median is known it is yaw_deg_per_m
+# (dynamic_6dof and boxes_translation, stated with the draws; poster_translation,
+# shapes_translation and hdr_poster, whose three draws gave the same figure); elsewhere the range
+# alone is known, and a range's midpoint is not its median. images: one figure per twin, as it was
+# recorded, taken as the median es-vio is to meet (the draws behind it were not listed). The runs'
+# outputs were not kept, so nothing more can be recovered; draws.sh on today's twins (es-sim has
+# changed since) would measure other twins.
 sequences:
   dynamic_6dof:
     sensor: DAVIS240C
@@ -163,6 +178,8 @@ sequences:
     sim_twin_fallback: configs/sim/dynamic_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.56, yaw_deg_per_m: 0.41}}
+    vins_fusion: {events: {position_pct: 1.82, yaw_deg_per_m: 0.21, yaw_deg_per_m_range: [0.15, 0.30]},
+                  images: {position_pct: 0.615, yaw_deg_per_m: 0.025}}
   dynamic_translation:
     sensor: DAVIS240C
     scene: dynamic
@@ -172,6 +189,8 @@ sequences:
     sim_twin_fallback: configs/sim/dynamic_translation_analytic.yaml
     accumulator: {event_contribution: 0.33, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.24, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.39, yaw_deg_per_m: 0.06}}
+    vins_fusion: {events: {position_pct: 3.20, yaw_deg_per_m_range: [0.25, 4.4]},
+                  images: {position_pct: 0.425, yaw_deg_per_m: 0.046}}
   shapes_6dof:
     sensor: DAVIS240C
     scene: shapes
@@ -181,6 +200,8 @@ sequences:
     sim_twin_fallback: configs/sim/shapes_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 3000}
     table1: {proposed: {position_pct: 0.55, yaw_deg_per_m: 0.08}, state_of_the_art: {position_pct: 0.42, yaw_deg_per_m: 0.18}}
+    vins_fusion: {events: {position_pct: 6.06, yaw_deg_per_m_range: [0.49, 0.58]},
+                  images: {position_pct: 0.475, yaw_deg_per_m: 0.091}}
   shapes_translation:
     sensor: DAVIS240C
     scene: shapes
@@ -190,6 +211,8 @@ sequences:
     sim_twin_fallback: configs/sim/shapes_translation_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 3000}
     table1: {proposed: {position_pct: 0.45, yaw_deg_per_m: 0.11}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
+    vins_fusion: {events: {position_pct: 2.64, yaw_deg_per_m: 0.40},
+                  images: {position_pct: 0.629, yaw_deg_per_m: 0.124}}
   boxes_6dof:
     sensor: DAVIS240C
     scene: boxes
@@ -199,6 +222,8 @@ sequences:
     sim_twin_fallback: configs/sim/boxes_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 15000}
     table1: {proposed: {position_pct: 0.29, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.36, yaw_deg_per_m: 0.11}}
+    vins_fusion: {events: {position_pct: 804, yaw_deg_per_m_range: [1.2, 1.7]},
+                  images: {position_pct: 0.369, yaw_deg_per_m: 0.082}}
   boxes_translation:
     sensor: DAVIS240C
     scene: boxes
@@ -208,6 +233,8 @@ sequences:
     sim_twin_fallback: configs/sim/boxes_translation_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 15000}
     table1: {proposed: {position_pct: 0.28, yaw_deg_per_m: 0.03}, state_of_the_art: {position_pct: 0.31, yaw_deg_per_m: 0.08}}
+    vins_fusion: {events: {position_pct: 0.560, yaw_deg_per_m: 0.020, yaw_deg_per_m_range: [0.014, 0.031]},
+                  images: {position_pct: 0.198, yaw_deg_per_m: 0.063}}
   poster_6dof:
     sensor: DAVIS240C
     scene: poster
@@ -217,6 +244,8 @@ sequences:
     sim_twin_fallback: configs/sim/poster_6dof_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.21, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.40, yaw_deg_per_m: 0.16}}
+    vins_fusion: {events: {position_pct: 60.9, yaw_deg_per_m_range: [1.2, 1.3]},
+                  images: {position_pct: 0.595, yaw_deg_per_m: 0.115}}
   poster_translation:
     sensor: DAVIS240C
     scene: poster
@@ -226,6 +255,8 @@ sequences:
     sim_twin_fallback: configs/sim/poster_translation_analytic.yaml
     accumulator: {event_contribution: 0.33, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.13, yaw_deg_per_m: 0.04}, state_of_the_art: {position_pct: 0.46, yaw_deg_per_m: 0.10}}
+    vins_fusion: {events: {position_pct: 5.84, yaw_deg_per_m: 1.5},
+                  images: {position_pct: 0.163, yaw_deg_per_m: 0.069}}
   hdr_poster:
     sensor: DAVIS240C
     scene: hdr_poster
@@ -235,6 +266,8 @@ sequences:
     sim_twin_fallback: configs/sim/hdr_poster_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 10000}
     table1: {proposed: {position_pct: 0.30, yaw_deg_per_m: 0.05}, state_of_the_art: {position_pct: 0.33, yaw_deg_per_m: 0.19}}
+    vins_fusion: {events: {position_pct: 10.9, yaw_deg_per_m: 0.87},
+                  images: {position_pct: 0.745, yaw_deg_per_m: 0.209}}
   hdr_boxes:
     sensor: DAVIS240C
     scene: hdr_boxes
@@ -244,6 +277,8 @@ sequences:
     sim_twin_fallback: configs/sim/hdr_boxes_analytic.yaml
     accumulator: {event_contribution: 0.2, event_window_size: 20000}
     table1: {proposed: {position_pct: 0.27, yaw_deg_per_m: 0.02}, state_of_the_art: {position_pct: 0.59, yaw_deg_per_m: 0.20}}
+    vins_fusion: {events: {position_pct: 0.797, yaw_deg_per_m_range: [0.18, 0.23]},
+                  images: {position_pct: 0.634, yaw_deg_per_m: 0.109}}
 
 # Not an ECD sequence: the paper's own UAV flight with a DAVIS346 (Table 2, last row).
 other_settings:

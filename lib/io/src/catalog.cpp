@@ -1,5 +1,7 @@
 #include "es/io/catalog.hpp"
 
+#include <cmath>
+
 #include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/io/yaml.hpp"
@@ -69,6 +71,40 @@ PaperResult parse_result(const std::string& file, const YAML::Node& node, const 
   return {yaml_get<double>(file, r, "position_pct"), yaml_get<double>(file, r, "yaw_deg_per_m")};
 }
 
+// A figure of an error: finite and not negative.
+double parse_error_figure(const std::string& file, const YAML::Node& map, const std::string& key) {
+  const double value = yaml_get<double>(file, map, key);
+  if (!std::isfinite(value) || value < 0) yaml_fail(file, map[key], key, "a finite error, at least 0");
+  return value;
+}
+
+PeerResult parse_peer_result(const std::string& file, const YAML::Node& node, const std::string& key) {
+  const YAML::Node r = node[key];
+  const std::string expected = "{position_pct, yaw_deg_per_m and/or yaw_deg_per_m_range: [lowest, highest]}";
+  if (!r || !r.IsMap()) yaml_fail(file, r ? r : node, key, "VINS-Fusion's medians " + expected);
+  yaml_check_keys(file, r, {"position_pct", "yaw_deg_per_m", "yaw_deg_per_m_range"}, key);
+  PeerResult p;
+  p.position_pct = parse_error_figure(file, r, "position_pct");
+  if (r["yaw_deg_per_m"]) p.yaw_deg_per_m = parse_error_figure(file, r, "yaw_deg_per_m");
+  if (const YAML::Node range = r["yaw_deg_per_m_range"]) {
+    const auto v = yaml_get<std::vector<double>>(file, r, "yaw_deg_per_m_range");
+    if (v.size() != 2 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || v[0] < 0 || v[0] > v[1])
+      yaml_fail(file, range, "yaw_deg_per_m_range", "[lowest, highest]: two finite errors, 0 <= lowest <= highest");
+    p.yaw_deg_per_m_range = std::pair{v[0], v[1]};
+  }
+  if (!p.yaw_deg_per_m && !p.yaw_deg_per_m_range) yaml_fail(file, r, key, "a yaw: " + expected);
+  if (p.yaw_deg_per_m && p.yaw_deg_per_m_range &&
+      (*p.yaw_deg_per_m < p.yaw_deg_per_m_range->first || *p.yaw_deg_per_m > p.yaw_deg_per_m_range->second))
+    yaml_fail(file, r["yaw_deg_per_m"], "yaw_deg_per_m", "a median within yaw_deg_per_m_range");
+  return p;
+}
+
+PeerFigures parse_peer_figures(const std::string& file, const YAML::Node& node) {
+  if (!node.IsMap()) yaml_fail(file, node, "vins_fusion", "a map {events, images}");
+  yaml_check_keys(file, node, {"events", "images"}, "vins_fusion");
+  return {parse_peer_result(file, node, "events"), parse_peer_result(file, node, "images")};
+}
+
 }  // namespace
 
 Catalog Catalog::load(const std::filesystem::path& path) {
@@ -108,6 +144,7 @@ Catalog Catalog::load_checked(const std::filesystem::path& path) {
     if (!table1) yaml_fail(file, node, "table1", "the sequence's Table 1 results");
     s.proposed = parse_result(file, table1, "proposed");
     s.state_of_the_art = parse_result(file, table1, "state_of_the_art");
+    if (const YAML::Node peer = node["vins_fusion"]) s.vins_fusion = parse_peer_figures(file, peer);
     c.sequences_.push_back(std::move(s));
   }
   return c;

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -44,6 +45,22 @@ struct PaperResult {
   double yaw_deg_per_m = 0;
 };
 
+/// One input of VINS-Fusion (the paper's estimator, the authors' DAVIS240C configuration) run offline
+/// on the sequence's twin: the median over its draws. Where the median's yaw was not recorded,
+/// yaw_deg_per_m is empty and the draws' range alone is known.
+struct PeerResult {
+  double position_pct = 0;
+  std::optional<double> yaw_deg_per_m;
+  /// The lowest and highest yaw of the draws, where recorded.
+  std::optional<std::pair<double, double>> yaw_deg_per_m_range;
+};
+
+/// sequences.yaml's `vins_fusion` block of a sequence: the paper's estimator on the twin's inputs.
+struct PeerFigures {
+  PeerResult events;  ///< on the Table 2 event frames es-accumulate writes
+  PeerResult images;  ///< on the rendered images
+};
+
 struct SequenceEntry {
   std::string name;
   std::string sensor;
@@ -58,6 +75,7 @@ struct SequenceEntry {
   YAML::Node accumulator;
   PaperResult proposed;          ///< Table 1, "proposed" column
   PaperResult state_of_the_art;  ///< Table 1, "state of the art" column
+  std::optional<PeerFigures> vins_fusion;  ///< `vins_fusion`, where the sequence has a twin's figures
 };
 
 class Catalog {
