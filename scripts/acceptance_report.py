@@ -28,7 +28,9 @@ import report as reports  # scripts/report.py: the header every generated report
 # paper's proposed column for the sequence (sequences.yaml's table1, read by paper_figures), yaw at
 # or below the larger of the paper's figure and YAW_FLOOR_DEG_PER_M; the rendered images at least
 # as good as the event frames (position and yaw) and within the restart bound too. Issue 5's
-# initialization time and issue 12's speed (one core: measure with -j 1) on event frames.
+# initialization time and issue 12's speed (one core: measure with -j 1) on event frames. Issue 31:
+# on both kinds of frames, position and yaw at or below those of the paper's estimator on the same
+# twin's input (sequences.yaml's vins_fusion, read by vins_fusion_figures; vins_fusion_targets).
 MAX_REINITIALIZATIONS = 1
 YAW_FLOOR_DEG_PER_M = 0.05
 INITIALIZED_BEFORE_S = 3.0  # every twin, both kinds of frames
@@ -107,6 +109,44 @@ def paper_figures(catalog_file):
     return figures
 
 
+def vins_fusion_figures(catalog_file):
+    """{sequence: {"events"|"images": {"position_pct", "yaw_deg_per_m" (the median or None),
+    "yaw_range" ((lowest, highest) of the draws or None)}}}: sequences.yaml's vins_fusion blocks."""
+    sequences = load_yaml(catalog_file).get("sequences") or {}
+    figures = {}
+    for name, entry in sequences.items():
+        block = (entry or {}).get("vins_fusion")
+        if block is None:
+            continue
+        figures[name] = {}
+        for frames in ("events", "images"):
+            where = f"{catalog_file}: {name}: vins_fusion: {frames}"
+            given = (block.get(frames) if isinstance(block, dict) else None) or {}
+            try:
+                yaw, yaw_range = given.get("yaw_deg_per_m"), given.get("yaw_deg_per_m_range")
+                figures[name][frames] = {
+                    "position_pct": float(given["position_pct"]),
+                    "yaw_deg_per_m": None if yaw is None else float(yaw),
+                    "yaw_range": None if yaw_range is None else tuple(float(v) for v in yaw_range),
+                }
+            except (KeyError, TypeError, ValueError, AttributeError):
+                fail(f"{where}: expected {{position_pct, yaw_deg_per_m and/or yaw_deg_per_m_range: [lowest, highest]}}")
+            f = figures[name][frames]
+            if (f["yaw_range"] is not None and len(f["yaw_range"]) != 2) or (f["yaw_deg_per_m"] is None and f["yaw_range"] is None):
+                fail(f"{where}: expected a yaw_deg_per_m or a yaw_deg_per_m_range: [lowest, highest]")
+    return figures
+
+
+def vins_fusion_targets(figures):
+    """Position and yaw at or below which es-vio is at or below VINS-Fusion's median (None: no
+    figures). Where only the draws' yaw range is known, its lowest draw: at or below that is at
+    or below their median, whatever it was."""
+    if not figures:
+        return None, None
+    yaw = figures["yaw_deg_per_m"]
+    return figures["position_pct"], yaw if yaw is not None else figures["yaw_range"][0]
+
+
 def event_targets(paper_position, paper_yaw):
     """Issue 12's position and yaw targets for event frames from the paper's figures (None: none)."""
     return paper_position, None if paper_yaw is None else max(paper_yaw, YAW_FLOOR_DEG_PER_M)
@@ -160,11 +200,20 @@ def read_states(path):
     return times
 
 
-def fmt(value, digits):
-    return "—" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}f}"
+def fmt(value, digits, kind="f"):
+    return "—" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.{digits}{kind}}"
 
 
-def run_row(runs, name, frames, paper, events=None):
+def vins_fusion_cell(figures):
+    """'position / yaw' of VINS-Fusion's figures: the yaw median, else the draws' range."""
+    if not figures:
+        return "—"
+    yaw = figures["yaw_deg_per_m"]
+    yaw_text = fmt(yaw, 3, "g") if yaw is not None else "–".join(fmt(v, 3, "g") for v in figures["yaw_range"])
+    return f"{fmt(figures['position_pct'], 3, 'g')} / {yaw_text}"
+
+
+def run_row(runs, name, frames, paper, events=None, peer=None):
     base = os.path.join(runs, f"{name}.{frames}")
     vio = read_json(base + ".json")
     if vio is None:
@@ -210,6 +259,16 @@ def run_row(runs, name, frames, paper, events=None):
         checks.append((f"pos<={position_target:.3g}", row["position_pct"] is not None and row["position_pct"] <= position_target))
     if yaw_target is not None:
         checks.append((f"yaw<={yaw_target:.3g}", row["yaw_deg_per_m"] is not None and row["yaw_deg_per_m"] <= yaw_target))
+    peer_figures = (peer or {}).get(name, {}).get(frames)
+    row["vins_fusion"] = peer_figures
+    row["vins_fusion_position_pct"], row["vins_fusion_yaw_target_deg_per_m"] = vins_fusion_targets(peer_figures)
+    row["vins_fusion_yaw_deg_per_m"] = (peer_figures or {}).get("yaw_deg_per_m")
+    row["vins_fusion_yaw_lowest_deg_per_m"], row["vins_fusion_yaw_highest_deg_per_m"] = (
+        (peer_figures or {}).get("yaw_range") or (None, None))
+    for metric, label, target in (("position_pct", "vf_pos", row["vins_fusion_position_pct"]),
+                                  ("yaw_deg_per_m", "vf_yaw", row["vins_fusion_yaw_target_deg_per_m"])):
+        if target is not None:
+            checks.append((f"{label}<={target:.3g}", row[metric] is not None and row[metric] <= target))
     reinit = row["reinitializations"]
     checks.append((f"reinit<={MAX_REINITIALIZATIONS}", reinit is not None and reinit <= MAX_REINITIALIZATIONS))
     init = row["initialized_at_s"]
@@ -261,21 +320,21 @@ def blackout_result(runs):
 def report(catalog_file, out):
     runs = os.path.join(out, "runs")
     meta = read_json(os.path.join(out, "meta.json")) or {}
-    paper = paper_figures(catalog_file)
+    paper, peer = paper_figures(catalog_file), vins_fusion_figures(catalog_file)
     rows = []
     for name in meta.get("twins", []):
-        events = run_row(runs, name, "events", paper)
-        rows += [events, run_row(runs, name, "images", paper, events if events["verdict"] != "ERROR" else None)]
+        events = run_row(runs, name, "events", paper, peer=peer)
+        rows += [events, run_row(runs, name, "images", paper, events if events["verdict"] != "ERROR" else None, peer)]
     determinism = read_json(os.path.join(runs, "determinism.json"))
     black = blackout_result(runs)
 
     commit = (meta.get("provenance") or {}).get("commit", "?")
-    lines = [f"# VIO acceptance, issues 5 and 12 ({commit}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
-             "", "| twin | frames | pos % | yaw deg/m | paper pos / yaw | reinit | sim3 s | init s | poses | RT x CPU (wall) | ms/frame: track pre opt marg other | verdict |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [f"# VIO acceptance, issues 5, 12 and 31 ({commit}, {meta.get('duration', '?')}, -j {meta.get('jobs', '?')})",
+             "", "| twin | frames | pos % | yaw deg/m | paper pos / yaw | VINS-Fusion pos / yaw | reinit | sim3 s | init s | poses | RT x CPU (wall) | ms/frame: track pre opt marg other | verdict |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["verdict"] == "ERROR":
-            lines.append(f"| {r['sequence']} | {r['frames']} |" + " |" * 9 + f" ERROR: {r['note']} |")
+            lines.append(f"| {r['sequence']} | {r['frames']} |" + " |" * 10 + f" ERROR: {r['note']} |")
             continue
         ms = " ".join(fmt(r[f"ms_{s}"], 1) for s in (*STAGES, "other"))
         verdict = r["verdict"] + (f" ({r['failed_checks']})" if r["failed_checks"] else "")
@@ -283,9 +342,13 @@ def report(catalog_file, out):
             verdict += f"; es-eval: {r['note']}"
         paper_cell = f"{fmt(r['paper_position_pct'], 2)} / {fmt(r['paper_yaw_deg_per_m'], 2)}"
         lines.append(f"| {r['sequence']} | {r['frames']} | {fmt(r['position_pct'], 3)} | {fmt(r['yaw_deg_per_m'], 3)} | "
-                     f"{paper_cell} | {r['reinitializations']} | {fmt(r['sim3_scale'], 2)} | {fmt(r['initialized_at_s'], 2)} | {r['poses']} | "
+                     f"{paper_cell} | {vins_fusion_cell(r['vins_fusion'])} | {r['reinitializations']} | {fmt(r['sim3_scale'], 2)} | {fmt(r['initialized_at_s'], 2)} | {r['poses']} | "
                      f"{fmt(r['realtime_factor_cpu'], 2)} ({fmt(r['realtime_factor'], 2)}) | {ms} | {verdict} |")
     lines.append("")
+    if any(r.get("vins_fusion") for r in rows):
+        lines.append("VINS-Fusion: the paper's estimator on the same twin's input, the median of its draws "
+                     "(sequences.yaml's vins_fusion); a yaw range a-b: only the draws' range is known, and "
+                     "vf_yaw is checked against its lowest draw.")
     checks = sum(r["checks"] for r in rows)
     passed = sum(r["checks"] - len(r["failed_checks"].split()) for r in rows)
     if determinism:
@@ -310,6 +373,8 @@ def report(catalog_file, out):
     table = "\n".join(lines) + "\n"
 
     columns = ["sequence", "frames", "position_pct", "yaw_deg_per_m", "paper_position_pct", "paper_yaw_deg_per_m",
+               "vins_fusion_position_pct", "vins_fusion_yaw_deg_per_m", "vins_fusion_yaw_lowest_deg_per_m",
+               "vins_fusion_yaw_highest_deg_per_m", "vins_fusion_yaw_target_deg_per_m",
                "sim3_scale", "initialized_at_s",
                "reinitializations", "failures", "poses", "realtime_factor", "realtime_factor_cpu", *[f"ms_{s}" for s in STAGES], "ms_other",
                "ms_per_frame", "position_target_pct", "yaw_target_deg_per_m", "verdict", "failed_checks", "note"]
@@ -330,7 +395,8 @@ def publish(out, report_md):
     lines = reports.header_lines("The estimator's acceptance", provenance)
     lines += ["es-vio on every twin's event frames (Table 2 settings) and rendered images, scored by es-eval "
               "(SE3 on 3-8 s; sim3 for the scale), against the paper's proposed column (a reference: see the "
-              "README's known limits), with one twin run twice for bit-identity and the event blackout twin. "
+              "README's known limits) and against VINS-Fusion, the paper's estimator, on the same twins' "
+              "inputs (its medians over draws, sequences.yaml's vins_fusion), with one twin run twice for bit-identity and the event blackout twin. "
               "One run per twin is one draw of a chaotic process. The targets are at the top of "
               "scripts/acceptance_report.py.", ""]
     duration = summary["meta"].get("duration", "full-length")
