@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The estimator's acceptance (issues 5 and 12), measured in one go: renders the 10 sim twins at their
-# full length (cached), runs es-vio on event frames (Table 2 settings) and on the rendered images,
-# scores them with es-eval (its defaults: SE3, 3-8 s; sim3 for the scale), checks two runs for
-# bit-identity and runs the event blackout twin. Prints a Markdown table (with the paper's figures
-# and the reinitializations), writes results.csv, results.json and table.md to the output
-# directory, and the dated report (date, command, commit, machine, load) to results/acceptance.md
+# The estimator's acceptance (issues 5, 12 and 31), measured in one go: renders the 10 sim twins at
+# their full length (cached), runs es-vio on event frames (Table 2 settings) and on the rendered
+# images, scores them with es-eval (its defaults: SE3, 3-8 s; sim3 for the scale), checks two runs
+# for bit-identity and runs the event blackout twin. Prints a Markdown table (with the paper's and
+# VINS-Fusion's figures and the reinitializations), writes results.csv, results.json and table.md to
+# the output directory, and the dated report (date, command, commit, machine, load) to results/acceptance.md
 # and .json (with that default, it also refreshes the README's results block). The targets live at the top of
-# scripts/acceptance_report.py, the paper's figures in sequences.yaml.
+# scripts/acceptance_report.py; the paper's figures, and VINS-Fusion's on the same twins' inputs (the
+# table's VINS-Fusion column), in sequences.yaml.
 # Full length it renders 10 twins of 60 s (about 100 s of CPU each, cached) and makes 22 es-vio
 # runs; --duration 20 is a quick look (its figures are not the full-length ones).
 # It measures: it exits 0 when targets fail (the gate is scripts/regression.sh), 1 on a tool error,
