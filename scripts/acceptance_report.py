@@ -346,8 +346,8 @@ def report(catalog_file, out):
                      f"{fmt(r['realtime_factor_cpu'], 2)} ({fmt(r['realtime_factor'], 2)}) | {ms} | {verdict} |")
     lines.append("")
     if any(r.get("vins_fusion") for r in rows):
-        lines.append("VINS-Fusion: the paper's estimator on the same twin's input, the median of its draws "
-                     "(sequences.yaml's vins_fusion); a yaw range a-b: only the draws' range is known, and "
+        lines.append("VINS-Fusion: the paper's estimator on the same full-length twin's input, the median of its "
+                     "draws (sequences.yaml's vins_fusion); a yaw range a–b: only the draws' range is known, and "
                      "vf_yaw is checked against its lowest draw.")
     checks = sum(r["checks"] for r in rows)
     passed = sum(r["checks"] - len(r["failed_checks"].split()) for r in rows)
