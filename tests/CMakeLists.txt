@@ -29,3 +29,6 @@ set_tests_properties(scripts_acceptance_report_draws PROPERTIES LABELS unit)
 add_test(NAME scripts_report
          COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.py)
 set_tests_properties(scripts_report PROPERTIES LABELS unit)
+add_test(NAME scripts_acceptance_report_vins_fusion
+         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_acceptance_report_vins_fusion.py)
+set_tests_properties(scripts_acceptance_report_vins_fusion PROPERTIES LABELS unit)
