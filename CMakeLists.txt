@@ -51,6 +51,7 @@ if(ES_BUILD_TESTS)
 endif()
 
 include(cmake/es_helpers.cmake)
+include(cmake/es_data_dir.cmake)
 
 foreach(module core io accumulator eval sim realism vio sweep)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/lib/${module}/CMakeLists.txt)

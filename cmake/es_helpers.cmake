@@ -6,19 +6,29 @@ function(es_add_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
 
-# es_add_tool(NAME SOURCES ... DEPS ...): an executable in build/bin/.
+# es_add_tool(NAME [INSTALL] SOURCES ... DEPS ...): an executable in build/bin/; INSTALL: also
+# installed to <prefix>/bin by `cmake --install` (the tools and the throughput benches).
 function(es_add_tool name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} CLI11::CLI11)
+  if(ARG_INSTALL)
+    install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
 endfunction()
 
-# es_add_test(NAME SOURCES ... DEPS ... [LABELS ...]): a GoogleTest binary registered with CTest.
-# Tests get ES_SOURCE_DIR so they can find sequences.yaml, configs/ and ../shared/.
+# es_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT S]): a GoogleTest binary registered
+# with CTest; TIMEOUT (seconds) bounds each of its test cases (default: none).
+# Tests find sequences.yaml, configs/ and ../shared/ through the build tree's data directory, as the
+# tools do (es::data_dir(): build/bin/../share/es); ES_BIN_DIR names the tools they run.
 function(es_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} es_test_main)
+  set(timeout)
+  if(ARG_TIMEOUT)
+    set(timeout TIMEOUT ${ARG_TIMEOUT})
+  endif()
   set(labels unit)
   if(ARG_LABELS)
     set(labels ${ARG_LABELS})
@@ -27,5 +37,6 @@ function(es_add_test name)
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
     PROPERTIES LABELS "${labels}"
                ENVIRONMENT "ES_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+               ${timeout}
     DISCOVERY_TIMEOUT 60)
 endfunction()

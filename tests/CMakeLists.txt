@@ -6,7 +6,7 @@ target_link_libraries(es_test_main PUBLIC GTest::gtest)
 # scripts' own helpers run their unittest under it.
 find_program(ES_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
-foreach(module core io accumulator eval sim realism vio sweep bench)
+foreach(module core io accumulator eval sim realism vio sweep bench install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -2,7 +2,7 @@
 # A tool is built when its library is there, so the tree builds at every stage.
 macro(es_tool_if name lib)
   if(TARGET ${lib} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    es_add_tool(${name} SOURCES ${name}.cpp DEPS ${lib} ${ARGN})
+    es_add_tool(${name} INSTALL SOURCES ${name}.cpp DEPS ${lib} ${ARGN})
   endif()
 endmacro()
 

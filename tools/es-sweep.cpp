@@ -53,7 +53,7 @@ ExecuteOptions execute_options(int jobs, const std::string& shard) {
 void plot_heatmaps(const std::filesystem::path& dir, const Plan& plan) {
   if (plan.heatmap.size() != 2 || !python_script_unavailable("plot_heatmaps.py").empty()) return;
   if (const int status = run_python_script("plot_heatmaps.py", {dir.string()}); status != 0) {
-    std::cerr << "es-sweep: heatmaps not drawn (scripts/plot_heatmaps.py exit " << status << ")\n";
+    std::cerr << "es-sweep: heatmaps not drawn (python/plot_heatmaps.py exit " << status << ")\n";
   }
 }
 

@@ -11,3 +11,4 @@ es_add_test(test_report_browser SOURCES test_report_browser.cpp DEPS es_sweep LA
 if(TARGET es-sweep)
   add_dependencies(test_report_browser es-sweep)
 endif()
+target_compile_definitions(test_report_browser PRIVATE ES_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

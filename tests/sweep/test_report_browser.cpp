@@ -1,6 +1,8 @@
 // The sweep page of configs/sweeps/small.yaml opened in a real headless browser: every image must
 // load and decode, every link must resolve. Needs Debian's chromium (scripts/install-deps.sh
-// --browser) and skips with the reason without it. Label browser.
+// installs it) and skips with the reason without it. Label browser. The browser runs as CI runs it,
+// as root on a machine with no display: headless, without its sandbox (which refuses root), with a
+// fresh profile, and killed after kBrowserSeconds, so that a browser that hangs fails the test.
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -15,6 +17,8 @@ namespace es::sweep {
 namespace {
 
 using namespace testing_support;
+
+constexpr int kBrowserSeconds = 180;
 
 std::filesystem::path browser() {
   // $ES_BROWSER names another chromium-like browser (or, naming nothing, none: the skip).
@@ -37,13 +41,20 @@ int shell(const std::string& command) {
 
 /// What the checker page wrote after loading `page`: "images=N links=M broken=K\n<the broken ones>".
 std::string check_in_browser(const std::filesystem::path& page, const std::filesystem::path& work) {
-  const std::filesystem::path checker = source_dir() / "tests" / "sweep" / "report_check.html";
+  const std::filesystem::path checker = std::filesystem::path(ES_TEST_SOURCE_DIR) / "tests" / "sweep" / "report_check.html";
   const std::filesystem::path dom = work / "dom.html";
+  const std::filesystem::path log = work / "browser.log";
   const std::string url = "file://" + checker.string() + "?page=file://" + std::filesystem::absolute(page).string();
-  const std::string command = "'" + browser().string() +
-                              "' --headless --no-sandbox --disable-gpu --allow-file-access-from-files "
-                              "--virtual-time-budget=60000 --dump-dom '" + url + "' >'" + dom.string() + "' 2>/dev/null";
-  if (shell(command) != 0) return "browser failed: " + command;
+  // /dev/shm is small in containers: --disable-dev-shm-usage keeps the renderer's memory in /tmp.
+  const std::string command = "timeout -k 10 " + std::to_string(kBrowserSeconds) + " '" + browser().string() +
+                              "' --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run "
+                              "--no-default-browser-check --user-data-dir='" + (work / "profile").string() +
+                              "' --allow-file-access-from-files --virtual-time-budget=60000 --dump-dom '" + url + "' >'" +
+                              dom.string() + "' 2>'" + log.string() + "'";
+  if (const int status = shell(command); status != 0) {
+    return "browser failed (exit " + std::to_string(status) + (status == 124 ? ": killed after " + std::to_string(kBrowserSeconds) + " s" : "") +
+           "): " + command + "\n" + read_text(log);
+  }
   const std::string text = read_text(dom);
   std::smatch match;
   if (!std::regex_search(text, match, std::regex("RESULT ([^<]*)</pre>"))) return "no RESULT in " + dom.string();
@@ -51,7 +62,7 @@ std::string check_in_browser(const std::filesystem::path& page, const std::files
 }
 
 TEST(SweepReportBrowser, SmallSweepPageLoadsEveryImageAndLink) {
-  if (browser().empty()) GTEST_SKIP() << "no headless browser (/usr/bin/chromium or $ES_BROWSER): scripts/install-deps.sh --browser";
+  if (browser().empty()) GTEST_SKIP() << "no headless browser (/usr/bin/chromium or $ES_BROWSER): scripts/install-deps.sh";
   if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "no /usr/bin/python3 with matplotlib: the page's figures cannot be drawn";
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 
 namespace es {
@@ -16,11 +17,17 @@ constexpr const char* kPython = "/usr/bin/python3";
 
 }  // namespace
 
-std::filesystem::path python_script(const std::string& name) { return source_dir() / "scripts" / name; }
+std::filesystem::path python_script(const std::string& name) { return data_dir() / "python" / name; }
 
 std::string python_script_unavailable(const std::string& name) {
   if (!std::filesystem::exists(kPython)) return std::string(kPython) + " is not installed (scripts/install-deps.sh)";
-  if (!std::filesystem::exists(python_script(name))) return python_script(name).string() + " does not exist";
+  std::filesystem::path script;
+  try {
+    script = python_script(name);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  if (!std::filesystem::exists(script)) return script.string() + " does not exist";
   return "";
 }
 

@@ -209,7 +209,7 @@ std::vector<std::filesystem::path> draw_plots(const nlohmann::json& series, cons
   const int status = run_python_script(kScript, args);
   if (one_figure) std::filesystem::remove(series_file);
   if (status != 0) {
-    throw std::runtime_error("scripts/" + std::string(kScript) + " failed (exit " + std::to_string(status) +
+    throw std::runtime_error(python_script(kScript).string() + " failed (exit " + std::to_string(status) +
                              "); it needs python3-matplotlib (scripts/install-deps.sh)");
   }
   return written;

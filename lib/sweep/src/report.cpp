@@ -238,7 +238,7 @@ std::filesystem::path write_report(const std::filesystem::path& sweep_dir, const
       if (!unavailable.empty()) {
         std::cerr << "es-sweep: run figures not drawn: " << unavailable << "\n";
       } else if (const int status = run_python_script("plot_trajectory.py", args); status != 0) {
-        std::cerr << "es-sweep: run figures not drawn (scripts/plot_trajectory.py exit " << status << ")\n";
+        std::cerr << "es-sweep: run figures not drawn (python/plot_trajectory.py exit " << status << ")\n";
       }
     }
   }

@@ -2,7 +2,7 @@
 // The figures of one evaluated run, as evo and rpg_trajectory_evaluation draw them: the aligned
 // trajectory over the ground truth (top and side views, the alignment window marked), position and
 // yaw error over time (the estimator's restarts marked), and relative errors per segment length
-// as box plots. Every number is computed here; scripts/plot_trajectory.py (matplotlib) only draws
+// as box plots. Every number is computed here; python/plot_trajectory.py (matplotlib) only draws
 // the series this module hands it as JSON.
 #include <filesystem>
 #include <optional>
@@ -60,7 +60,7 @@ PlotInfo plot_info_for(const std::filesystem::path& sequence_dir, const io::Cata
 nlohmann::json plot_series(const Trajectory& groundtruth, const Trajectory& estimate, const EvalOptions& options,
                            const PlotInfo& info);
 
-/// Draws `series` with scripts/plot_trajectory.py: `out` ending in .png is one figure with every
+/// Draws `series` with python/plot_trajectory.py: `out` ending in .png is one figure with every
 /// panel; anything else is a directory that receives trajectory.png, errors.png, relative.png and
 /// series.json. Throws std::runtime_error when python3 or matplotlib is missing or the script fails.
 /// Returns the files written.

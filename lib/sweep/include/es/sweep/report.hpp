@@ -18,7 +18,7 @@ namespace es::sweep {
 
 struct ReportOptions {
   std::filesystem::path grid_file;  ///< shown (with its text) in the provenance when known
-  bool draw = true;                 ///< draw runs' missing figures (scripts/plot_trajectory.py)
+  bool draw = true;                 ///< draw runs' missing figures (python/plot_trajectory.py)
   /// The date on the page; empty: $SOURCE_DATE_EPOCH when set (reproducible pages), else now (UTC).
   std::string date;
 };

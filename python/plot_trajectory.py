@@ -2,9 +2,9 @@
 """Figures of one evaluated run, drawn from the series es computed (lib/eval/plot.hpp): it only draws.
 
 Usage:
-  /usr/bin/python3 scripts/plot_trajectory.py SERIES.json --out FIGURE.png   every panel in one figure
-  /usr/bin/python3 scripts/plot_trajectory.py SERIES.json --out-dir DIR      trajectory.png, errors.png, relative.png
-  /usr/bin/python3 scripts/plot_trajectory.py --runs RUN_DIR...              for each: RUN_DIR/plot.json ->
+  /usr/bin/python3 python/plot_trajectory.py SERIES.json --out FIGURE.png   every panel in one figure
+  /usr/bin/python3 python/plot_trajectory.py SERIES.json --out-dir DIR      trajectory.png, errors.png, relative.png
+  /usr/bin/python3 python/plot_trajectory.py --runs RUN_DIR...              for each: RUN_DIR/plot.json ->
                                                                             figure.png and thumb.png (sweep pages)
 The panels follow rpg_trajectory_evaluation: the aligned estimate over the ground truth from the top
 (x-y) and the side (x-z) with the alignment window marked; position and yaw error over time with the

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Heatmaps of a sweep: mean position error over the grid's two heatmap axes, one PNG per sequence.
 
-Usage: /usr/bin/python3 scripts/plot_heatmaps.py SWEEP_DIR [--metric NAME]
+Usage: /usr/bin/python3 python/plot_heatmaps.py SWEEP_DIR [--metric NAME]
 Reads SWEEP_DIR/manifest.json (for the axes) and SWEEP_DIR/results.csv; writes
 SWEEP_DIR/heatmaps/<sequence>.png. Failed or unfinished runs are blank cells. When other axes are
 swept too, each cell shows the best value over them.
