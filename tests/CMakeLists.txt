@@ -6,23 +6,27 @@ target_link_libraries(es_test_main PUBLIC GTest::gtest)
 # scripts' own helpers run their unittest under it.
 find_program(ES_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 
-foreach(module core io accumulator eval sim realism vio sweep bench install)
+foreach(module core io accumulator eval sim realism vio sweep research install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
 
-# Every executable of tools/ and tools/bench/ exits 2 on a bad flag (one CLI convention).
+# Every executable of tools/, tools/bench/ and research/ exits 2 on a bad flag (one CLI convention).
 get_property(es_tools DIRECTORY ${PROJECT_SOURCE_DIR}/tools PROPERTY BUILDSYSTEM_TARGETS)
 get_property(es_benches DIRECTORY ${PROJECT_SOURCE_DIR}/tools/bench PROPERTY BUILDSYSTEM_TARGETS)
+set(es_probes)
+if(TARGET es-probe-person)
+  get_property(es_probes DIRECTORY ${PROJECT_SOURCE_DIR}/research PROPERTY BUILDSYSTEM_TARGETS)
+endif()
 add_test(NAME cli_bad_flags_exit_2
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches})
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches} ${es_probes})
 set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)
 
 # The scripts' own helpers.
-add_test(NAME scripts_screen_compare
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_screen_compare.py)
-set_tests_properties(scripts_screen_compare PROPERTIES LABELS unit)
+add_test(NAME research_screen_compare
+         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/research/test_screen_compare.py)
+set_tests_properties(research_screen_compare PROPERTIES LABELS unit)
 add_test(NAME scripts_vio_acceptance_draws
          COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_vio_acceptance_draws.py)
 set_tests_properties(scripts_vio_acceptance_draws PROPERTIES LABELS unit)

@@ -1,7 +1,8 @@
-# Benchmark programs: they print figures (events/s, MB/s, real-time factor); nothing is asserted.
+# Throughput benchmarks: they print figures (events/s, MB/s, real-time factor); nothing is asserted.
+# Installed with the tools. The diagnostic experiments live in research/.
 macro(es_bench_if name lib)
   if(TARGET ${lib} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    es_add_tool(${name} SOURCES ${name}.cpp DEPS ${lib} ${ARGN})
+    es_add_tool(${name} INSTALL SOURCES ${name}.cpp DEPS ${lib} ${ARGN})
   endif()
 endmacro()
 
@@ -10,6 +11,3 @@ es_bench_if(es-bench-io es_io ${ES_BENCH_ZIP_LIBRARY})
 es_bench_if(es-bench-accumulator es_accumulator)
 es_bench_if(es-bench-sim es_sim)
 es_bench_if(es-bench-vio es_vio es_accumulator)
-es_bench_if(es-bench-vio-init es_vio es_accumulator)
-es_bench_if(es-bench-person es_vio es_sim es_accumulator)
-es_bench_if(es-bench-track es_vio es_realism es_accumulator)

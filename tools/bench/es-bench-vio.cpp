@@ -1,7 +1,7 @@
 // es-bench-vio: the estimator's speed on a sequence (frame generation, tracking and estimation,
 // one core), as real-time factors (wall and CPU) and mean CPU milliseconds per frame and stage.
 // Nothing is asserted.
-//   es-bench-vio SEQ_DIR [--frames events|images] [--vio V.yaml] [--seconds S]
+//   es-bench-vio SEQ_DIR [--frames events|images] [--vio V.yaml] [--duration S]
 // Events are accumulated with the catalog's settings for the sequence named by SEQ_DIR's basename
 // (Table 2 for a twin such as .../poster_6dof), frame by frame inside the timed run, as es-vio does;
 // images are decoded before timing so that the figure is the estimator's own. The events stream from
@@ -25,18 +25,18 @@ int main(int argc, char** argv) {
   return es::run_tool("es-bench-vio", [&] {
     CLI::App app{"Benchmarks the estimator on a sequence's event frames or images"};
     std::string sequence_dir, vio_file, frames_kind = "events";
-    double seconds = 0;
+    double duration_s = 0;
     app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence with events.txt or images.txt, and imu.txt")->required();
     app.add_option("--frames", frames_kind, "events (accumulated) or images")->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
-    app.add_option("--seconds", seconds, "only the first S seconds of frames (default: all)");
+    app.add_option("--duration", duration_s, "only the frames of the first S seconds (0: all)")->check(CLI::NonNegativeNumber);
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
     const es::io::Catalog catalog = es::io::Catalog::load_default();
     const es::vio::RunSettings settings =
         es::vio::resolve(catalog, es::vio::sequence_for_directory(catalog, sequence_dir),
                          es::vio::overrides_from_files(es::vio::parse_frame_kind(frames_kind, "--frames"), "", vio_file));
     es::vio::RunOptions options;
-    options.max_seconds = seconds;
+    options.max_seconds = duration_s;
     options.decode_images_first = true;
     const es::vio::VioRunResult result = es::vio::run(es::vio::load_run(settings, sequence_dir), options);
     const es::vio::VioRunStats& s = result.stats;

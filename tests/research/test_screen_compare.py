@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""scripts/screen_compare.py against figures worked out by hand."""
+"""research/screening/screen_compare.py against figures worked out by hand."""
 import json
 import math
 import os
@@ -8,7 +8,7 @@ import sys
 import tempfile
 import unittest
 
-SCRIPT = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts', 'screen_compare.py')
+SCRIPT = os.path.join(os.path.dirname(__file__), '..', '..', 'research', 'screening', 'screen_compare.py')
 
 
 def screen(directory, rows):

@@ -2,8 +2,8 @@
 
 #include <random>
 
-#include "bench_flow_gain.hpp"
-#include "bench_quantile.hpp"
+#include "flow_gain.hpp"
+#include "quantile.hpp"
 
 namespace {
 
@@ -12,7 +12,7 @@ TEST(FlowGainSums, RecoversTheGainsOfCorrelatedFlowsThatASingleRegressorMisreads
   // view) plus independent scatter; the tracker carries 0.9 of the translation and all of the turn.
   std::mt19937 rng(7);
   std::normal_distribution<double> unit(0.0, 1.0);
-  es::bench::FlowGainSums sums;
+  es::probe::FlowGainSums sums;
   double single_num = 0, single_den = 0;  // err regressed on tf alone
   for (int i = 0; i < 2000; ++i) {
     const Eigen::Vector2d rf(2.0 * unit(rng), 2.0 * unit(rng));
@@ -26,7 +26,7 @@ TEST(FlowGainSums, RecoversTheGainsOfCorrelatedFlowsThatASingleRegressorMisreads
   EXPECT_NEAR(sums.gains()(1), 1.0, 1e-12);
   // The single regression gets this case right too (err depends on tf alone); an error that
   // follows the turn shows where it does not:
-  es::bench::FlowGainSums turn_only;
+  es::probe::FlowGainSums turn_only;
   double num = 0, den = 0;
   std::mt19937 rng2(8);
   for (int i = 0; i < 2000; ++i) {
@@ -43,14 +43,14 @@ TEST(FlowGainSums, RecoversTheGainsOfCorrelatedFlowsThatASingleRegressorMisreads
 }
 
 TEST(FlowGainSums, IsZeroWithoutSteps) {
-  const es::bench::FlowGainSums sums;
+  const es::probe::FlowGainSums sums;
   EXPECT_EQ(sums.gains(), Eigen::Vector2d::Zero());
 }
 
 TEST(BenchQuantile, IsTheElementAtTheFlooredRank) {
-  EXPECT_EQ(es::bench::quantile({5, 1, 4, 2, 3}, 0.5), 3);
-  EXPECT_EQ(es::bench::quantile({5, 1, 4, 2, 3}, 0.9), 4);  // rank floor(0.9 * 4) = 3
-  EXPECT_EQ(es::bench::quantile({}, 0.5), 0);
+  EXPECT_EQ(es::probe::quantile({5, 1, 4, 2, 3}, 0.5), 3);
+  EXPECT_EQ(es::probe::quantile({5, 1, 4, 2, 3}, 0.9), 4);  // rank floor(0.9 * 4) = 3
+  EXPECT_EQ(es::probe::quantile({}, 0.5), 0);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #pragma once
 // How much of the scene's true motion a tracker's steps carry, split into the part the camera's
-// turn gives and the part its translation gives (es-bench-person). For each frame-to-frame step of
+// turn gives and the part its translation gives (es-probe-person). For each frame-to-frame step of
 // a track: the true flow is rf + tf (rf: where the turn alone moves the point's bearing; tf: the
 // rest, the translation's parallax) and the track's step is rf + tf + err. A least-squares fit of
 // err = a tf + b rf over the steps gives the gains 1 + a and 1 + b: a translational gain below 1
@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 
-namespace es::bench {
+namespace es::probe {
 
 class FlowGainSums {
  public:
@@ -39,4 +39,4 @@ class FlowGainSums {
   int steps_ = 0;
 };
 
-}  // namespace es::bench
+}  // namespace es::probe

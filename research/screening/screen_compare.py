@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Compares screens of scripts/vio-screen.sh against a base screen, with the draws' own spread.
+"""Compares screens of research/screening/vio-screen.sh against a base screen, with the draws'
+own spread.
 
-  scripts/screen_compare.py BASE_DIR NEW_DIR [NEW_DIR ...] [--json]
+  research/screening/screen_compare.py BASE_DIR NEW_DIR [NEW_DIR ...] [--json]
 
 Each DIR holds a screen's summary.json. Per twin, the errors of all draws are taken as logs: the
 twin's figure is the mean of the logs, and its uncertainty the variance of that mean (the draws'

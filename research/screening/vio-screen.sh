@@ -1,29 +1,29 @@
 #!/usr/bin/env bash
-# Screens estimator settings over rendered twins, as DEVELOPERS.md's screens were run: es-vio and
+# Screens estimator settings over rendered twins, as the estimator's screens are run: es-vio and
 # es-eval (its defaults: SE3 on 3-8 s) on every twin at several draws, then per twin the draws'
 # figures, their medians and the geometric mean of the medians, and per twin the estimate's speed
 # against the truth's over the first 25 s (es-eval --time-bins 5, speed_ratio: the SE3 fit on 3-8 s
 # sits there, and it moves far less from draw to draw than the position does), and how far the
 # gyroscope bias of the first second after the initialization is from the twin's (es-vio --states
 # against sim.json's truth.gyr_bias_start: event frames start up to 0.09 rad/s off, which turns the
-# yaw for seconds; DEVELOPERS.md, session 14). A draw is the same run with
-# F_threshold moved by 1 %, which has no meaning of its own: single runs of the estimator on event
-# frames move by ~2x under it, so a setting is judged by the medians, never by one run.
-#   scripts/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images] [--sequences a,b]
-#                         [--draws 0.99,1.00,1.01] [--out DIR] [--against DIR] [-j N]
-#     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/vio-acceptance.sh --twins)
+# yaw for seconds). A draw is the same run with F_threshold moved by 1 %, which has no meaning of
+# its own: single runs of the estimator on event frames move by ~2x under it, so a setting is
+# judged by the medians, never by one run.
+#   research/screening/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images]
+#       [--sequences a,b] [--draws 0.99,1.00,1.01] [--out DIR] [--against DIR] [-j N]
+#     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/acceptance.sh --twins)
 #     --vio FILE        estimator settings (VINS names, top level) put under each draw's F_threshold
 #     --frames          events (default) or images
 #     --sequences a,b   default: the 10 of sequences.yaml
 #     --draws a,b,c     F_threshold of each draw (default 0.99,1.00,1.01)
 #     --out DIR         default build/screen; summary.md and summary.json land there
-#     --against DIR     also compare with the screen in DIR (scripts/screen_compare.py: the mean
-#                       over the twins of each twin's mean log error, as a ratio with one standard
-#                       error from the draws' spread); added to summary.md
+#     --against DIR     also compare with the screen in DIR (screen_compare.py beside this script:
+#                       the mean over the twins of each twin's mean log error, as a ratio with one
+#                       standard error from the draws' spread); added to summary.md
 # Finished runs are kept: a second call with the same settings and out dir reruns nothing.
 # ES_BUILD_DIR (default build) holds the binaries. Exit 2 on bad arguments, 1 if a run gave no result.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 twins="" vio="" against="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
 sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
@@ -193,7 +193,7 @@ json.dump({'frames': frames, 'draws': draws, 'settings': vio, 'sequences': rows,
 print('\n'.join(md))
 PY
 if [[ -n $against ]]; then
-  comparison=$(python3 scripts/screen_compare.py "$against" "$out")
+  comparison=$(python3 research/screening/screen_compare.py "$against" "$out")
   printf '\n%s\n' "$comparison" | tee -a "$out/summary.md"
 fi
 # Exit 1 when a run gave no result (its figures are counted as the worst, and the log says why).

@@ -1,10 +1,10 @@
 #pragma once
-// Order statistics for the benchmark programs' printed figures.
+// Order statistics for the probes' printed figures.
 #include <algorithm>
 #include <cstddef>
 #include <vector>
 
-namespace es::bench {
+namespace es::probe {
 
 /// The q-quantile (0..1) of `values` as the element at rank floor(q (n - 1)) of the sorted values;
 /// 0 when there are none.
@@ -15,4 +15,4 @@ inline double quantile(std::vector<double> values, double q) {
   return values[static_cast<std::size_t>(rank)];
 }
 
-}  // namespace es::bench
+}  // namespace es::probe

@@ -1,8 +1,8 @@
-// es-bench-vio-init: the estimator's initialization by itself. Runs the tracker and the estimator
+// es-probe-vio-init: the estimator's initialization by itself. Runs the tracker and the estimator
 // on a sequence until initialize() succeeds and prints the window it produced against the ground
 // truth, before any back-end solve: scale, gravity direction, rotation, gyroscope bias and
 // velocity errors, plus when it succeeded and what the attempts cost. Nothing is asserted.
-//   es-bench-vio-init SEQ_DIR [--frames events|images] [--vio V.yaml]
+//   es-probe-vio-init SEQ_DIR [--frames events|images] [--vio V.yaml]
 // The sequence needs groundtruth.txt (camera poses); sim.json's truth.gyr_bias_start, when
 // present, gives the true gyroscope bias. It also aligns the true poses of the same frames with
 // the sequence's IMU (the alignment the initialization runs, given perfect vision): the floor that
@@ -165,7 +165,7 @@ void report_oracle(const std::vector<es::vio::InitialFrameState>& window, const 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return es::run_tool("es-bench-vio-init", [&] {
+  return es::run_tool("es-probe-vio-init", [&] {
     CLI::App app{"Measures the estimator's initialization against the ground truth"};
     std::string sequence_dir, vio_file, frames_kind = "events";
     app.add_option("SEQ_DIR", sequence_dir, "ECD-layout sequence with groundtruth.txt and imu.txt")->required();

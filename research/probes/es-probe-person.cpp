@@ -1,4 +1,4 @@
-// es-bench-person: which of the front end's tracks lie on what moves on its own (the person of the
+// es-probe-person: which of the front end's tracks lie on what moves on its own (the person of the
 // dynamic twins), measured offline against the twin's truth: es-vio's run on SEQ_DIR, and for each
 // frame a ray cast of the twin's scene (--config, the es-sim configuration that rendered SEQ_DIR,
 // from its start) at the true camera pose tells which features, and which tracks the epipolar and
@@ -12,9 +12,9 @@
 // The drift's signed step per frame, by time bin, says whether the tracks slip one way (a turn the
 // gyroscope does not see); its part along the true flow, whether they fall short of the scene's
 // motion (a short flow tells the estimator of a smaller translation), and the gains on the flow's
-// translational and rotational parts (bench_flow_gain.hpp; the translation's is what the scale is
+// translational and rotational parts (flow_gain.hpp; the translation's is what the scale is
 // read from); --drift-shift-ms scores against the poses that much later (a timing probe).
-//   es-bench-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--seconds S] [--bin S]
+//   es-probe-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--duration S] [--bin S]
 //                   [--vio FILE] [--drift-shift-ms MS]
 #include <algorithm>
 #include <cmath>
@@ -29,8 +29,8 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Eigenvalues>
 
-#include "bench_flow_gain.hpp"
-#include "bench_quantile.hpp"
+#include "flow_gain.hpp"
+#include "quantile.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
@@ -94,15 +94,15 @@ struct DriftBin {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return es::run_tool("es-bench-person", [&] {
+  return es::run_tool("es-probe-person", [&] {
     CLI::App app{"Counts the tracks on the twin's moving bodies, and those the epipolar check drops"};
     std::string sequence_dir, config_file, vio_file, frames_kind = "events";
-    double seconds = 0, bin_s = 2, shift_ms = 0;
+    double duration_s = 0, bin_s = 2, shift_ms = 0;
     app.add_option("SEQ_DIR", sequence_dir, "a twin rendered by es-sim from --config, from its start")->required();
     app.add_option("--config", config_file, "the es-sim configuration of the twin")->required();
     app.add_option("--frames", frames_kind, "events (accumulated) or images")->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
-    app.add_option("--seconds", seconds, "only the first S seconds of frames (default: all)");
+    app.add_option("--duration", duration_s, "only the frames of the first S seconds (0: all)")->check(CLI::NonNegativeNumber);
     app.add_option("--bin", bin_s, "seconds per printed row");
     app.add_option("--drift-shift-ms", shift_ms,
                    "score the drift against the true poses this much after each frame's time (a timing probe)");
@@ -135,12 +135,12 @@ int main(int argc, char** argv) {
     constexpr double kMinFlowPx = 1.0;
     std::vector<std::vector<double>> step_along_flow, step_flow_fraction, true_flow;
     // Per bin, the tracks' gains on the translational and the rotational part of the true flow
-    // (bench_flow_gain.hpp), of steps with at least kMinTranslationFlowPx of translational flow;
+    // (flow_gain.hpp), of steps with at least kMinTranslationFlowPx of translational flow;
     // steps whose error exceeds kTranslationOutlierPx (hot pixels, a jump to another corner) are
     // counted apart. The previous frame's true pose splits each step's flow.
     constexpr double kMinTranslationFlowPx = 0.2, kTranslationOutlierPx = 3.0;
     struct TranslationBin {
-      es::bench::FlowGainSums sums;
+      es::probe::FlowGainSums sums;
       int outliers = 0;
       std::vector<double> tf;
     };
@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
     Eigen::Matrix3d prev_R = Eigen::Matrix3d::Identity();
     Eigen::Vector3d prev_p = Eigen::Vector3d::Zero();
     es::vio::RunOptions options;
-    options.max_seconds = seconds;
+    options.max_seconds = duration_s;
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
       const double t = es::to_seconds(features.t);
       const auto state = motion.state(t);
@@ -349,7 +349,7 @@ int main(int argc, char** argv) {
       all.frames_body_majority += b.frames_body_majority, all.speed += b.speed, all.turn += b.turn;
     }
     row("all", all);
-    using es::bench::quantile;
+    using es::probe::quantile;
     for (int k_body = 0; k_body < 2; ++k_body) {
       std::cout << std::setprecision(2) << (k_body ? "static-scene check, on a body: " : "static-scene check, static:    ")
                 << off[k_body].size() << " checks, off px median " << quantile(off[k_body], 0.5) << ", 90 % "

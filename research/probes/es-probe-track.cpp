@@ -1,4 +1,4 @@
-// es-bench-track: the truth-free yardstick of the front end on event frames. For each case of
+// es-probe-track: the truth-free yardstick of the front end on event frames. For each case of
 // configs/realism.yaml (a real ECD window of the shared data and the twin of the same scene at the
 // same recording time, as es-realism builds them), consecutive event frames of N events each (the
 // sequence's Table 2 event_window_size, Table 2's accumulator) are built from the real events and
@@ -25,7 +25,7 @@
 // reads small flows a little high from the noise, against that). The twin's window is its last
 // (sample size) events before the real window's end in twin time. No IMU: KLT starts from the
 // corners' own places. The last two rows pool every window's tracks.
-// Usage: es-bench-track [--cases FILE] [--only a,b] [--vio FILE] [--step N] [--shared F]
+// Usage: es-probe-track [--cases FILE] [--only a,b] [--vio FILE] [--step N] [--shared F]
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -34,7 +34,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bench_quantile.hpp"
+#include "quantile.hpp"
 #include "es/accumulator/frame_generator.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/tool.hpp"
@@ -95,7 +95,7 @@ TrackFigures track_pairs(const es::Events& events, std::size_t n, std::size_t sh
     // The frames' content times, as es-vio stamps them (accumulator::Frame::content_t).
     const double content_ms = 1e-6 * static_cast<double>(es::accumulator::mean_event_time(b, b + n, 0) -
                                                          es::accumulator::mean_event_time(a, a + n, 0));
-    if (!pair_flow.empty() && content_ms > 0) f.flow_px_per_ms.push_back(es::bench::quantile(pair_flow, 0.5) / content_ms);
+    if (!pair_flow.empty() && content_ms > 0) f.flow_px_per_ms.push_back(es::probe::quantile(pair_flow, 0.5) / content_ms);
     f.flow_px.insert(f.flow_px.end(), pair_flow.begin(), pair_flow.end());
     if (start < step) break;
   }
@@ -103,7 +103,7 @@ TrackFigures track_pairs(const es::Events& events, std::size_t n, std::size_t sh
 }
 
 void print_row(const char* which, const TrackFigures& f) {
-  using es::bench::quantile;
+  using es::probe::quantile;
   const double c = f.corners > 0 ? 100.0 / static_cast<double>(f.corners) : 0.0;
   std::printf("| %s | %d | %.2f | %zu | %.1f | %.3f | %.3f | %.1f | %.2f | %.2f | %.1f | %.3f | %.2f | %.4f |\n", which, f.pairs,
               quantile(f.frame_ms, 0.5), f.corners, c * static_cast<double>(f.forward), quantile(f.backward_px, 0.5),
@@ -115,7 +115,7 @@ void print_row(const char* which, const TrackFigures& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  return es::run_tool("es-bench-track", [&] {
+  return es::run_tool("es-probe-track", [&] {
     CLI::App app{"Forward-backward KLT error of es-vio's tracker on consecutive event frames, real beside twin"};
     std::string cases_path = (es::configs_dir() / "realism.yaml").string(), only, vio_file;
     std::size_t step = 0;
