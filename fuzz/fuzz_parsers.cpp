@@ -4,7 +4,10 @@
 // Every input must be parsed or rejected with an es::InputError: any other exception fails the
 // run (exit 1); a crash, a hang (ctest's timeout) or a sanitizer report (ES_SANITIZE) fails it too.
 //   es-fuzz TARGET --corpus DIR [--inputs N] [--seed S]
-// Targets: events imu groundtruth calib tum images settings vio grid catalog.
+// Targets: events imu groundtruth calib tum images settings vio grid catalog, and the archive forms
+// bag (a ROS 1 bag: the storage library's chunks and indices, then the messages' decoders) and zip
+// (the archive's directory and entries, then the text parsers), each read whole: every stream
+// opened, every event and image decoded.
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +16,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -20,12 +24,14 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 #include "es/accumulator/settings.hpp"
 #include "es/core/cli.hpp"
 #include "es/core/error.hpp"
 #include "es/core/tool.hpp"
 #include "es/io/catalog.hpp"
+#include "es/io/dataset.hpp"
 #include "es/io/sequence.hpp"
 #include "es/io/tum.hpp"
 #include "es/sweep/grid.hpp"
@@ -34,6 +40,47 @@
 namespace {
 
 using Parser = std::function<void(const std::filesystem::path&)>;
+
+/// Every stream of a sequence in archive form, read to its end as a run would read it. A stream's
+/// InputError does not stop the others (so a damaged IMU topic still lets the events be decoded);
+/// the first is rethrown at the end.
+void read_whole_dataset(const std::filesystem::path& file) {
+  const auto dataset = es::io::open_dataset(file);
+  std::optional<es::InputError> first;
+  const auto stream = [&first](const auto& read) {
+    try {
+      read();
+    } catch (const es::InputError& e) {
+      if (!first) first = e;
+    }
+  };
+  if (dataset->has_events()) {
+    stream([&] {
+      const auto events = dataset->events(240, 180, {});
+      es::Events batch;
+      while (events->next(batch)) {
+      }
+    });
+  }
+  if (dataset->has_imu()) stream([&] { dataset->imu(); });
+  if (dataset->has_groundtruth()) stream([&] { dataset->groundtruth(); });
+  if (dataset->has_calib()) stream([&] { dataset->calib(240, 180); });
+  if (dataset->has_images()) {
+    stream([&] {
+      cv::Mat gray;
+      for (const es::io::ImageEntry& image : dataset->images()) es::io::load_image_gray(image, gray);
+    });
+  }
+  if (first) throw *first;
+}
+
+/// The name a target's input is written under: the parsers know some files by name or extension.
+std::string input_name(const std::string& target) {
+  if (target == "catalog") return "sequences.yaml";  // the grid names catalog sequences
+  if (target == "bag") return "sequence.bag";
+  if (target == "zip") return "sequence.zip";
+  return target + ".txt";
+}
 
 std::map<std::string, Parser> parsers(const es::io::Catalog& catalog) {
   es::io::ReadOptions events;
@@ -51,6 +98,8 @@ std::map<std::string, Parser> parsers(const es::io::Catalog& catalog) {
        }},
       {"grid", [&catalog](const auto& f) { es::sweep::load_grid(f, catalog); }},
       {"catalog", [](const auto& f) { es::io::Catalog::load(f); }},
+      {"bag", read_whole_dataset},
+      {"zip", read_whole_dataset},
   };
 }
 
@@ -104,7 +153,7 @@ int main(int argc, char** argv) {
     std::string target, corpus_dir;
     long inputs = 1000;
     std::uint64_t seed = 1;
-    app.add_option("TARGET", target, "events imu groundtruth calib tum images settings vio grid catalog")->required();
+    app.add_option("TARGET", target, "events imu groundtruth calib tum images settings vio grid catalog bag zip")->required();
     app.add_option("--corpus", corpus_dir, "directory of seed inputs")->required()->check(CLI::ExistingDirectory);
     app.add_option("--inputs", inputs, "mutated inputs to try")->check(CLI::PositiveNumber);
     app.add_option("--seed", seed, "seed of the mutations");
@@ -123,8 +172,7 @@ int main(int argc, char** argv) {
 
     const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("es-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
-    // The grid names catalog sequences; the file keeps the name the parsers know it by.
-    const std::filesystem::path input = dir / (target == "catalog" ? "sequences.yaml" : target + ".txt");
+    const std::filesystem::path input = dir / input_name(target);
     std::mt19937_64 rng(seed);
     long accepted = 0, rejected = 0;
     for (long i = 0; i < inputs; ++i) {
