@@ -47,7 +47,7 @@ TEST(FlowGainSums, IsZeroWithoutSteps) {
   EXPECT_EQ(sums.gains(), Eigen::Vector2d::Zero());
 }
 
-TEST(BenchQuantile, IsTheElementAtTheFlooredRank) {
+TEST(ProbeQuantile, IsTheElementAtTheFlooredRank) {
   EXPECT_EQ(es::probe::quantile({5, 1, 4, 2, 3}, 0.5), 3);
   EXPECT_EQ(es::probe::quantile({5, 1, 4, 2, 3}, 0.9), 4);  // rank floor(0.9 * 4) = 3
   EXPECT_EQ(es::probe::quantile({}, 0.5), 0);
