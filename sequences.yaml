@@ -85,7 +85,7 @@ estimator:
   # Ours: the KLT backward check's bound on event frames, px (VINS-Fusion's 0.5 px is set for 752 px
   # images; the DAVIS240C's are 240 px wide). Event tracks are 4-6x further off their true place than
   # image tracks after one frame; at 0.25 the tracks kept drift 9-16 % less against the twins'
-  # ray-cast truth (es-bench-person), and over two full-length draws of the 10 twins the position
+  # ray-cast truth (es-probe-person), and over two full-length draws of the 10 twins the position
   # error was smaller on 6 of 10 (geometric mean x0.90, x0.87; hdr_poster 5.5 -> 3.1 %; poster_6dof
   # and hdr_boxes worse); on the twins re-rendered with the measured refractory period, the median
   # of three draws per twin gave a geometric mean of 0.636 % against 0.688. Images keep 0.5 (0.25

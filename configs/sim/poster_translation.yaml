@@ -4,7 +4,7 @@
 # Needs the shared data; without it the sweep and the scripts take poster_translation_analytic.yaml instead.
 #   es-sim --config configs/sim/poster_translation.yaml --out DIR [--duration S] [--start S] [--seed N]
 # The poster's prints at texture_contrast 1.0 (0.5 until session 11): against the real poster_rotation
-# window at 51.203 s (es-realism, es-bench-track), 10,000 events of the twin at 0.5 spanned 4.7 ms and
+# window at 51.203 s (es-realism, es-probe-track), 10,000 events of the twin at 0.5 spanned 4.7 ms and
 # 8.1 px of image motion (real 1.8 ms, 2.2 px): its edges fired a quarter of the real's events per
 # pixel crossed, so an event frame was a smear 4x as long. At 1.0: 1.9 ms, 3.1 px, rate 0.95 of the
 # real, region size 0.87, KLT round trip 0.106 px median (real 0.064, 0.5 gave 0.261). 1.25 gives

@@ -52,7 +52,7 @@ TEST_F(RealismReport, TranslationTwinsMeetTheTargets) {
 // The rotation recording has no ground truth here, so its twin moves otherwise (poster_6dof's motion
 // at the same instant) and no case target holds. Yet at 51.2 s both move fast enough that 10,000
 // events span 1.8-1.9 ms: at the prints' contrast of 0.5 the twin fired 0.39 of the real rate, its
-// 10,000 events spanning 8 px of image motion against the real's 2 (es-bench-track), a smear that
+// 10,000 events spanning 8 px of image motion against the real's 2 (es-probe-track), a smear that
 // event tracks do not survive. The ON share (1.19-1.24 on every rotation twin) is not checked.
 TEST_F(RealismReport, PosterTwinFiresAsDenselyAsTheRealPoster) {
   int checked = 0;

@@ -228,7 +228,7 @@ TEST(Alignment, Deterministic) {
 // A small motion (5 cm, as the recordings' first second) with an accelerometer bias the alignment
 // does not model (0.03 m/s^2 per axis, a twin's size): the bias's part along gravity is what the
 // unconstrained solve leaves in |g|, and the refinement on |g| = g_norm (VINS-Mono's RefineGravity)
-// pushes it into the scale. es-bench-vio-init's alignment of true poses shows the same on the
+// pushes it into the scale. es-probe-vio-init's alignment of true poses shows the same on the
 // twins' first windows (DEVELOPERS.md, "The initial scale against perfect vision").
 TEST(Alignment, TheGravityRefinementTurnsAnUnmodelledBiasIntoScale) {
   SceneOptions o;

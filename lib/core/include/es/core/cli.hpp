@@ -31,7 +31,7 @@ CLI::Option* add_catalog_flag(CLI::App& app, Path& file) {
 }
 
 /// --cases FILE and --only a,b: the realism cases (configs/realism.yaml) and the samples of them to
-/// run (es-realism, es-bench-track).
+/// run (es-realism, es-probe-track).
 inline void add_realism_case_flags(CLI::App& app, std::string& cases_path, std::string& only) {
   app.add_option("--cases", cases_path, "cases file (default configs/realism.yaml)");
   app.add_option("--only", only, "comma-separated samples to run (default: all)");
