@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package es needs. Idempotent; stops at the first failure.
-#   scripts/install-deps.sh            build, test and plot dependencies
-#   scripts/install-deps.sh --cluster  also GNU parallel, Slurm and munge (for cluster sweeps)
-#   scripts/install-deps.sh --browser  also chromium, for the test that opens a sweep's report.html
-#                                      headless (ctest -L browser; it skips without a browser)
+#   scripts/install-deps.sh               build, test and plot dependencies, and chromium: the
+#                                         default test run opens a sweep's report.html in it,
+#                                         headless (ctest -L browser)
+#   scripts/install-deps.sh --cluster     also GNU parallel, Slurm and munge (for cluster sweeps)
+#   scripts/install-deps.sh --no-browser  without chromium (the browser test then skips, saying why)
 set -euo pipefail
 
 packages=(
@@ -19,13 +20,16 @@ packages=(
   pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   python3-rosbag python3-roslz4 python3-genpy python3-genmsg python3-std-msgs python3-sensor-msgs python3-geometry-msgs
 )
+browser=(chromium)
 for flag in "$@"; do
   case "${flag}" in
     --cluster) packages+=(parallel slurm-wlm munge) ;;
-    --browser) packages+=(chromium) ;;
-    *) echo "install-deps: unknown flag ${flag} (--cluster, --browser)" >&2; exit 2 ;;
+    --browser) ;;  # the default; kept so that older instructions still work
+    --no-browser) browser=() ;;
+    *) echo "install-deps: unknown flag ${flag} (--cluster, --no-browser)" >&2; exit 2 ;;
   esac
 done
+packages+=("${browser[@]}")
 
 sudo=""
 if [[ $(id -u) -ne 0 ]]; then

@@ -41,7 +41,8 @@ int shell(const std::string& command) {
 
 /// What the checker page wrote after loading `page`: "images=N links=M broken=K\n<the broken ones>".
 std::string check_in_browser(const std::filesystem::path& page, const std::filesystem::path& work) {
-  const std::filesystem::path checker = std::filesystem::path(ES_TEST_SOURCE_DIR) / "tests" / "sweep" / "report_check.html";
+  const std::filesystem::path checker =
+      std::filesystem::path(ES_TEST_SOURCE_DIR) / "tests" / "sweep" / "report_check.html";
   const std::filesystem::path dom = work / "dom.html";
   const std::filesystem::path log = work / "browser.log";
   const std::string url = "file://" + checker.string() + "?page=file://" + std::filesystem::absolute(page).string();
@@ -52,8 +53,8 @@ std::string check_in_browser(const std::filesystem::path& page, const std::files
                               "' --allow-file-access-from-files --virtual-time-budget=60000 --dump-dom '" + url + "' >'" +
                               dom.string() + "' 2>'" + log.string() + "'";
   if (const int status = shell(command); status != 0) {
-    return "browser failed (exit " + std::to_string(status) + (status == 124 ? ": killed after " + std::to_string(kBrowserSeconds) + " s" : "") +
-           "): " + command + "\n" + read_text(log);
+    const std::string killed = status == 124 ? ", killed after " + std::to_string(kBrowserSeconds) + " s" : "";
+    return "browser failed (exit " + std::to_string(status) + killed + "): " + command + "\n" + read_text(log);
   }
   const std::string text = read_text(dom);
   std::smatch match;
