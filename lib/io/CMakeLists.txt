@@ -20,7 +20,7 @@ es_add_library(es_io
   SOURCES src/yaml.cpp src/cache_bound.cpp src/catalog.cpp src/tum.cpp
           src/events_text.cpp src/byte_blocks.cpp src/event_cache.cpp src/sequence.cpp src/sequence_events.cpp
           src/sequence_writers.cpp src/events_memory.cpp src/sequence_sensor.cpp src/sequence_info.cpp
-          src/dataset.cpp src/dataset_zip.cpp src/dataset_bag.cpp src/ros_messages.cpp src/convert_text.cpp
+          src/dataset.cpp src/dataset_zip.cpp src/dataset_bag.cpp src/bag_records.cpp src/ros_messages.cpp src/convert_text.cpp
           src/convert_bag.cpp
   DEPS es_core yaml-cpp ${OpenCV_LIBS})
 target_include_directories(es_io PUBLIC ${OpenCV_INCLUDE_DIRS})

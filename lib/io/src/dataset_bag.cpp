@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 
+#include "bag_records.hpp"
 #include "dataset_readers.hpp"
 #include "es/core/error.hpp"
 #include "es/io/event_cache.hpp"
@@ -294,6 +295,7 @@ class CollectErrors : public console_bridge::OutputHandler {
 std::unique_ptr<Dataset> open_bag_dataset(const std::filesystem::path& path, const BagTopics& topics) {
   auto file = std::make_shared<BagFile>();
   file->path = path;
+  check_bag_records(path);
   try {
     CollectErrors errors;
     file->bag.open(path.string(), rosbag::bagmode::Read);
