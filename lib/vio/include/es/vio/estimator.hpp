@@ -46,7 +46,7 @@ struct InitialFrameState {
   Eigen::Vector3d gyr_bias = Eigen::Vector3d::Zero();
 };
 
-/// What initialize() produced, for diagnostics (es-bench-vio-init).
+/// What initialize() produced, for diagnostics (es-probe-vio-init).
 struct InitialWindow {
   std::vector<InitialFrameState> frames;  ///< oldest first
   double scale_relative_std = 0;          ///< of the visual-inertial alignment

@@ -92,7 +92,7 @@ class FeatureTracker {
   /// Every track the last call's KLT started from (the previous frame's features, in order): where
   /// it was and where forward KLT put it (raw pixels), whether KLT found it, its KLT error, the
   /// distance the backward pass came home at (px; NaN when not found either way), and whether it
-  /// is in the returned frame. For the truth-free yardstick (es-bench-track).
+  /// is in the returned frame. For the truth-free yardstick (es-probe-track).
   struct KltRecord {
     int id;
     Eigen::Vector2d from, to;

@@ -48,7 +48,7 @@ struct AlignmentResult {
   double scale_relative_std = 0;               ///< of the final solve, for diagnostics
   double unrefined_gravity_norm = 0;           ///< |g| of the unconstrained linear solve
   /// The scale of the unconstrained linear solve, before the refinement on |g| = g_norm re-solves
-  /// it (VINS-Mono's RefineGravity). Diagnostic: es-bench-vio-init prints both.
+  /// it (VINS-Mono's RefineGravity). Diagnostic: es-probe-vio-init prints both.
   double unrefined_scale = 0;
 };
 

@@ -3,7 +3,7 @@
 // sequence loaded (load_run), then run (run): frames (from the accumulator or the sequence's
 // images) plus the IMU stream in, a trajectory and run statistics out. Offline and deterministic:
 // a fixed number of solver iterations, single-threaded, no wall-clock limits. es-vio, es-bench-vio,
-// es-bench-vio-init and the sweep pipeline all go through these three steps.
+// es-probe-vio-init and the sweep pipeline all go through these three steps.
 #include <filesystem>
 #include <functional>
 #include <map>
