@@ -1,7 +1,7 @@
 // es-sweep: batch evaluation of accumulator and estimator settings.
-//   es-sweep GRID.yaml --out DIR [-j N]         plan, run and collect in one go (resumable)
-//   es-sweep plan GRID.yaml --out DIR           write DIR/manifest.json
-//   es-sweep run DIR [--shard K/N] [-j N]       run one shard of a plan
+//   es-sweep GRID.yaml --out DIR [-j N] [--race]  plan, run and collect in one go (resumable)
+//   es-sweep plan GRID.yaml --out DIR [--race]  write DIR/manifest.json
+//   es-sweep run DIR [--shard K/N] [-j N]       run one shard of a plan (of a race: of its next round)
 //   es-sweep collect DIR                        merge every finished run into DIR/results.csv
 //   es-sweep paper DATA_ROOT [--out DIR] [-j N] the paper's Table 1 and Table 2 on DATA_ROOT
 //   es-sweep render-twins DATA_ROOT [--duration S]  fill DATA_ROOT with the es-sim twins
@@ -24,6 +24,7 @@
 #include "es/sweep/fake_run.hpp"
 #include "es/sweep/paper.hpp"
 #include "es/sweep/pipeline.hpp"
+#include "es/sweep/race.hpp"
 #include "es/sweep/regression.hpp"
 #include "es/sweep/report.hpp"
 #include "es/sweep/results.hpp"
@@ -67,10 +68,20 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
   report.draw = plots;
   const std::filesystem::path page = write_report(dir, results, catalog, report);
   const auto best = best_runs(results, results.plan.metric);
+  const SweepAnalysis analysis = analyze(results, 0.05, false);
   std::cout << "Best settings by " << results.plan.metric << " (Table 2)\n\n" << settings_table(results, best).markdown()
             << "\nTable 1 for those settings\n\n" << es::eval::table1_markdown(best_scores(results, best), catalog) << "\n"
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
-            << " not finished; " << (dir / "results.csv").string() << "\nreport: " << page.string() << "\n";
+            << " not finished; " << (dir / "results.csv").string() << ", " << (dir / "cells.csv").string()
+            << "\nreport: " << page.string() << "\n";
+  if (results.plan.race != RaceMode::off) {
+    std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_finished << " of the full grid's "
+              << analysis.runs_planned << " runs run; "
+              << (analysis.race_finished ? std::string("finished")
+                                         : "next round: " + std::to_string(analysis.pending.size()) +
+                                               " runs (es-sweep run " + dir.string() + ", then collect again)")
+              << "\n";
+  }
   return results.missing() == 0 ? 0 : kExitFailure;
 }
 
@@ -85,7 +96,7 @@ int main(int argc, char** argv) {
 
     std::string grid_file, out_dir, runner_name = "pipeline", shard, data_root;
     int jobs = 1;
-    bool no_plots = false;
+    bool no_plots = false, race = false;
     auto add_run_flags = [&](CLI::App* command) {
       command->add_option("-j,--jobs", jobs, "parallel run processes")->check(CLI::PositiveNumber);
       command->add_option("--runner", runner_name,
@@ -95,12 +106,14 @@ int main(int argc, char** argv) {
     app.add_option("grid", grid_file, "grid YAML (configs/sweeps/)");
     app.add_option("--out", out_dir, "sweep directory");
     app.add_flag("--no-plots", no_plots, "do not draw heatmaps or run figures");
+    app.add_flag("--race", race, "race the draws (F-Race per sequence) unless the grid says race: pooled");
     add_run_flags(&app);
 
     CLI::App* plan_cmd = app.add_subcommand("plan", "write the manifest of a grid's runs");
     plan_cmd->add_option("grid", grid_file, "grid YAML")->required();
     plan_cmd->add_option("--out", out_dir, "sweep directory")->required();
     plan_cmd->add_option("--runner", runner_name, "pipeline or fake")->capture_default_str();
+    plan_cmd->add_flag("--race", race, "race the draws (F-Race per sequence) unless the grid says race: pooled");
 
     CLI::App* run_cmd = app.add_subcommand("run", "run (one shard of) a planned sweep");
     run_cmd->add_option("dir", out_dir, "sweep directory with manifest.json")->required();
@@ -139,17 +152,26 @@ int main(int argc, char** argv) {
       return 0;
     }
     const io::Catalog catalog = io::Catalog::load(catalog_file);
+    const auto load = [&] {
+      Grid grid = load_grid(grid_file, catalog);
+      if (race && grid.race == RaceMode::off) {
+        if (grid.draws < kRaceMinimumDraws) throw InputError(grid_file, 0, "--race", "a grid with draws >= 3");
+        grid.race = RaceMode::per_sequence;
+      }
+      return grid;
+    };
 
     if (*plan_cmd) {
-      const Plan plan = make_plan(load_grid(grid_file, catalog), catalog, runner_name);
+      const Plan plan = make_plan(load(), catalog, runner_name);
       write_plan(out_dir, plan);
       std::cout << plan.runs.size() << " runs planned in " << (std::filesystem::path(out_dir) / "manifest.json").string() << "\n";
       return 0;
     }
     if (*run_cmd) {
       const Plan plan = read_plan(out_dir);
-      const ExecuteSummary summary = execute(out_dir, plan, make_runner(plan.runner, catalog).function, execute_options(jobs, shard));
-      std::cout << summary.total << " runs in this shard: " << summary.ran << " ran, " << summary.skipped
+      const ExecuteSummary summary =
+          execute_round(out_dir, plan, make_runner(plan.runner, catalog).function, execute_options(jobs, shard));
+      std::cout << summary.total << (plan.race == RaceMode::off ? " runs in this shard: " : " runs of the race's next round in this shard: ") << summary.ran << " ran, " << summary.skipped
                 << " already finished, " << summary.failed << " failed\n";
       return 0;
     }
@@ -198,11 +220,12 @@ int main(int argc, char** argv) {
       std::cerr << app.help();
       return kExitInputError;
     }
-    const Plan plan = make_plan(load_grid(grid_file, catalog), catalog, runner_name);
+    const Plan plan = make_plan(load(), catalog, runner_name);
     write_plan(out_dir, plan);
-    const ExecuteSummary summary = execute(out_dir, plan, make_runner(runner_name, catalog).function, execute_options(jobs, ""));
-    std::cerr << "es-sweep: " << summary.total << " runs: " << summary.ran << " ran, " << summary.skipped
-              << " already finished, " << summary.failed << " failed\n";
+    const SweepProgress progress = execute_sweep(out_dir, plan, make_runner(runner_name, catalog).function, execute_options(jobs, ""));
+    std::cerr << "es-sweep: " << progress.analysis.runs_finished << " of " << plan.runs.size() << " runs finished ("
+              << progress.ran << " ran now, in " << progress.rounds << (plan.race == RaceMode::off ? " pass" : " rounds")
+              << "), " << progress.failed << " failed\n";
     return collect_and_report(out_dir, catalog, !no_plots, grid_file);
   });
 }

@@ -2,7 +2,8 @@
 # reproduction and the regression gate, over the per-run pipeline (accumulate -> estimate ->
 # evaluate, sim twins rendered on demand).
 set(ES_SWEEP_SOURCES src/sha256.cpp src/content_hash.cpp src/grid.cpp src/plan.cpp src/run.cpp src/executor.cpp src/table.cpp
-    src/results.cpp src/fake_run.cpp src/regression.cpp src/paper.cpp src/pipeline.cpp src/report.cpp src/twins.cpp)
+    src/results.cpp src/fake_run.cpp src/regression.cpp src/paper.cpp src/pipeline.cpp src/report.cpp src/twins.cpp
+    src/statistics.cpp src/cells.cpp src/race.cpp)
 set(ES_SWEEP_DEPS es_io es_accumulator es_vio es_eval es_sim nlohmann_json::nlohmann_json)
 es_add_library(es_sweep SOURCES ${ES_SWEEP_SOURCES} DEPS ${ES_SWEEP_DEPS})
 

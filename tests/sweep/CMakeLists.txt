@@ -1,4 +1,5 @@
 es_add_test(test_sweep SOURCES test_sha256.cpp test_grid_plan.cpp test_run_keys.cpp test_executor.cpp test_regression.cpp test_report.cpp
+            test_statistics.cpp test_draws.cpp
             test_sim_cache.cpp
             DEPS es_sweep)
 # The real pipeline on short synthetic sequences: skipped (with the reason) until it is built.

@@ -131,10 +131,10 @@ TEST(Results, CsvRowsFollowTheManifestWithEverySweptKeyAndMetric) {
   const std::string csv = read_text(dir / "results.csv");
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header,
-            "sequence,accumulator.event_window_size,accumulator.event_contribution,status,mean_position_error_pct,"
+            "sequence,accumulator.event_window_size,accumulator.event_contribution,draw,status,mean_position_error_pct,"
             "mean_yaw_error_deg_per_m,reason,run_id,wall_s");
   const std::string second_line = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
-  EXPECT_EQ(second_line.rfind("poster_6dof,5000,0.2,ok,", 0), 0u) << second_line;
+  EXPECT_EQ(second_line.rfind("poster_6dof,5000,0.2,0,ok,", 0), 0u) << second_line;
 }
 
 TEST(Results, BestRunPerSequenceIsTheLowestMetricAndFillsBothTables) {

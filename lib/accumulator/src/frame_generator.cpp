@@ -51,25 +51,34 @@ FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, std::unique_
 }
 
 FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width,
-                               int height)
+                               int height, Nanoseconds clock_offset)
     : settings_(settings), stream_(std::move(stream)), width_(width), height_(height),
       accumulator_(settings, width, height) {
+  if (clock_offset < 0) throw std::invalid_argument("FrameGenerator: the frame clock's offset must be >= 0");
   if (!pull()) {  // no events, no frames
     t_start_ = 0;
     t_end_ = -1;
     return;
   }
-  t_start_ = buffer_.front().t;
+  t_start_ = buffer_.front().t + clock_offset;
   t_end_ = std::numeric_limits<Nanoseconds>::max();
   to_stream_end_ = true;
+  if (clock_offset == 0) return;  // the first event is at t_0: every index starts at 0
+  // As the bounded constructor does: the first event at or after t_0 opens the first slice (and
+  // the first window of slicing by number); time_and_number may still show earlier ones.
+  start_index_ = lower_bound_from(base_, t_start_);
+  interval_begin_ = start_index_;
+  added_end_ = start_index_;
+  used_end_ = start_index_;
 }
 
 FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
                                Nanoseconds t_start, Nanoseconds t_end)
     : FrameGenerator(settings, checked_memory_stream(events, width, height), width, height, t_start, t_end) {}
 
-FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height)
-    : FrameGenerator(settings, checked_memory_stream(events, width, height), width, height) {}
+FrameGenerator::FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+                               Nanoseconds clock_offset)
+    : FrameGenerator(settings, checked_memory_stream(events, width, height), width, height, clock_offset) {}
 
 std::size_t FrameGenerator::keep_from() const {
   if (settings_.slice_method != SliceMethod::time_and_number) return interval_begin_;

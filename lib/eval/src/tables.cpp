@@ -1,5 +1,6 @@
 #include "es/eval/tables.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -44,11 +45,21 @@ const char* better_name(Better b) {
   return "";
 }
 
-/// Markdown cells "ours | proposed" with the better bold (both on a tie).
-std::string markdown_pair(double ours, double paper) {
+/// Markdown cells "ours | proposed" with the better bold (both on a tie); ours with its range over
+/// draws after it when it has one (the mark compares the median).
+std::string markdown_pair(double ours, const std::optional<ScoreRange>& range, double paper) {
   const Better b = compare_to_paper(ours, paper);
   const auto cell = [](double v, bool bold) { return bold ? "**" + fixed(v, 2) + "**" : fixed(v, 2); };
-  return cell(ours, b != Better::Paper) + " | " + cell(paper, b != Better::Ours);
+  const std::string spread = range ? " [" + fixed(range->low, 2) + "\u2013" + fixed(range->high, 2) + "]" : "";
+  return cell(ours, b != Better::Paper) + spread + " | " + cell(paper, b != Better::Ours);
+}
+
+bool has_ranges(const std::vector<SequenceScore>& scores) {
+  return std::any_of(scores.begin(), scores.end(), [](const SequenceScore& s) { return s.position_range.has_value(); });
+}
+
+std::string range_cells(const std::optional<ScoreRange>& range) {
+  return range ? fixed(range->low, 4) + "," + fixed(range->high, 4) : ",";
 }
 
 /// The accumulator settings of Table 2 in column order, as written in the YAML.
@@ -136,14 +147,15 @@ std::string table1_markdown(const std::vector<SequenceScore>& scores, const io::
       out << "- | " << fixed(s.proposed.position_pct, 2) << " | " << fixed(s.state_of_the_art.position_pct, 2)
           << " | - | " << fixed(s.proposed.yaw_deg_per_m, 2) << " | " << fixed(s.state_of_the_art.yaw_deg_per_m, 2);
     } else {
-      out << markdown_pair(it->second.position_pct, s.proposed.position_pct) << " | "
+      out << markdown_pair(it->second.position_pct, it->second.position_range, s.proposed.position_pct) << " | "
           << fixed(s.state_of_the_art.position_pct, 2) << " | "
-          << markdown_pair(it->second.yaw_deg_per_m, s.proposed.yaw_deg_per_m) << " | "
+          << markdown_pair(it->second.yaw_deg_per_m, it->second.yaw_range, s.proposed.yaw_deg_per_m) << " | "
           << fixed(s.state_of_the_art.yaw_deg_per_m, 2);
     }
     out << " |\n";
   }
   out << "\nBold: the better of ours and the paper's proposed setting at two decimals (both on a tie).\n";
+  if (has_ranges(scores)) out << "Ours over draws: the median [lowest\u2013highest draw]; bold compares medians.\n";
   return out.str();
 }
 
@@ -151,7 +163,9 @@ std::string table1_csv(const std::vector<SequenceScore>& scores, const io::Catal
   const auto by_name = index_scores(scores, catalog);
   std::ostringstream out;
   out << "sequence,position_pct_ours,position_pct_proposed,position_pct_state_of_the_art,better_position,"
-         "yaw_deg_per_m_ours,yaw_deg_per_m_proposed,yaw_deg_per_m_state_of_the_art,better_yaw\n";
+         "yaw_deg_per_m_ours,yaw_deg_per_m_proposed,yaw_deg_per_m_state_of_the_art,better_yaw";
+  const bool ranges = has_ranges(scores);
+  out << (ranges ? ",position_pct_ours_low,position_pct_ours_high,yaw_deg_per_m_ours_low,yaw_deg_per_m_ours_high\n" : "\n");
   for (const io::SequenceEntry& s : catalog.sequences()) {
     const auto it = by_name.find(s.name);
     const bool have = it != by_name.end();
@@ -160,7 +174,12 @@ std::string table1_csv(const std::vector<SequenceScore>& scores, const io::Catal
         << (have ? better_name(compare_to_paper(it->second.position_pct, s.proposed.position_pct)) : "") << ','
         << (have ? fixed(it->second.yaw_deg_per_m, 4) : "") << ',' << fixed(s.proposed.yaw_deg_per_m, 2) << ','
         << fixed(s.state_of_the_art.yaw_deg_per_m, 2) << ','
-        << (have ? better_name(compare_to_paper(it->second.yaw_deg_per_m, s.proposed.yaw_deg_per_m)) : "") << '\n';
+        << (have ? better_name(compare_to_paper(it->second.yaw_deg_per_m, s.proposed.yaw_deg_per_m)) : "");
+    if (ranges) {
+      out << ',' << range_cells(have ? it->second.position_range : std::nullopt) << ','
+          << range_cells(have ? it->second.yaw_range : std::nullopt);
+    }
+    out << '\n';
   }
   return out.str();
 }

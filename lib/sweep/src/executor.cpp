@@ -123,8 +123,18 @@ ExecuteSummary execute(const std::filesystem::path& sweep_dir, const Plan& plan,
                        const ExecuteOptions& options) {
   ExecuteSummary summary;
   std::deque<const RunSpec*> pending;
-  for (const auto& run : plan.runs) {
-    if (!options.shard.contains(run)) continue;
+  std::vector<const RunSpec*> selected;
+  if (options.only != nullptr) {
+    for (std::size_t i = 0; i < options.only->size(); ++i) {
+      if (i % options.shard.count == options.shard.index) selected.push_back(&plan.runs.at((*options.only)[i]));
+    }
+  } else {
+    for (const auto& run : plan.runs) {
+      if (options.shard.contains(run)) selected.push_back(&run);
+    }
+  }
+  for (const RunSpec* selected_run : selected) {
+    const RunSpec& run = *selected_run;
     ++summary.total;
     if (auto record = read_record(run_dir(sweep_dir, run), run.key)) {
       ++summary.skipped;

@@ -8,6 +8,15 @@
 namespace es::sweep {
 namespace {
 
+/// A standard normal number that is a pure function of `material` (Box-Muller on two 53-bit
+/// uniforms of its SHA-256): the fake's noise is reproducible per (sequence, cell, draw).
+double normal_of(const std::string& material) {
+  const std::string digest = sha256_hex(material);
+  const double u1 = (static_cast<double>(std::stoull(digest.substr(0, 13), nullptr, 16)) + 0.5) * 0x1.0p-52;
+  const double u2 = static_cast<double>(std::stoull(digest.substr(13, 13), nullptr, 16)) * 0x1.0p-52;
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
 double setting_or(const nlohmann::json& section, const char* key, double fallback) {
   return section.contains(key) && section.at(key).is_number() ? section.at(key).get<double>() : fallback;
 }
@@ -29,7 +38,14 @@ RunOutcome fake_run(const RunSpec& run, RunContext& context) {
   // the run key's sequence part, so "best" is well defined and sequences differ.
   const std::string digest = sha256_hex(run.sequence.name);
   const double offset = static_cast<double>(std::stoul(digest.substr(0, 4), nullptr, 16)) / 65535.0 * 0.1;
-  const double position = 0.2 + offset + std::abs(std::log(contribution / 0.2)) + std::abs(window - 10000) / 1e5;
+  double position = 0.2 + offset + std::abs(std::log(contribution / 0.2)) + std::abs(window - 10000) / 1e5;
+  // The draws' noise (grid key fake:), a function of the draw's offset: another draw_seed, other noise.
+  if (run.settings.contains("fake")) {
+    const std::string draw = run.sequence.name + "/" + std::to_string(run.draw_offset_ns);
+    const std::string cell = run.settings.at("accumulator").dump() + run.settings.at("vio").dump();
+    position *= std::exp(run.settings.at("fake").at("noise").get<double>() * normal_of(draw + "/" + cell) +
+                         run.settings.at("fake").at("common_noise").get<double>() * normal_of(draw));
+  }
   outcome.ok = true;
   outcome.metrics[kPositionMetric] = position;
   outcome.metrics[kYawMetric] = position / 4;

@@ -2,6 +2,7 @@
 
 
 #include <algorithm>
+#include <random>
 #include <set>
 
 #include "es/core/error.hpp"
@@ -56,7 +57,8 @@ std::vector<std::string> accumulator_setting_names(const io::Catalog& catalog) {
 Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const io::Catalog& catalog) {
   const std::string f = file.string();
   if (!root || !root.IsMap()) throw InputError(f, "expected a grid: a YAML map with sequences and axes");
-  io::yaml_check_keys(f, root, {"sequences", "source", "data_root", "sim", "base", "axes", "combine", "metric", "heatmap"},
+  io::yaml_check_keys(f, root, {"sequences", "source", "data_root", "sim", "base", "axes", "combine", "metric", "heatmap", "draws",
+                       "draw_seed", "race", "fake"},
                       "grid");
   Grid grid;
   grid.file = file;
@@ -143,7 +145,61 @@ Grid parse_grid(const YAML::Node& root, const std::filesystem::path& file, const
       grid.heatmap.push_back(k);
     }
   }
+
+  const std::int64_t draws = io::yaml_get_or<std::int64_t>(f, root, "draws", 1);
+  if (draws < 1 || draws > 10000) io::yaml_fail(f, root["draws"], "draws", "a number of draws from 1 to 10000");
+  grid.draws = static_cast<std::size_t>(draws);
+  const std::int64_t seed = io::yaml_get_or<std::int64_t>(f, root, "draw_seed", 0);
+  if (seed < 0) io::yaml_fail(f, root["draw_seed"], "draw_seed", "a seed >= 0");
+  grid.draw_seed = static_cast<std::uint64_t>(seed);
+  if (const YAML::Node race = root["race"]) {
+    if (!race.IsScalar()) io::yaml_fail(f, race, "race", "true, pooled or false");
+    try {
+      grid.race = parse_race_mode(race.Scalar(), "race");
+    } catch (const InputError&) {
+      io::yaml_fail(f, race, "race", "true, pooled or false");
+    }
+  }
+  if (grid.race != RaceMode::off && grid.draws < kRaceMinimumDraws) {
+    io::yaml_fail(f, root["race"], "race", "draws >= " + std::to_string(kRaceMinimumDraws) + " (a race drops cells after 3 draws)");
+  }
+  if (root["fake"]) {
+    const YAML::Node fake = section_map(f, root, "fake");
+    io::yaml_check_keys(f, fake, {"noise", "common_noise"}, "fake");
+    FakeNoise noise;
+    noise.noise = io::yaml_get_or<double>(f, fake, "noise", 0.0);
+    noise.common_noise = io::yaml_get_or<double>(f, fake, "common_noise", 0.0);
+    if (!(noise.noise >= 0) || !(noise.common_noise >= 0)) io::yaml_fail(f, fake, "fake", "noise sizes >= 0");
+    grid.fake = noise;
+  }
   return grid;
+}
+
+std::string to_string(RaceMode mode) {
+  switch (mode) {
+    case RaceMode::per_sequence: return "per_sequence";
+    case RaceMode::pooled: return "pooled";
+    default: return "off";
+  }
+}
+
+RaceMode parse_race_mode(const std::string& text, const std::string& where) {
+  if (text == "true" || text == "per_sequence") return RaceMode::per_sequence;
+  if (text == "pooled") return RaceMode::pooled;
+  if (text == "false" || text == "off") return RaceMode::off;
+  throw InputError(where, 0, text, "true, pooled or false");
+}
+
+std::vector<double> draw_fractions(std::size_t draws, std::uint64_t seed) {
+  std::vector<double> fractions;
+  if (seed == 0) {
+    for (std::size_t k = 0; k < draws; ++k) fractions.push_back(static_cast<double>(k) / static_cast<double>(draws));
+    return fractions;
+  }
+  std::mt19937_64 random(seed);
+  // 53 random bits: uniform in [0, 1) and the same on every platform (unlike uniform_real_distribution).
+  for (std::size_t k = 0; k < draws; ++k) fractions.push_back(static_cast<double>(random() >> 11) * 0x1.0p-53);
+  return fractions;
 }
 
 Grid load_grid(const std::filesystem::path& file, const io::Catalog& catalog) {

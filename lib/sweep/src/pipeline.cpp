@@ -111,7 +111,11 @@ RunOutcome run_pipeline(const io::Catalog& catalog, const std::filesystem::path&
   const io::Sequence& sequence = input.sequence;
   context.log << "sequence " << dir.string() << ": " << sequence.imu.size() << " IMU samples, "
               << sequence.groundtruth.size() << " ground-truth poses\n";
-  const vio::VioRunResult result = vio::run(input);  // the events stream from the file as frames need them
+  vio::RunOptions options;  // the draw (grid.hpp): the frame clock's offset, or the first image
+  options.frame_clock_offset = run.draw_offset_ns;
+  options.first_image = run.draw;
+  if (run.draw > 0) context.log << "draw " << run.draw << ": frame clock +" << run.draw_offset_ns << " ns\n";
+  const vio::VioRunResult result = vio::run(input, options);  // the events stream from the file as frames need them
   context.log << "estimator: " << result.stats.events << " events, " << result.stats.frames << " frames, " << result.stats.keyframes << " keyframes, "
               << "initialized at " << result.stats.initialized_at_s << " s, " << result.stats.reinitializations
               << " reinitializations, real-time factor " << result.stats.realtime_factor << "\n";

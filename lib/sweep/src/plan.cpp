@@ -1,6 +1,7 @@
 #include "es/sweep/plan.hpp"
 #include "es/sweep/twins.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -175,7 +176,12 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
   plan.metric = grid.metric;
   plan.heatmap = grid.heatmap;
   for (const auto& axis : grid.axes) plan.swept_keys.push_back(axis.key);
+  plan.draws = grid.draws;
+  plan.draw_seed = grid.draw_seed;
+  plan.race = grid.race;
   const auto all_combinations = combinations(grid);
+  plan.cells = all_combinations.size();
+  const std::vector<double> fractions = draw_fractions(grid.draws, grid.draw_seed);
   for (const auto& name : grid.sequences) {
     const io::SequenceEntry& entry = *catalog.find(name);
     SequenceRef sequence{name, grid.source, {}, grid.sim_duration_s, entry.sensor};
@@ -184,7 +190,9 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
     } else {
       sequence.path = io::find_sequence(grid.data_root, name);  // a directory, NAME.zip or NAME.bag
     }
-    for (const auto& combination : all_combinations) {
+    std::vector<RunSpec> cells;  // draw 0 of each combination; the other draws copy it
+    for (std::size_t c = 0; c < all_combinations.size(); ++c) {
+      const auto& combination = all_combinations[c];
       RunSpec run;
       const Overrides overrides = overrides_for(grid, entry, combination);
       for (const auto& [key, value] : combination) run.swept.emplace_back(key, value.Scalar());
@@ -192,11 +200,23 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
                       {"vio", yaml_to_json(overrides.vio)},
                       {"evaluation", yaml_to_json(catalog.evaluation())},
                       {"resolved", resolve_combination(grid, catalog, entry, combination)}};
-      run.index = plan.runs.size();
+      if (grid.fake) run.settings["fake"] = {{"noise", grid.fake->noise}, {"common_noise", grid.fake->common_noise}};
+      run.cell = c;
       run.sequence = sequence;
-      run.key = run_key(sequence, run.settings, version + "/runner=" + runner);
-      run.id = name + "-" + run.key.substr(0, 12);
-      plan.runs.push_back(std::move(run));
+      cells.push_back(std::move(run));
+    }
+    // Draw by draw, so that a sweep stopped early has whole draws, and a race's round is a draw.
+    for (std::size_t k = 0; k < grid.draws; ++k) {
+      for (RunSpec run : cells) {
+        const double rate_hz = run.settings.at("resolved").at("accumulator").at("frame_rate_hz").get<double>();
+        run.draw = k;
+        run.draw_offset_ns = static_cast<Nanoseconds>(std::floor(fractions[k] * 1e9 / rate_hz));
+        run.settings["draw"] = {{"index", k}, {"offset_ns", run.draw_offset_ns}};
+        run.index = plan.runs.size();
+        run.key = run_key(sequence, run.settings, version + "/runner=" + runner);
+        run.id = name + "-" + run.key.substr(0, 12);
+        plan.runs.push_back(std::move(run));
+      }
     }
   }
   return plan;
@@ -208,10 +228,12 @@ json to_json(const Plan& plan) {
     json swept = json::array();
     for (const auto& [key, value] : run.swept) swept.push_back({key, value});
     runs.push_back({{"index", run.index}, {"id", run.id}, {"key", run.key}, {"sequence", sequence_to_json(run.sequence)},
-                    {"swept", swept}, {"settings", run.settings}});
+                    {"swept", swept}, {"cell", run.cell}, {"draw", run.draw}, {"draw_offset_ns", run.draw_offset_ns},
+                    {"settings", run.settings}});
   }
   return {{"version", plan.version}, {"runner", plan.runner}, {"swept_keys", plan.swept_keys}, {"metric", plan.metric},
-          {"heatmap", plan.heatmap}, {"runs", runs}};
+          {"heatmap", plan.heatmap}, {"draws", plan.draws}, {"draw_seed", plan.draw_seed}, {"race", to_string(plan.race)},
+          {"cells", plan.cells}, {"runs", runs}};
 }
 
 Plan plan_from_json(const json& manifest, const std::string& file) {
@@ -222,6 +244,10 @@ Plan plan_from_json(const json& manifest, const std::string& file) {
     plan.swept_keys = manifest.at("swept_keys").get<std::vector<std::string>>();
     plan.metric = manifest.at("metric").get<std::string>();
     plan.heatmap = manifest.at("heatmap").get<std::vector<std::string>>();
+    plan.draws = manifest.at("draws").get<std::size_t>();
+    plan.draw_seed = manifest.at("draw_seed").get<std::uint64_t>();
+    plan.race = parse_race_mode(manifest.at("race").get<std::string>(), file);
+    plan.cells = manifest.at("cells").get<std::size_t>();
     for (const auto& item : manifest.at("runs")) {
       RunSpec run;
       run.index = item.at("index").get<std::size_t>();
@@ -234,6 +260,9 @@ Plan plan_from_json(const json& manifest, const std::string& file) {
       run.sequence.sim_duration_s = s.at("sim_duration_s").get<double>();
       run.sequence.sensor = s.at("sensor").get<std::string>();
       for (const auto& pair : item.at("swept")) run.swept.emplace_back(pair.at(0).get<std::string>(), pair.at(1).get<std::string>());
+      run.cell = item.at("cell").get<std::size_t>();
+      run.draw = item.at("draw").get<std::size_t>();
+      run.draw_offset_ns = item.at("draw_offset_ns").get<Nanoseconds>();
       run.settings = item.at("settings");
       if (run.index != plan.runs.size()) throw InputError(file, "run " + run.id + " is out of order");
       plan.runs.push_back(std::move(run));

@@ -1,9 +1,13 @@
 #include "es/sweep/results.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
 #include "es/core/atomic_file.hpp"
+#include "es/sweep/cells.hpp"
+#include "es/sweep/statistics.hpp"
 
 namespace es::sweep {
 namespace {
@@ -41,6 +45,24 @@ Results collect(const std::filesystem::path& sweep_dir, const Plan& plan) {
   }
   results.metric_names = {kPositionMetric, kYawMetric};
   results.metric_names.insert(results.metric_names.end(), others.begin(), others.end());
+  if (plan.race != RaceMode::off) {
+    // The runs a race will never need: those of dropped cells, and those after its end.
+    const SweepAnalysis analysis = analyze(results, 0.05, false);
+    for (const CellSummary& cell : analysis.cells) {
+      for (const std::size_t r : cell.runs) {
+        RunRecord& record = results.records[r];
+        if (record.status != "missing") continue;
+        if (std::binary_search(analysis.pending.begin(), analysis.pending.end(), r)) continue;
+        if (cell.eliminated_after) {
+          record.status = "eliminated";
+          record.reason = "the race dropped this cell after " + std::to_string(*cell.eliminated_after) + " draws";
+        } else if (analysis.race_finished) {
+          record.status = "skipped";
+          record.reason = "the race ended before this draw";
+        }
+      }
+    }
+  }
   return results;
 }
 
@@ -50,6 +72,7 @@ TextTable results_table(const Results& results) {
   TextTable table;
   table.header.push_back("sequence");
   for (const auto& key : results.plan.swept_keys) table.header.push_back(key);
+  table.header.push_back("draw");
   table.header.push_back("status");
   for (const auto& name : results.metric_names) table.header.push_back(name);
   for (const char* column : {"reason", "run_id", "wall_s"}) table.header.push_back(column);
@@ -58,6 +81,7 @@ TextTable results_table(const Results& results) {
     const RunRecord& record = results.records[i];
     std::vector<std::string> row{run.sequence.name};
     for (const auto& [key, value] : run.swept) row.push_back(value);
+    row.push_back(std::to_string(run.draw));
     row.push_back(record.status);
     for (const auto& name : results.metric_names) row.push_back(metric_cell(record, name, "%.6g"));
     row.push_back(record.reason);
@@ -69,27 +93,24 @@ TextTable results_table(const Results& results) {
 }
 
 std::vector<BestRun> best_runs(const Results& results, const std::string& metric) {
+  const SweepAnalysis analysis = [&] {
+    if (metric == results.plan.metric) return analyze(results, 0.05, false);
+    Results by_metric = results;
+    by_metric.plan.metric = metric;
+    return analyze(by_metric, 0.05, false);
+  }();
   std::vector<BestRun> best;
-  for (std::size_t i = 0; i < results.records.size(); ++i) {
-    const RunRecord& record = results.records[i];
-    const std::string& sequence = results.plan.runs[i].sequence.name;
-    auto it = std::find_if(best.begin(), best.end(), [&](const BestRun& b) { return b.sequence == sequence; });
-    const auto value = record.metrics.find(metric);
-    if (record.status != "ok" || value == record.metrics.end()) continue;
-    if (it == best.end()) {
-      best.push_back({sequence, i});
-    } else if (value->second < results.records[it->index].metrics.at(metric)) {
-      it->index = i;
+  for (const std::size_t b : analysis.best) {
+    const CellSummary& cell = analysis.cells[b];
+    BestRun run{cell.sequence, cell.runs.front(), {}, {}};
+    for (const std::size_t r : cell.runs) {
+      if (results.records[r].status == "ok" || results.records[r].status == "failed") run.draws.push_back(r);
     }
+    for (const CellSummary& other : analysis.cells) {
+      if (other.sequence == cell.sequence && other.in_best_set && other.cell != cell.cell) run.tied.push_back(cell_label(other));
+    }
+    best.push_back(std::move(run));
   }
-  // Sequences in the order they first appear in the plan, whichever run won.
-  std::vector<std::string> order;
-  for (const auto& run : results.plan.runs) {
-    if (std::find(order.begin(), order.end(), run.sequence.name) == order.end()) order.push_back(run.sequence.name);
-  }
-  std::sort(best.begin(), best.end(), [&](const BestRun& a, const BestRun& b) {
-    return std::find(order.begin(), order.end(), a.sequence) < std::find(order.begin(), order.end(), b.sequence);
-  });
   return best;
 }
 
@@ -106,6 +127,13 @@ TextTable settings_table(const Results& results, const std::vector<BestRun>& bes
   table.header.push_back("sequence");
   for (const auto& key : accumulator_keys) table.header.push_back(key);
   for (const auto& key : vio_keys) table.header.push_back("vio." + key);
+  // Over draws, how sure the choice is: the best set's size and the cells in it besides the best.
+  const bool sets = results.plan.draws > 1;
+  if (sets) {
+    table.header.push_back("draws");
+    table.header.push_back("best_set_size");
+    table.header.push_back("tied_with");
+  }
   for (const auto& b : best) {
     const nlohmann::json& settings = results.plan.runs[b.index].settings;
     std::vector<std::string> row{b.sequence};
@@ -115,6 +143,13 @@ TextTable settings_table(const Results& results, const std::vector<BestRun>& bes
     for (const auto& key : vio_keys) {
       row.push_back(settings.at("vio").contains(key) ? setting_text(settings.at("vio").at(key)) : "(default)");
     }
+    if (sets) {
+      row.push_back(std::to_string(b.draws.size()));
+      row.push_back(std::to_string(b.tied.size() + 1));
+      std::string tied;
+      for (const auto& label : b.tied) tied += (tied.empty() ? "" : "; ") + label;
+      row.push_back(tied.empty() ? "(none)" : tied);
+    }
     table.rows.push_back(std::move(row));
   }
   return table;
@@ -123,17 +158,32 @@ TextTable settings_table(const Results& results, const std::vector<BestRun>& bes
 std::vector<eval::SequenceScore> best_scores(const Results& results, const std::vector<BestRun>& best) {
   std::vector<eval::SequenceScore> scores;
   for (const auto& b : best) {
-    const RunRecord& record = results.records[b.index];
-    const auto position = record.metrics.find(kPositionMetric);
-    const auto yaw = record.metrics.find(kYawMetric);
-    if (position == record.metrics.end() || yaw == record.metrics.end()) continue;
-    scores.push_back({b.sequence, position->second, yaw->second});
+    // Over the cell's finished draws; a failed draw is worse than any (its value +inf).
+    std::vector<double> position, yaw;
+    for (const std::size_t r : b.draws) {
+      const RunRecord& record = results.records[r];
+      const auto p = record.metrics.find(kPositionMetric);
+      const auto y = record.metrics.find(kYawMetric);
+      const bool ok = record.status == "ok" && p != record.metrics.end() && y != record.metrics.end();
+      position.push_back(ok ? p->second : std::numeric_limits<double>::infinity());
+      yaw.push_back(ok ? y->second : std::numeric_limits<double>::infinity());
+    }
+    if (position.empty()) continue;
+    eval::SequenceScore score{b.sequence, median_of(position), median_of(yaw), std::nullopt, std::nullopt};
+    if (!std::isfinite(score.position_pct) || !std::isfinite(score.yaw_deg_per_m)) continue;
+    if (results.plan.draws > 1) {
+      score.position_range = eval::ScoreRange{*std::min_element(position.begin(), position.end()),
+                                              *std::max_element(position.begin(), position.end())};
+      score.yaw_range = eval::ScoreRange{*std::min_element(yaw.begin(), yaw.end()), *std::max_element(yaw.begin(), yaw.end())};
+    }
+    scores.push_back(score);
   }
   return scores;
 }
 
 void write_results(const std::filesystem::path& sweep_dir, const Results& results, const io::Catalog& catalog) {
   write_file_atomic(sweep_dir / "results.csv", results_table(results).csv());
+  write_file_atomic(sweep_dir / "cells.csv", cells_table(results, analyze(results)).csv());
   const std::vector<BestRun> best = best_runs(results, results.plan.metric);
   const std::vector<eval::SequenceScore> scores = best_scores(results, best);
   const TextTable table2 = settings_table(results, best);

@@ -32,8 +32,8 @@ FrameSource event_frame_source(accumulator::FrameGenerator& generator) {
   };
 }
 
-FrameSource image_frame_source(const std::vector<io::ImageEntry>& images) {
-  auto next = std::make_shared<std::size_t>(0);
+FrameSource image_frame_source(const std::vector<io::ImageEntry>& images, std::size_t first) {
+  auto next = std::make_shared<std::size_t>(first);
   return [&images, next](FrameInput& in) {
     if (*next >= images.size()) return false;
     const io::ImageEntry& image = images[(*next)++];

@@ -57,7 +57,8 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
     double reading_ms = 0;
     auto stream = std::make_unique<TimedEventStream>(
         dataset.events(sequence.width, sequence.height, input.event_cache_dir), reading_ms);
-    accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height);
+    accumulator::FrameGenerator generator(input.settings.accumulator, std::move(stream), sequence.width, sequence.height,
+                                          options.frame_clock_offset);
     if (generator.events_read() == 0) throw InputError(dataset.where(dataset.events_name()), "no events");
     const VioConfig& config = input.settings.vio;
     std::optional<RotationCompensation> compensation;
@@ -78,11 +79,13 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
     return result;
   }
   if (!options.decode_images_first) {
-    return run_vio(input.settings.vio, first_seconds(image_frame_source(sequence.images), options.max_seconds),
+    return run_vio(input.settings.vio,
+                   first_seconds(image_frame_source(sequence.images, options.first_image), options.max_seconds),
                    sequence.imu, options);
   }
   std::vector<FrameInput> images;
-  const FrameSource decode = first_seconds(image_frame_source(sequence.images), options.max_seconds);
+  const FrameSource decode =
+      first_seconds(image_frame_source(sequence.images, options.first_image), options.max_seconds);
   for (FrameInput image; decode(image);) images.push_back(image);
   return run_vio(input.settings.vio, memory_frame_source(images), sequence.imu, options);
 }

@@ -52,13 +52,18 @@ class FrameGenerator {
   /// t_0 = t_start; frames up to t_end.
   FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width, int height,
                  Nanoseconds t_start, Nanoseconds t_end);
-  /// The whole stream: t_0 is the first event's time, t_end the last's. No events, no frames.
-  FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width, int height);
+  /// The whole stream: t_0 is the first event's time plus `clock_offset` (>= 0; a sweep's draw
+  /// moves the frame clock by a fraction of a frame period), t_end the last event's. With slicing
+  /// by number the first window starts at the first event at or after t_0, so it moves alike.
+  /// No events, no frames.
+  FrameGenerator(const AccumulatorSettings& settings, std::unique_ptr<io::EventStream> stream, int width, int height,
+                 Nanoseconds clock_offset = 0);
   /// The same over events in memory, which must stay alive and unchanged while the generator is
   /// used; they are all checked here (std::invalid_argument).
   FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
                  Nanoseconds t_start, Nanoseconds t_end);
-  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height);
+  FrameGenerator(const AccumulatorSettings& settings, const Events& events, int width, int height,
+                 Nanoseconds clock_offset = 0);
 
   /// Moves each event of a slice to where it would have been seen at `t_ref` (its x, y; the
   /// others kept), writing those still inside the sensor to `out` in order (out is cleared first).

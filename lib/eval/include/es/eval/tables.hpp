@@ -2,6 +2,7 @@
 // The paper's tables, rendered from the catalog (sequences.yaml): Table 1 puts our scores beside
 // the paper's "proposed" and "state of the art" columns; Table 2 lists the accumulator settings.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,10 +10,19 @@
 
 namespace es::eval {
 
+/// The lowest and highest of a score's draws.
+struct ScoreRange {
+  double low = 0;
+  double high = 0;
+};
+
+/// One sequence's scores: one run's, or the median over draws with their range.
 struct SequenceScore {
   std::string sequence;
   double position_pct = 0;
   double yaw_deg_per_m = 0;
+  std::optional<ScoreRange> position_range;  ///< over draws: Table 1 prints "median [low–high]"
+  std::optional<ScoreRange> yaw_range;
 };
 
 /// Reads a results CSV with a header holding at least sequence, mean_position_error_pct and
@@ -26,7 +36,8 @@ Better compare_to_paper(double ours, double paper);
 
 /// Table 1, one row per catalog sequence in catalog order; sequences without a score show "-"
 /// (Markdown) or empty cells (CSV). The better of ours and proposed is bold in Markdown and named
-/// in better_position / better_yaw columns in CSV. Throws std::invalid_argument for a score whose
+/// in better_position / better_yaw columns in CSV; over draws ours is the median, printed with
+/// its range ("0.41 [0.33–0.52]"; CSV columns *_low, *_high), and the marks compare medians. Throws std::invalid_argument for a score whose
 /// sequence is not in the catalog.
 std::string table1_markdown(const std::vector<SequenceScore>& scores, const io::Catalog& catalog);
 std::string table1_csv(const std::vector<SequenceScore>& scores, const io::Catalog& catalog);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <ostream>
+#include <vector>
 
 #include "es/sweep/plan.hpp"
 #include "es/sweep/run.hpp"
@@ -30,6 +31,9 @@ struct ExecuteOptions {
   std::ostream* progress = nullptr;
   /// true: one self-overwriting status line (a terminal); false: one plain line per finished run.
   bool progress_is_terminal = false;
+  /// When set, only these runs (plan indices, ascending: a race's round), and the shard takes every
+  /// N-th of them (by position in this list), so a round's shards stay balanced.
+  const std::vector<std::size_t>* only = nullptr;
 };
 
 struct ExecuteSummary {

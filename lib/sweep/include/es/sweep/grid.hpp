@@ -11,7 +11,22 @@
 //   combine: product                         # product | zip
 //   metric: mean_position_error_pct          # lower is better; picks each sequence's best run
 //   heatmap: [accumulator.event_window_size, accumulator.event_contribution]
+//   draws: 5                                 # runs per cell, each with the frame clock moved (default 1)
+//   draw_seed: 0                             # 0: offsets k/N of a frame period; else seeded uniform ones
+//   race: false                              # true (per sequence) | pooled | false: F-Race over the draws
+//   fake: {noise: 0.1, common_noise: 0.05}   # only the fake runner reads it (tests of the statistics)
+//
+// A draw. One run of es-vio is one draw of a chaotic process: a 1 % nudge of a setting moves its
+// error by about 2x. A draw is the same run with the start of the frame clock (t_0 = first event
+// + offset) moved within one frame period; with slicing by number the first window starts at the
+// first event at or after t_0, so it moves alike. No setting fixes that offset (the recording
+// starts when it starts), so no draw is privileged, and every cell of a sequence runs the same
+// offsets, so cells are compared on common draws (a paired design). Seed 0 takes the offsets
+// k/N of a period (k = 0..N-1, so draw 0 is the run of a grid without draws); another seed takes
+// N offsets uniform in [0, 1) of a period from std::mt19937_64(seed). On rendered images, which
+// have no frame clock of es's own, draw k starts the estimator at image k.#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +38,20 @@ namespace es::sweep {
 
 enum class SequenceSource { sim, data };
 enum class Combine { product, zip };
+/// off: every cell runs every draw. per_sequence: F-Race within each sequence. pooled: one race
+/// over all sequences, with (sequence, draw) as blocks.
+enum class RaceMode { off, per_sequence, pooled };
+
+/// What the fake runner adds to its closed-form score: a log-normal factor exp(noise * z) with
+/// z ~ N(0, 1) per (sequence, cell, draw), and exp(common_noise * z') per (sequence, draw),
+/// shared by every cell (what pairing on common draws removes).
+struct FakeNoise {
+  double noise = 0;
+  double common_noise = 0;
+};
+
+/// The smallest number of draws before a race drops a cell (F-Race's usual first test).
+inline constexpr std::size_t kRaceMinimumDraws = 3;
 
 struct Axis {
   std::string key;                  ///< "accumulator.<name>" or "vio.<name>"
@@ -41,7 +70,20 @@ struct Grid {
   Combine combine = Combine::product;
   std::string metric = "mean_position_error_pct";
   std::vector<std::string> heatmap;  ///< empty or two axis keys
+  std::size_t draws = 1;
+  std::uint64_t draw_seed = 0;
+  RaceMode race = RaceMode::off;
+  std::optional<FakeNoise> fake;
 };
+
+/// "off", "per_sequence" or "pooled" (what manifests record); parse_race_mode also takes the
+/// grid's spellings true/false.
+std::string to_string(RaceMode mode);
+RaceMode parse_race_mode(const std::string& text, const std::string& where);
+
+/// The draws' offsets as fractions of a frame period, in [0, 1): k/N for seed 0, else N uniform
+/// values from std::mt19937_64(seed) (the same for every cell and sequence).
+std::vector<double> draw_fractions(std::size_t draws, std::uint64_t seed);
 
 /// The estimator setting names a grid may sweep (VioConfig's VINS-Mono names).
 const std::vector<std::string>& vio_setting_names();

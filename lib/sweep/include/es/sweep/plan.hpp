@@ -10,6 +10,7 @@
 
 #include "es/io/catalog.hpp"
 #include "es/sweep/grid.hpp"
+#include "es/core/types.hpp"
 #include "es/vio/run_settings.hpp"
 
 namespace es::sweep {
@@ -29,9 +30,13 @@ struct RunSpec {
   std::string key;        ///< SHA-256 of identity, settings and version (hex)
   SequenceRef sequence;
   std::vector<std::pair<std::string, std::string>> swept;  ///< axis key -> value as written
+  std::size_t cell = 0;          ///< which combination of axis values (0-based, in combinations() order)
+  std::size_t draw = 0;          ///< 0-based; grid.hpp says what a draw varies
+  Nanoseconds draw_offset_ns = 0;  ///< the frame clock's offset after the first event (event frames)
   /// {"accumulator": {...}, "vio": {...}} as the grid sets them over the catalog (the catalog's
   /// accumulator settings included), "evaluation": {...}, and "resolved": every setting of the run as
-  /// vio::resolve() typed it at plan time (vio::to_yaml of the RunSettings).
+  /// vio::resolve() typed it at plan time (vio::to_yaml of the RunSettings), "draw": {"index",
+  /// "offset_ns"} and, for the fake runner's noise, "fake": {"noise", "common_noise"}.
   nlohmann::json settings;
 };
 
@@ -41,7 +46,11 @@ struct Plan {
   std::vector<std::string> swept_keys;
   std::string metric;
   std::vector<std::string> heatmap;
-  std::vector<RunSpec> runs;
+  std::size_t draws = 1;
+  std::uint64_t draw_seed = 0;
+  RaceMode race = RaceMode::off;
+  std::size_t cells = 1;  ///< combinations per sequence
+  std::vector<RunSpec> runs;  ///< per sequence, draw by draw, each draw every cell
 };
 
 /// The es version a run key includes: PROJECT_VERSION and `git describe` at configure time (for

@@ -31,24 +31,29 @@ Results collect(const std::filesystem::path& sweep_dir, const Plan& plan);
 /// Reads DIR/manifest.json and every run's record.
 Results collect(const std::filesystem::path& sweep_dir);
 
-/// sequence, swept keys..., status, metrics..., reason, run_id, wall_s.
+/// sequence, swept keys..., draw, status, metrics..., reason, run_id, wall_s. A race's runs that
+/// were never needed have status "eliminated" (their cell was dropped) or "skipped" (the race ended
+/// before their draw); Results::missing() counts neither.
 TextTable results_table(const Results& results);
 
-/// Each sequence's run with the lowest `metric` among finished runs (first in manifest order on
-/// ties), in the order sequences first appear; sequences with no successful run are absent.
+/// Each sequence's best cell by `metric`: the lowest median over its draws (cells.hpp; the first
+/// cell on ties), in the order sequences first appear; sequences with no successful run are absent.
 struct BestRun {
   std::string sequence;
-  std::size_t index;  ///< into plan.runs / records
+  std::size_t index;                 ///< into plan.runs / records: the cell's first draw
+  std::vector<std::size_t> draws;    ///< the cell's runs, by draw
+  std::vector<std::string> tied;     ///< the other cells of its best set, as "key=value, ..."
 };
 std::vector<BestRun> best_runs(const Results& results, const std::string& metric);
 
-/// Table 2: the accumulator (and swept estimator) settings of each best run.
+/// Table 2: the accumulator (and swept estimator) settings of each best cell; over several draws or
+/// cells also the size of its best set and the cells tied with it.
 TextTable settings_table(const Results& results, const std::vector<BestRun>& best);
-/// Each best run's mean position and yaw error, for Table 1 beside the paper's two columns
-/// (rendered by es::eval::table1_markdown / table1_csv, which mark the better value).
+/// Each best cell's mean position and yaw error (over draws: the median and the range), for Table 1
+/// beside the paper's two columns (es::eval::table1_markdown / table1_csv mark the better value).
 std::vector<eval::SequenceScore> best_scores(const Results& results, const std::vector<BestRun>& best);
 
-/// Writes results.csv, best_table1.{md,csv} and best_table2.{md,csv} into the sweep directory.
+/// Writes results.csv, cells.csv, best_table1.{md,csv} and best_table2.{md,csv} into the sweep directory.
 void write_results(const std::filesystem::path& sweep_dir, const Results& results, const io::Catalog& catalog);
 
 }  // namespace es::sweep

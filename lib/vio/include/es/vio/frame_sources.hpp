@@ -31,9 +31,9 @@ using FrameSource = std::function<bool(FrameInput&)>;
 /// A FrameSource pulling from `generator`, which must outlive it.
 FrameSource event_frame_source(accumulator::FrameGenerator& generator);
 
-/// A FrameSource decoding `images` (which must outlive it) one at a time, at their stamps; an
-/// unreadable image is an InputError naming its file.
-FrameSource image_frame_source(const std::vector<io::ImageEntry>& images);
+/// A FrameSource decoding `images` (which must outlive it) one at a time from image `first` on, at
+/// their stamps; an unreadable image is an InputError naming its file.
+FrameSource image_frame_source(const std::vector<io::ImageEntry>& images, std::size_t first = 0);
 
 /// A FrameSource handing on `frames` (which must outlive it) in order.
 FrameSource memory_frame_source(const std::vector<FrameInput>& frames);

@@ -87,6 +87,11 @@ struct RunOptions {
   FrameObserver observer;
   TrackObserver track_observer;
   double max_seconds = 0;       ///< only the frames of the first S seconds (0: all)
+  /// A sweep's draw. Event frames: the frame clock starts this long after the first event (within
+  /// one frame period). Images: the estimator starts at image `first_image` (rendered images have
+  /// no frame clock of es's own to move).
+  Nanoseconds frame_clock_offset = 0;
+  std::size_t first_image = 0;
   bool decode_images_first = false;  ///< images: decode them all before the timed run (benchmarks)
 };
 
