@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The CI regression gate: runs the fixed es-sim suite of results/regression/ and compares mean
-# position and yaw error with results/regression/baseline.json and its tolerances; exit 1 on a
-# regression. Runs are cached by key, so a second call with the same build is instant.
+# The CI regression gate: runs the fixed es-sim suite of results/regression/ (each twin over 3
+# draws) and compares the median mean position and yaw error with the interval of the median in
+# results/regression/baseline.json and its tolerances; exit 1 on a regression. Prints its time. Runs are cached by key, so a second call with the same build is instant.
 #   scripts/regression.sh                          check
 #   scripts/regression.sh --update-baseline        the one explicit way to rewrite the baseline
 #   scripts/regression.sh --override accumulator.event_window_size=500   (a deliberate degradation: too few events to track)
@@ -14,4 +14,8 @@ if [[ ! -x "${build}/bin/es-sweep" ]]; then
   cmake --build "${build}" -j2 --target es-sweep
 fi
 out=${ES_REGRESSION_OUT:-${build}/regression}
-exec "${build}/bin/es-sweep" regress results/regression --out "${out}" -j 2 "$@"
+start=${SECONDS}
+status=0
+"${build}/bin/es-sweep" regress results/regression --out "${out}" -j 2 "$@" || status=$?
+echo "regression gate: $((SECONDS - start)) s wall"
+exit "${status}"

@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
   bool table2 = false, markdown = false, csv_table = false;
   std::string paper_root, paper_out;
   int paper_jobs = 1;
+  std::size_t paper_draws = es::sweep::kPaperDraws;
 
   app.add_option("--groundtruth,-g", pair.groundtruth, "ground-truth TUM file");
   app.add_option("--estimate,-e", pair.estimate, "estimated TUM file");
@@ -156,6 +157,9 @@ int main(int argc, char** argv) {
                  "its Table 2 settings, print Table 1 beside the paper's columns, and Table 2");
   app.add_option("--paper-out", paper_out, "with --paper: the sweep directory (default DATA_ROOT/.es-paper)");
   app.add_option("-j,--jobs", paper_jobs, "with --paper: parallel run processes")->check(CLI::PositiveNumber);
+  app.add_option("--draws", paper_draws, "with --paper: draws per sequence; Table 1 prints the median [lowest-highest]")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_flag("--markdown", markdown, "tables as Markdown (default)");
   app.add_flag("--csv", csv_table, "CSV output: one header and row for a pair, or the table as CSV");
   if (const auto code = es::parse_flags(app, argc, argv)) return *code;
@@ -168,6 +172,7 @@ int main(int argc, char** argv) {
       es::sweep::PaperOptions options;
       options.out_dir = paper_out;
       options.execute.jobs = paper_jobs;
+      options.draws = paper_draws;
       options.execute.progress = &std::cerr;
       options.execute.progress_is_terminal = ::isatty(STDERR_FILENO) != 0;
       const es::sweep::Runner runner{"pipeline",

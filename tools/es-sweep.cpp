@@ -9,6 +9,7 @@
 //   es-sweep info                               this build's version (part of every run key)
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -74,6 +75,11 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
             << " not finished; " << (dir / "results.csv").string() << ", " << (dir / "cells.csv").string()
             << "\nreport: " << page.string() << "\n";
+  const bool sweeps_accumulator = std::any_of(results.plan.swept_keys.begin(), results.plan.swept_keys.end(),
+                                              [](const std::string& k) { return k.rfind("accumulator.", 0) == 0; });
+  if (sweeps_accumulator && results.plan.draws > 1) {
+    std::cout << "\nIs the paper's Table 2 setting in the best set?\n\n" << paper_verdict_table(results, analyze(results, 0.05, false), catalog).markdown();
+  }
   if (results.plan.race != RaceMode::off) {
     std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_finished << " of the full grid's "
               << analysis.runs_planned << " runs run; "
@@ -126,6 +132,10 @@ int main(int argc, char** argv) {
 
     CLI::App* paper_cmd = app.add_subcommand("paper", "Table 1 and Table 2 of the paper on the sequences under DATA_ROOT");
     paper_cmd->add_option("data_root", data_root, "directory of ECD-layout sequences")->required();
+    std::size_t paper_draws = kPaperDraws;
+    paper_cmd->add_option("--draws", paper_draws, "draws per sequence: Table 1 prints the median [lowest-highest]")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
     paper_cmd->add_option("--out", out_dir, "sweep directory (default DATA_ROOT/.es-paper)");
     add_run_flags(paper_cmd);
 
@@ -179,6 +189,7 @@ int main(int argc, char** argv) {
     if (*paper_cmd) {
       PaperOptions options;
       options.out_dir = out_dir;
+      options.draws = paper_draws;
       options.execute = execute_options(jobs, "");
       const PaperReport report = reproduce_paper(data_root, catalog, make_runner(runner_name, catalog), options);
       std::cout << render_paper_report(report, catalog);

@@ -1,6 +1,8 @@
 #include "es/sweep/report.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <map>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +13,7 @@
 
 #include "es/core/atomic_file.hpp"
 #include "es/core/python.hpp"
+#include "es/sweep/cells.hpp"
 #include "es/sweep/sha256.hpp"
 
 namespace es::sweep {
@@ -99,6 +102,56 @@ std::string table1_html(const Results& results, const io::Catalog& catalog) {
                     rows);
 }
 
+/// One cell's draws as points on a log axis shared by its sequence's cells (lo..hi), its median
+/// as a bar: static SVG, no script.
+std::string draws_strip(const CellSummary& cell, double lo, double hi) {
+  constexpr double width = 240;
+  const auto x = [&](double v) {
+    const double span = std::log(hi) - std::log(lo);
+    return 6 + (width - 12) * (span > 0 ? (std::log(v) - std::log(lo)) / span : 0.5);
+  };
+  std::string svg = "<svg width=\"240\" height=\"18\" role=\"img\" aria-label=\"draws of " + escape(cell_label(cell)) +
+                    "\"><line x1=\"6\" y1=\"9\" x2=\"234\" y2=\"9\" stroke=\"#ccc\"/>";
+  for (const double v : cell.metric_values) {
+    svg += "<circle cx=\"" + format_number("%.1f", x(v)) + "\" cy=\"9\" r=\"3\" fill=\"#37c\" fill-opacity=\"0.6\"/>";
+  }
+  if (std::isfinite(cell.metric_median) && cell.metric_median > 0) {
+    const std::string mx = format_number("%.1f", x(cell.metric_median));
+    svg += "<line x1=\"" + mx + "\" y1=\"2\" x2=\"" + mx + "\" y2=\"16\" stroke=\"#c30\" stroke-width=\"2\"/>";
+  }
+  return svg + "</svg>";
+}
+
+/// Every cell over its draws: median and interval, the draws as points beside the median, and
+/// whether it is in its sequence's best set (bold: the best; eliminated: when a race dropped it).
+std::string cells_html(const Results& results) {
+  const SweepAnalysis analysis = analyze(results);
+  std::map<std::string, std::pair<double, double>> range;  // per sequence: the draws' lowest and highest
+  for (const CellSummary& cell : analysis.cells) {
+    for (const double v : cell.metric_values) {
+      if (!(v > 0)) continue;
+      auto [it, added] = range.emplace(cell.sequence, std::make_pair(v, v));
+      it->second.first = std::min(it->second.first, v);
+      it->second.second = std::max(it->second.second, v);
+    }
+  }
+  std::vector<std::vector<std::string>> rows;
+  for (const CellSummary& cell : analysis.cells) {
+    const auto r = range.count(cell.sequence) ? range.at(cell.sequence) : std::make_pair(1.0, 1.0);
+    const std::string median = std::isfinite(cell.metric_median) ? format_number("%.4f", cell.metric_median) : "-";
+    const std::string label = escape(cell_label(cell));
+    rows.push_back({escape(cell.sequence), cell.best ? "<b>" + label + "</b>" : label, std::to_string(cell.draws),
+                    median + (std::isfinite(cell.metric_ci.high)
+                                  ? " [" + format_number("%.4f", cell.metric_ci.low) + ", " + format_number("%.4f", cell.metric_ci.high) + "]"
+                                  : ""),
+                    draws_strip(cell, r.first, r.second),
+                    cell.in_best_set ? "yes" : (cell.eliminated_after ? "no (dropped after " + std::to_string(*cell.eliminated_after) + " draws)" : "no")});
+  }
+  return html_table({"sequence", "cell", "draws", "median [95 % interval]", "draws (points) and median (bar), log scale",
+                     "in the best set"},
+                    rows);
+}
+
 std::string metric(const RunRecord& record, const std::string& name, const char* format) {
   const auto it = record.metrics.find(name);
   return it == record.metrics.end() ? "" : format_number(format, it->second);
@@ -152,6 +205,11 @@ std::string report_html(const std::filesystem::path& sweep_dir, const Results& r
       sequences.push_back(run.sequence.name);
     }
   }
+  if (plan.draws > 1) {
+    out << "<h2>Cells over draws</h2>\n<p>Each cell's " << plan.draws << " draws (the frame clock moved within one frame "
+        << "period; <a href=\"cells.csv\">cells.csv</a>). The best set holds the cells a paired test on the common draws "
+        << "cannot tell from the best at 5 % (Holm-corrected).</p>\n" << cells_html(results);
+  }
   out << "<h2>Heatmaps</h2>\n";
   bool any_heatmap = false;
   for (const auto& sequence : sequences) {
@@ -186,7 +244,8 @@ std::string report_html(const std::filesystem::path& sweep_dir, const Results& r
         files += std::string(files.empty() ? "" : " ") + "<a href=\"" + href(dir + name) + "\">" + name + "</a>";
       }
     }
-    rows.push_back({escape(run.sequence.name), escape(swept_text(run)),
+    if (record.status == "eliminated" || record.status == "skipped") continue;  // a race never needed them
+    rows.push_back({escape(run.sequence.name), escape(swept_text(run)) + (plan.draws > 1 ? ", draw " + std::to_string(run.draw) : ""),
                     record.status == "ok" ? "ok" : "<span class=\"failed\">" + escape(record.status) + "</span>",
                     metric(record, kPositionMetric, "%.4f"), metric(record, kYawMetric, "%.4f"),
                     metric(record, "reinitializations", "%.0f"), figure, files});

@@ -183,7 +183,8 @@ std::vector<eval::SequenceScore> best_scores(const Results& results, const std::
 
 void write_results(const std::filesystem::path& sweep_dir, const Results& results, const io::Catalog& catalog) {
   write_file_atomic(sweep_dir / "results.csv", results_table(results).csv());
-  write_file_atomic(sweep_dir / "cells.csv", cells_table(results, analyze(results)).csv());
+  const SweepAnalysis analysis = analyze(results);
+  write_file_atomic(sweep_dir / "cells.csv", cells_table(results, analysis).csv());
   const std::vector<BestRun> best = best_runs(results, results.plan.metric);
   const std::vector<eval::SequenceScore> scores = best_scores(results, best);
   const TextTable table2 = settings_table(results, best);

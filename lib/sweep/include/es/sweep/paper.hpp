@@ -7,13 +7,19 @@
 #include <vector>
 
 #include "es/io/catalog.hpp"
+#include "es/sweep/cells.hpp"
 #include "es/sweep/executor.hpp"
 #include "es/sweep/results.hpp"
 
 namespace es::sweep {
 
+inline constexpr std::size_t kPaperDraws = 3;
+
 struct PaperOptions {
   std::filesystem::path out_dir;  ///< the sweep directory; empty: DATA_ROOT/.es-paper
+  /// Draws per sequence (grid.hpp): Table 1 prints the median with the range of the draws, since
+  /// one run is one draw of a chaotic process. 1: one run each, as the paper reports.
+  std::size_t draws = kPaperDraws;
   ExecuteOptions execute;
 };
 
@@ -39,5 +45,11 @@ PaperReport reproduce_paper(const std::filesystem::path& data_root, const io::Ca
 
 /// Table 1 (scores beside the paper), Table 2 (settings), failures and missing sequences, Markdown.
 std::string render_paper_report(const PaperReport& report, const io::Catalog& catalog);
+
+/// The verdict on the paper's Table 2 over a sweep of settings (configs/sweeps/paper_grid.yaml):
+/// per sequence, the cell whose swept values are the catalog's Table 2 settings, whether it is in
+/// that sequence's best set, the best cell, and the size of the best set. Sequences whose Table 2
+/// setting is not a cell of the grid say so.
+TextTable paper_verdict_table(const Results& results, const SweepAnalysis& analysis, const io::Catalog& catalog);
 
 }  // namespace es::sweep

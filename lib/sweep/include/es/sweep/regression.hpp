@@ -1,10 +1,15 @@
 #pragma once
 // The CI regression gate. A suite directory (results/regression/) holds
 //   suite.yaml       a grid: a few short es-sim sequences with fixed settings
-//   tolerances.yaml  per metric: {absolute: A, relative: R}; a value regresses when it exceeds
-//                    baseline + max(A, R * baseline), or when a run fails that the baseline had
-//   baseline.json    per run label ("<sequence>" plus "key=value" for swept settings), the metrics
-// The gate runs the suite through the cached sweep machinery and compares. Rewriting the baseline
+//   tolerances.yaml  per metric: {absolute: A, relative: R}; a cell regresses when its median over
+//                    the suite's draws exceeds the top of the baseline's interval of the median,
+//                    high + max(A, R * high), or when a draw fails
+//   baseline.json    per cell label ("<sequence>" plus "key=value" for swept settings), per metric
+//                    {median, low, high, draws}: the median over the draws and its 95 % interval
+//                    (statistics.hpp); a plain number (a baseline of one draw) is all three
+// The gate runs the suite (its grid says draws: 3: one run is one draw of a chaotic process, and a
+// gate on one draw either flaps or needs a tolerance that hides real regressions) through the
+// cached sweep machinery and compares. Rewriting the baseline
 // happens only when asked (update_baseline), never as a side effect of a check.
 #include <filesystem>
 #include <string>
@@ -26,7 +31,7 @@ struct RegressionOptions {
 };
 
 struct RegressionReport {
-  TextTable table;       ///< run, metric, baseline, value, limit, verdict
+  TextTable table;       ///< run, metric, baseline "median [low, high]", value (median), limit, verdict
   bool regressed = false;
   bool baseline_written = false;
   std::size_t runs = 0;
