@@ -4,7 +4,9 @@
 Usage: /usr/bin/python3 scripts/plot_heatmaps.py SWEEP_DIR [--metric NAME]
 Reads SWEEP_DIR/manifest.json (for the axes) and SWEEP_DIR/results.csv; writes
 SWEEP_DIR/heatmaps/<sequence>.png. Failed or unfinished runs are blank cells. When other axes are
-swept too, each cell shows the best value over them.
+swept too, each cell shows the best value over them. Over several draws (SWEEP_DIR/cells.csv) a
+cell shows its median, and the cells of the sequence's best set (the ones that cannot be told
+from the best at 5 %) are outlined.
 """
 import argparse
 import csv
@@ -45,6 +47,13 @@ def main():
         return 0
     with open(os.path.join(args.sweep_dir, "results.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
+    cells_file = os.path.join(args.sweep_dir, "cells.csv")
+    over_draws = manifest.get("draws", 1) > 1 and os.path.exists(cells_file)
+    if over_draws:  # one row per cell: its median over the draws stands for it
+        with open(cells_file, newline="") as f:
+            rows = [dict(r, status="ok" if r["metric_median"] not in ("", "inf") else "failed") for r in csv.DictReader(f)]
+        for r in rows:
+            r[args.metric] = r["metric_median"] if r["status"] == "ok" else ""
     out_dir = os.path.join(args.sweep_dir, "heatmaps")
     os.makedirs(out_dir, exist_ok=True)
     sequences = []
@@ -55,7 +64,10 @@ def main():
         mine = [r for r in rows if r["sequence"] == sequence]
         xs, ys = axis_values(mine, axes[0]), axis_values(mine, axes[1])
         grid = np.full((len(ys), len(xs)), np.nan)
+        in_set = np.zeros((len(ys), len(xs)), dtype=bool)
         for r in mine:
+            if over_draws and r["in_best_set"] == "true":
+                in_set[ys.index(r[axes[1]]), xs.index(r[axes[0]])] = True
             if r["status"] != "ok" or not r[args.metric]:
                 continue
             value = float(r[args.metric])
@@ -73,6 +85,10 @@ def main():
             for j in range(len(xs)):
                 text = "fail" if math.isnan(grid[i, j]) else f"{grid[i, j]:.2f}"
                 ax.text(j, i, text, ha="center", va="center", color="w" if not math.isnan(grid[i, j]) else "k", fontsize=8)
+                if in_set[i, j]:
+                    ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="#d62728", linewidth=2.5))
+        if over_draws:
+            ax.set_title(f"{sequence}: medians over the draws, best set outlined", fontsize=9)
         fig.colorbar(image, ax=ax, label=args.metric)
         fig.tight_layout()
         path = os.path.join(out_dir, f"{sequence}.png")

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "es/accumulator/frame_generator.hpp"
 #include "es/core/error.hpp"
 #include "es/sweep/cells.hpp"
 #include "es/sweep/fake_run.hpp"
@@ -112,6 +113,49 @@ TEST(Draws, SeedZeroTakesEvenOffsetsAndDrawZeroIsTheRunWithoutDraws) {
   const Plan seeded_plan = fake_plan(grid + "draw_seed: 7\n");
   const Plan shortcut = fake_plan_with_seed(grid, 7);
   for (std::size_t r = 0; r < seeded_plan.runs.size(); ++r) EXPECT_EQ(seeded_plan.runs[r].draw_offset_ns, shortcut.runs[r].draw_offset_ns);
+}
+
+/// One event per millisecond for a second, at 1 + 1 ms steps from t = 5 ms.
+Events millisecond_events() {
+  Events events;
+  for (int i = 0; i < 1000; ++i) events.push_back({5'000'000 + i * 1'000'000LL, static_cast<std::uint16_t>(i % 20), 3, 1});
+  return events;
+}
+
+std::vector<accumulator::Frame> frames_of(const accumulator::AccumulatorSettings& settings, Nanoseconds offset) {
+  const Events events = millisecond_events();
+  accumulator::FrameGenerator generator(settings, events, 20, 8, offset);
+  std::vector<accumulator::Frame> frames;
+  for (accumulator::Frame frame; generator.next(frame);) frames.push_back(frame);
+  return frames;
+}
+
+TEST(Draws, TheFrameClockMovesByTheOffsetAndSoDoesTheFirstWindow) {
+  accumulator::AccumulatorSettings settings;
+  settings.slice_method = accumulator::SliceMethod::time;
+  // Offset 0 is the generator without an offset, frame for frame.
+  const Events events = millisecond_events();
+  accumulator::FrameGenerator plain(settings, events, 20, 8);
+  const auto zero = frames_of(settings, 0);
+  for (const auto& frame : zero) {
+    accumulator::Frame other;
+    ASSERT_TRUE(plain.next(other));
+    EXPECT_EQ(other.t, frame.t);
+    EXPECT_EQ(other.events_in_slice, frame.events_in_slice);
+    EXPECT_EQ(cv::norm(other.image, frame.image, cv::NORM_INF), 0);
+  }
+  // Time slices: t_k = first event + offset + k/30 s, the first slice from first event + offset.
+  const auto moved = frames_of(settings, 10'000'000);
+  ASSERT_FALSE(moved.empty());
+  EXPECT_EQ(moved[0].t, 5'000'000 + 10'000'000 + 33'333'333);
+  EXPECT_EQ(moved[1].t, 5'000'000 + 10'000'000 + 66'666'667);
+  EXPECT_EQ(moved[0].events_in_slice, 34u);  // events at 15 .. 48 ms
+  // Slicing by number: the first window starts at the first event at or after t_0.
+  settings.slice_method = accumulator::SliceMethod::number;
+  settings.event_window_size = 100;
+  EXPECT_EQ(frames_of(settings, 0)[0].t, 5'000'000 + 99'000'000);
+  EXPECT_EQ(frames_of(settings, 10'500'000)[0].t, 5'000'000 + 11'000'000 + 99'000'000);
+  EXPECT_THROW(frames_of(settings, -1), std::invalid_argument);
 }
 
 TEST(Draws, GridKeysAreValidated) {
