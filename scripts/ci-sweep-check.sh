@@ -109,4 +109,34 @@ print(f"ci-sweep-check: {len(local) - 1} runs, statuses {sorted(set(statuses))};
       f"local, parallel and slurm {'agree' if ok else 'DISAGREE'}")
 sys.exit(0 if ok and all(s != "missing" for s in statuses) else 1)
 PY
+
+# A race (fake runner, so it costs seconds) round by round through GNU parallel shards, the way a
+# cluster runs one: plan, run the round's shards, collect (exit 0 once the race is over), again.
+# It must reach exactly the race es-sweep runs in one process.
+race_grid="${work}/race.yaml"
+cat > "${race_grid}" <<'GRID'
+sequences: [poster_6dof, boxes_6dof]
+source: data
+data_root: /nonexistent
+axes: {accumulator.event_window_size: [5000, 10000, 20000, 40000], accumulator.event_contribution: [0.1, 0.2, 0.4]}
+draws: 10
+draw_seed: 3
+race: true
+fake: {noise: 0.1, common_noise: 0.2}
+GRID
+"${es_sweep}" "${race_grid}" --out "${work}/race-local" --runner fake -j 2 --no-plots >/dev/null 2>"${work}/race.log" \
+  || { cat "${work}/race.log" >&2; status=1; }
+"${es_sweep}" plan "${race_grid}" --out "${work}/race-parallel" --runner fake >/dev/null
+rounds=0
+until "${es_sweep}" collect "${work}/race-parallel" --no-plots >/dev/null; do
+  rounds=$((rounds + 1))
+  [[ ${rounds} -le 20 ]] || { echo "ci-sweep-check: the race did not end" >&2; status=1; break; }
+  parallel --will-cite -j2 "${es_sweep}" run "${work}/race-parallel" --shard {}/2 ::: 0 1 </dev/null >/dev/null 2>&1
+done
+if cmp -s "${work}/race-local/cells.csv" "${work}/race-parallel/cells.csv"; then
+  echo "ci-sweep-check: race in ${rounds} rounds of GNU parallel shards: $(grep -vc ',eliminated,\|,skipped,' "${work}/race-parallel/results.csv") rows run or header; cells.csv as in one process"
+else
+  echo "ci-sweep-check: the sharded race's cells.csv differs from the one-process race's" >&2
+  status=1
+fi
 exit ${status}

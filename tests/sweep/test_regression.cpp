@@ -10,11 +10,11 @@ namespace {
 
 using namespace testing_support;
 
-RegressionOptions suite(const std::string& name) {
+RegressionOptions suite(const std::string& name, const std::string& extra = "") {
   const std::filesystem::path dir = fresh_dir(name);
   write_text(dir / "suite" / "suite.yaml",
              "sequences: [poster_6dof, shapes_6dof]\nsource: data\ndata_root: /nonexistent\n"
-             "base: {accumulator: {event_contribution: 0.2, event_window_size: 10000}}\n");
+             "base: {accumulator: {event_contribution: 0.2, event_window_size: 10000}}\n" + extra);
   write_text(dir / "suite" / "tolerances.yaml",
              "mean_position_error_pct: {absolute: 0.02, relative: 0.1}\nmean_yaw_error_deg_per_m: {absolute: 0.01}\n");
   RegressionOptions options;
@@ -54,6 +54,26 @@ TEST(Regression, AWrongEventContributionFailsTheGate) {
   const RegressionReport failed = run_regression(options, catalog(), kFake);
   EXPECT_TRUE(failed.regressed);
   EXPECT_NE(failed.table.rows[0][5].find("failed: no initialization"), std::string::npos) << failed.table.rows[0][5];
+}
+
+TEST(Regression, OverDrawsTheGateComparesMediansWithTheBaselinesInterval) {
+  // Three noisy draws per twin: the baseline keeps each median and its interval.
+  RegressionOptions options = suite("regress_draws", "draws: 3\nfake: {noise: 0.1}\n");
+  options.update_baseline = true;
+  run_regression(options, catalog(), kFake);
+  const std::string baseline = read_text(options.suite_dir / "baseline.json");
+  EXPECT_NE(baseline.find("\"median\""), std::string::npos) << baseline;
+  EXPECT_NE(baseline.find("\"draws\": 3"), std::string::npos) << baseline;
+  options.update_baseline = false;
+  const RegressionReport same = run_regression(options, catalog(), kFake);
+  EXPECT_FALSE(same.regressed);
+  EXPECT_EQ(same.runs, 6u);
+  EXPECT_EQ(same.table.rows.size(), 4u);  // per twin, not per draw
+  // Within the interval plus the tolerance is no regression; a setting 3x worse is.
+  options.overrides = {"accumulator.event_window_size=10500"};  // + 0.005: inside the tolerance
+  EXPECT_FALSE(run_regression(options, catalog(), kFake).regressed);
+  options.overrides = {"accumulator.event_contribution=0.05"};
+  EXPECT_TRUE(run_regression(options, catalog(), kFake).regressed);
 }
 
 TEST(Regression, OverridesAreValidatedLikeGridKeys) {
