@@ -134,7 +134,7 @@ until "${es_sweep}" collect "${work}/race-parallel" --no-plots >/dev/null; do
   parallel --will-cite -j2 "${es_sweep}" run "${work}/race-parallel" --shard {}/2 ::: 0 1 </dev/null >/dev/null 2>&1
 done
 if cmp -s "${work}/race-local/cells.csv" "${work}/race-parallel/cells.csv"; then
-  echo "ci-sweep-check: race in ${rounds} rounds of GNU parallel shards: $(grep -vc ',eliminated,\|,skipped,' "${work}/race-parallel/results.csv") rows run or header; cells.csv as in one process"
+  echo "ci-sweep-check: a race in ${rounds} rounds of GNU parallel shards ran $(grep -c ',ok,' "${work}/race-parallel/results.csv") of its 240 runs; cells.csv as in one process"
 else
   echo "ci-sweep-check: the sharded race's cells.csv differs from the one-process race's" >&2
   status=1
