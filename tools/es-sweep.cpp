@@ -7,6 +7,11 @@
 //   es-sweep render-twins DATA_ROOT [--duration S]  fill DATA_ROOT with the es-sim twins
 //   es-sweep regress SUITE_DIR [--override K=V] [--update-baseline]   the CI regression gate
 //   es-sweep info                               this build's version (part of every run key)
+// A grid's draws: N runs each cell N times with the frame clock moved (grid.hpp); cells.csv has
+// each cell's median with its interval and the best set. A race (race: true | pooled, or --race)
+// runs the draws in rounds and drops the cells significantly worse than the best after 3 draws;
+// on a cluster, repeat "es-sweep run DIR --shard K/N" over the shards and "es-sweep collect DIR"
+// until collect exits 0 (cells.hpp).
 #include <unistd.h>
 
 #include <algorithm>
@@ -81,7 +86,7 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
     std::cout << "\nIs the paper's Table 2 setting in the best set?\n\n" << paper_verdict_table(results, analyze(results, 0.05, false), catalog).markdown();
   }
   if (results.plan.race != RaceMode::off) {
-    std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_finished << " of the full grid's "
+    std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_used << " of the full grid's "
               << analysis.runs_planned << " runs run; "
               << (analysis.race_finished ? std::string("finished")
                                          : "next round: " + std::to_string(analysis.pending.size()) +

@@ -26,6 +26,8 @@ struct Group {
 
 struct GroupOutcome {
   std::vector<bool> alive;
+  std::size_t draws_tested = 0;  ///< the draws the last test saw (a race: the survivors' draws)
+  bool done = true;              ///< no round of this group is left
   std::optional<BestSet> last;  ///< the last test, over the alive cells (indices into `tested`)
   std::vector<std::size_t> tested;
 };
@@ -54,6 +56,7 @@ GroupOutcome run_group(const Group& group, std::vector<CellSummary>& cells, cons
       outcome.tested.push_back(m);
     }
     outcome.last = best_set(compared, alpha, by);
+    outcome.draws_tested = k;
   };
   if (!race) {
     for (std::size_t m = 0; m < group.members.size(); ++m) {
@@ -66,6 +69,7 @@ GroupOutcome run_group(const Group& group, std::vector<CellSummary>& cells, cons
     test(n);
     return outcome;
   }
+  // Dropped cells keep the draws they had when dropped (set below); survivors have draws_tested.
   std::size_t k = std::min(kRaceMinimumDraws, n);
   while (true) {
     std::vector<std::size_t> round;
@@ -80,6 +84,7 @@ GroupOutcome run_group(const Group& group, std::vector<CellSummary>& cells, cons
     if (!round.empty()) {
       pending.insert(pending.end(), round.begin(), round.end());
       finished_all = false;
+      outcome.done = false;
       if (k > std::min(kRaceMinimumDraws, n)) test(k - 1);  // where the race stands: the last complete round
       return outcome;
     }
@@ -96,10 +101,13 @@ GroupOutcome run_group(const Group& group, std::vector<CellSummary>& cells, cons
   }
 }
 
-void summarize(CellSummary& cell, const Results& results, bool intervals) {
+/// The cell's figures over its first `draws` draws (a race's cell: the draws it ran in the race).
+void summarize(CellSummary& cell, const Results& results, bool intervals, std::size_t draws) {
   std::vector<double> metric, yaw;
-  for (const std::size_t r : cell.runs) {
-    const RunRecord& record = results.records[r];
+  cell.draws = 0;
+  cell.metric_values.clear();
+  for (std::size_t d = 0; d < std::min(draws, cell.runs.size()); ++d) {
+    const RunRecord& record = results.records[cell.runs[d]];
     if (!finished(record)) continue;
     ++cell.draws;
     const auto m = value_of(record, results.plan.metric);
@@ -150,6 +158,7 @@ SweepAnalysis analyze(const Results& results, double alpha, bool intervals) {
     }
     analysis.cells[it->second].runs.at(run.draw) = run.index;
     if (finished(results.records[run.index])) ++analysis.runs_finished;
+    if (plan.race == RaceMode::off && finished(results.records[run.index])) ++analysis.runs_used;
   }
   // Sequence by sequence, cell by cell, whatever the plan's order.
   std::stable_sort(analysis.cells.begin(), analysis.cells.end(), [&](const CellSummary& a, const CellSummary& b) {
@@ -176,13 +185,25 @@ SweepAnalysis analyze(const Results& results, double alpha, bool intervals) {
       groups.push_back(std::move(group));
     }
   }
-  for (auto& cell : analysis.cells) summarize(cell, results, intervals);
   const bool race = plan.race != RaceMode::off;
   const BestBy by = plan.race == RaceMode::pooled ? BestBy::geometric_mean : BestBy::median;
   analysis.race_finished = true;
   for (const Group& group : groups) {
     const GroupOutcome outcome =
         run_group(group, analysis.cells, results, race, alpha, by, analysis.pending, analysis.race_finished);
+    // A race's cells over the draws the race gave them (all of them, for a race still in its first
+    // round); so a race replayed over a full grid's runs reports what the race alone would have.
+    for (const auto& members : group.members) {
+      for (const std::size_t c : members) {
+        CellSummary& cell = analysis.cells[c];
+        const std::size_t draws = !race || !outcome.last ? plan.draws
+                                  : cell.eliminated_after ? *cell.eliminated_after
+                                  : outcome.done ? outcome.draws_tested
+                                                           : plan.draws;
+        summarize(cell, results, intervals, draws);
+        if (race) analysis.runs_used += cell.draws;
+      }
+    }
     if (!outcome.last) {  // a race before its first test: every cell still in, the lowest median first
       for (const auto& members : group.members) {
         for (const std::size_t c : members) analysis.cells[c].in_best_set = true;

@@ -42,7 +42,10 @@ struct SweepAnalysis {
   /// The runs still to run: every unfinished run without a race; a race's current round.
   std::vector<std::size_t> pending;
   bool race_finished = false;      ///< a race with no round left
-  std::size_t runs_finished = 0;
+  std::size_t runs_finished = 0;  ///< finished runs in the sweep directory
+  /// The finished runs the analysis stands on: a race's cells' draws up to their drop (or the
+  /// race's end); runs_finished without racing.
+  std::size_t runs_used = 0;
   std::size_t runs_planned = 0;    ///< the full grid: sequences x cells x draws
   /// Each sequence's best cell, into `cells`, in sequence order (absent when no draw finished).
   std::vector<std::size_t> best;
