@@ -49,6 +49,24 @@ TEST(Tables, Table1MarksTheBetterAndKeepsThePapersColumns) {
   EXPECT_THROW(es::eval::table1_csv({{"nowhere", 1, 1}}, catalog()), std::invalid_argument);
 }
 
+TEST(Tables, Table1OverDrawsPrintsTheMedianWithItsRangeAndMarksMedians) {
+  es::eval::SequenceScore boxes{"boxes_6dof", 0.41, 0.04, es::eval::ScoreRange{0.33, 0.52}, es::eval::ScoreRange{0.03, 0.06}};
+  const std::string md = es::eval::table1_markdown({boxes}, catalog());
+  // The paper's 0.29 beats the median 0.41 although the lowest draw (0.33) is near it; the yaw
+  // median 0.04 beats the paper's 0.05.
+  EXPECT_NE(md.find("| boxes_6dof | 0.41 [0.33\u20130.52] | **0.29** | 0.36 | **0.04** [0.03\u20130.06] | 0.05 | 0.11 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("the median [lowest"), std::string::npos) << md;
+  const std::string csv = es::eval::table1_csv({boxes}, catalog());
+  EXPECT_NE(csv.find(",position_pct_ours_low,position_pct_ours_high,yaw_deg_per_m_ours_low,yaw_deg_per_m_ours_high\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\nboxes_6dof,0.4100,0.29,0.36,paper,0.0400,0.05,0.11,ours,0.3300,0.5200,0.0300,0.0600\n"),
+            std::string::npos)
+      << csv;
+}
+
 TEST(Tables, Table2FromTheCatalogIncludingTheUavFlight) {
   const std::string md = es::eval::table2_markdown(catalog());
   EXPECT_NE(md.find("| dynamic_6dof | time_and_number | 30 | 0 | rectify | step | 0.2 | 10000 |"), std::string::npos)
