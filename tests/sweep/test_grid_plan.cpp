@@ -100,6 +100,17 @@ TEST(Plan, ManifestRoundTrips) {
   const Plan back = read_plan(dir);
   EXPECT_EQ(to_json(back), to_json(plan));
   EXPECT_EQ(back.heatmap, plan.heatmap);
+  // A manifest from before draws reads as one draw per cell, its runs the cells in order.
+  nlohmann::json old = to_json(plan);
+  for (const char* key : {"draws", "draw_seed", "race", "cells"}) old.erase(key);
+  for (auto& run : old["runs"]) {
+    for (const char* key : {"cell", "draw", "draw_offset_ns"}) run.erase(key);
+  }
+  const Plan before_draws = plan_from_json(old, "old.json");
+  EXPECT_EQ(before_draws.draws, 1u);
+  EXPECT_EQ(before_draws.race, RaceMode::off);
+  EXPECT_EQ(before_draws.cells, 6u);
+  EXPECT_EQ(before_draws.runs[7].cell, 1u);  // boxes_6dof's second run
   write_text(dir / "manifest.json", "{\"version\": 1");
   EXPECT_THROW(read_plan(dir), InputError);
 }

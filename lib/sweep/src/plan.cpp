@@ -1,6 +1,7 @@
 #include "es/sweep/plan.hpp"
 #include "es/sweep/twins.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -244,10 +245,12 @@ Plan plan_from_json(const json& manifest, const std::string& file) {
     plan.swept_keys = manifest.at("swept_keys").get<std::vector<std::string>>();
     plan.metric = manifest.at("metric").get<std::string>();
     plan.heatmap = manifest.at("heatmap").get<std::vector<std::string>>();
-    plan.draws = manifest.at("draws").get<std::size_t>();
-    plan.draw_seed = manifest.at("draw_seed").get<std::uint64_t>();
-    plan.race = parse_race_mode(manifest.at("race").get<std::string>(), file);
-    plan.cells = manifest.at("cells").get<std::size_t>();
+    // A manifest from before draws: one draw per cell, no race (its runs are collected as they are).
+    plan.draws = manifest.value("draws", std::size_t{1});
+    plan.draw_seed = manifest.value("draw_seed", std::uint64_t{0});
+    plan.race = parse_race_mode(manifest.value("race", std::string("off")), file);
+    const bool has_cells = manifest.contains("cells");
+    plan.cells = manifest.value("cells", std::size_t{0});
     for (const auto& item : manifest.at("runs")) {
       RunSpec run;
       run.index = item.at("index").get<std::size_t>();
@@ -260,9 +263,15 @@ Plan plan_from_json(const json& manifest, const std::string& file) {
       run.sequence.sim_duration_s = s.at("sim_duration_s").get<double>();
       run.sequence.sensor = s.at("sensor").get<std::string>();
       for (const auto& pair : item.at("swept")) run.swept.emplace_back(pair.at(0).get<std::string>(), pair.at(1).get<std::string>());
-      run.cell = item.at("cell").get<std::size_t>();
-      run.draw = item.at("draw").get<std::size_t>();
-      run.draw_offset_ns = item.at("draw_offset_ns").get<Nanoseconds>();
+      run.cell = item.value("cell", std::size_t{0});
+      run.draw = item.value("draw", std::size_t{0});
+      run.draw_offset_ns = item.value("draw_offset_ns", Nanoseconds{0});
+      if (!has_cells) {  // before draws: a sequence's runs are its cells, in order
+        run.cell = static_cast<std::size_t>(std::count_if(plan.runs.begin(), plan.runs.end(), [&](const RunSpec& r) {
+          return r.sequence.name == run.sequence.name;
+        }));
+        plan.cells = std::max(plan.cells, run.cell + 1);
+      }
       run.settings = item.at("settings");
       if (run.index != plan.runs.size()) throw InputError(file, "run " + run.id + " is out of order");
       plan.runs.push_back(std::move(run));
