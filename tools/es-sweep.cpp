@@ -1,14 +1,20 @@
 // es-sweep: batch evaluation of accumulator and estimator settings.
-//   es-sweep GRID.yaml --out DIR [-j N]         plan, run and collect in one go (resumable)
-//   es-sweep plan GRID.yaml --out DIR           write DIR/manifest.json
-//   es-sweep run DIR [--shard K/N] [-j N]       run one shard of a plan
+//   es-sweep GRID.yaml --out DIR [-j N] [--race]  plan, run and collect in one go (resumable)
+//   es-sweep plan GRID.yaml --out DIR [--race]  write DIR/manifest.json
+//   es-sweep run DIR [--shard K/N] [-j N]       run one shard of a plan (of a race: of its next round)
 //   es-sweep collect DIR                        merge every finished run into DIR/results.csv
 //   es-sweep paper DATA_ROOT [--out DIR] [-j N] the paper's Table 1 and Table 2 on DATA_ROOT
 //   es-sweep render-twins DATA_ROOT [--duration S]  fill DATA_ROOT with the es-sim twins
 //   es-sweep regress SUITE_DIR [--override K=V] [--update-baseline]   the CI regression gate
 //   es-sweep info                               this build's version (part of every run key)
+// A grid's draws: N runs each cell N times with the frame clock moved (grid.hpp); cells.csv has
+// each cell's median with its interval and the best set. A race (race: true | pooled, or --race)
+// runs the draws in rounds and drops the cells significantly worse than the best after 3 draws;
+// on a cluster, repeat "es-sweep run DIR --shard K/N" over the shards and "es-sweep collect DIR"
+// until collect exits 0 (cells.hpp).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -24,6 +30,7 @@
 #include "es/sweep/fake_run.hpp"
 #include "es/sweep/paper.hpp"
 #include "es/sweep/pipeline.hpp"
+#include "es/sweep/race.hpp"
 #include "es/sweep/regression.hpp"
 #include "es/sweep/report.hpp"
 #include "es/sweep/results.hpp"
@@ -67,10 +74,25 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
   report.draw = plots;
   const std::filesystem::path page = write_report(dir, results, catalog, report);
   const auto best = best_runs(results, results.plan.metric);
+  const SweepAnalysis analysis = analyze(results, 0.05, false);
   std::cout << "Best settings by " << results.plan.metric << " (Table 2)\n\n" << settings_table(results, best).markdown()
             << "\nTable 1 for those settings\n\n" << es::eval::table1_markdown(best_scores(results, best), catalog) << "\n"
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
-            << " not finished; " << (dir / "results.csv").string() << "\nreport: " << page.string() << "\n";
+            << " not finished; " << (dir / "results.csv").string() << ", " << (dir / "cells.csv").string()
+            << "\nreport: " << page.string() << "\n";
+  const bool sweeps_accumulator = std::any_of(results.plan.swept_keys.begin(), results.plan.swept_keys.end(),
+                                              [](const std::string& k) { return k.rfind("accumulator.", 0) == 0; });
+  if (sweeps_accumulator && results.plan.draws > 1) {
+    std::cout << "\nIs the paper's Table 2 setting in the best set?\n\n" << paper_verdict_table(results, analyze(results, 0.05, false), catalog).markdown();
+  }
+  if (results.plan.race != RaceMode::off) {
+    std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_used << " of the full grid's "
+              << analysis.runs_planned << " runs run; "
+              << (analysis.race_finished ? std::string("finished")
+                                         : "next round: " + std::to_string(analysis.pending.size()) +
+                                               " runs (es-sweep run " + dir.string() + ", then collect again)")
+              << "\n";
+  }
   return results.missing() == 0 ? 0 : kExitFailure;
 }
 
@@ -85,7 +107,7 @@ int main(int argc, char** argv) {
 
     std::string grid_file, out_dir, runner_name = "pipeline", shard, data_root;
     int jobs = 1;
-    bool no_plots = false;
+    bool no_plots = false, race = false;
     auto add_run_flags = [&](CLI::App* command) {
       command->add_option("-j,--jobs", jobs, "parallel run processes")->check(CLI::PositiveNumber);
       command->add_option("--runner", runner_name,
@@ -95,12 +117,14 @@ int main(int argc, char** argv) {
     app.add_option("grid", grid_file, "grid YAML (configs/sweeps/)");
     app.add_option("--out", out_dir, "sweep directory");
     app.add_flag("--no-plots", no_plots, "do not draw heatmaps or run figures");
+    app.add_flag("--race", race, "race the draws (F-Race per sequence) unless the grid says race: pooled");
     add_run_flags(&app);
 
     CLI::App* plan_cmd = app.add_subcommand("plan", "write the manifest of a grid's runs");
     plan_cmd->add_option("grid", grid_file, "grid YAML")->required();
     plan_cmd->add_option("--out", out_dir, "sweep directory")->required();
     plan_cmd->add_option("--runner", runner_name, "pipeline or fake")->capture_default_str();
+    plan_cmd->add_flag("--race", race, "race the draws (F-Race per sequence) unless the grid says race: pooled");
 
     CLI::App* run_cmd = app.add_subcommand("run", "run (one shard of) a planned sweep");
     run_cmd->add_option("dir", out_dir, "sweep directory with manifest.json")->required();
@@ -113,6 +137,10 @@ int main(int argc, char** argv) {
 
     CLI::App* paper_cmd = app.add_subcommand("paper", "Table 1 and Table 2 of the paper on the sequences under DATA_ROOT");
     paper_cmd->add_option("data_root", data_root, "directory of ECD-layout sequences")->required();
+    std::size_t paper_draws = kPaperDraws;
+    paper_cmd->add_option("--draws", paper_draws, "draws per sequence: Table 1 prints the median [lowest-highest]")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
     paper_cmd->add_option("--out", out_dir, "sweep directory (default DATA_ROOT/.es-paper)");
     add_run_flags(paper_cmd);
 
@@ -139,17 +167,26 @@ int main(int argc, char** argv) {
       return 0;
     }
     const io::Catalog catalog = io::Catalog::load(catalog_file);
+    const auto load = [&] {
+      Grid grid = load_grid(grid_file, catalog);
+      if (race && grid.race == RaceMode::off) {
+        if (grid.draws < kRaceMinimumDraws) throw InputError(grid_file, 0, "--race", "a grid with draws >= 3");
+        grid.race = RaceMode::per_sequence;
+      }
+      return grid;
+    };
 
     if (*plan_cmd) {
-      const Plan plan = make_plan(load_grid(grid_file, catalog), catalog, runner_name);
+      const Plan plan = make_plan(load(), catalog, runner_name);
       write_plan(out_dir, plan);
       std::cout << plan.runs.size() << " runs planned in " << (std::filesystem::path(out_dir) / "manifest.json").string() << "\n";
       return 0;
     }
     if (*run_cmd) {
       const Plan plan = read_plan(out_dir);
-      const ExecuteSummary summary = execute(out_dir, plan, make_runner(plan.runner, catalog).function, execute_options(jobs, shard));
-      std::cout << summary.total << " runs in this shard: " << summary.ran << " ran, " << summary.skipped
+      const ExecuteSummary summary =
+          execute_round(out_dir, plan, make_runner(plan.runner, catalog).function, execute_options(jobs, shard));
+      std::cout << summary.total << (plan.race == RaceMode::off ? " runs in this shard: " : " runs of the race's next round in this shard: ") << summary.ran << " ran, " << summary.skipped
                 << " already finished, " << summary.failed << " failed\n";
       return 0;
     }
@@ -157,6 +194,7 @@ int main(int argc, char** argv) {
     if (*paper_cmd) {
       PaperOptions options;
       options.out_dir = out_dir;
+      options.draws = paper_draws;
       options.execute = execute_options(jobs, "");
       const PaperReport report = reproduce_paper(data_root, catalog, make_runner(runner_name, catalog), options);
       std::cout << render_paper_report(report, catalog);
@@ -198,11 +236,12 @@ int main(int argc, char** argv) {
       std::cerr << app.help();
       return kExitInputError;
     }
-    const Plan plan = make_plan(load_grid(grid_file, catalog), catalog, runner_name);
+    const Plan plan = make_plan(load(), catalog, runner_name);
     write_plan(out_dir, plan);
-    const ExecuteSummary summary = execute(out_dir, plan, make_runner(runner_name, catalog).function, execute_options(jobs, ""));
-    std::cerr << "es-sweep: " << summary.total << " runs: " << summary.ran << " ran, " << summary.skipped
-              << " already finished, " << summary.failed << " failed\n";
+    const SweepProgress progress = execute_sweep(out_dir, plan, make_runner(runner_name, catalog).function, execute_options(jobs, ""));
+    std::cerr << "es-sweep: " << progress.analysis.runs_finished << " of " << plan.runs.size() << " runs finished ("
+              << progress.ran << " ran now, in " << progress.rounds << (plan.race == RaceMode::off ? " pass" : " rounds")
+              << "), " << progress.failed << " failed\n";
     return collect_and_report(out_dir, catalog, !no_plots, grid_file);
   });
 }
