@@ -20,6 +20,7 @@ constexpr std::uint8_t kOpChunk = 0x05;
 constexpr std::uint8_t kOpFileHeader = 0x03;
 constexpr std::uint8_t kOpIndexData = 0x04;
 constexpr std::uint8_t kOpChunkInfo = 0x06;
+constexpr std::uint8_t kOpConnection = 0x07;
 
 class RecordWalker {
  public:
@@ -46,6 +47,7 @@ class RecordWalker {
     int op = -1;
     std::string compression;
     std::optional<std::uint64_t> index_pos, chunk_pos;
+    std::uint64_t size = 0;  // a chunk's uncompressed size
   };
 
   // The records in [begin, end): each a 4-byte header length, the header, a 4-byte data length,
@@ -54,6 +56,7 @@ class RecordWalker {
     std::uint64_t at = begin;
     std::set<std::uint64_t> chunk_records;  // offsets within the last uncompressed chunk's data
     bool chunk_uncompressed = false;
+    std::uint64_t chunk_size = 0;
     while (at < end) {
       if (top) top_records_.insert(at);
       const std::uint64_t header_at = at + 4;
@@ -63,12 +66,15 @@ class RecordWalker {
       const Fields fields = read_fields(at, header_at, header_size);
       const std::uint64_t data_size = length_at(header_at + header_size, end, "record data");
       if (data_size > end - data_at) bad(at, "its data of " + std::to_string(data_size) + " bytes runs past the end");
+      // A connection record's data is a header too (topic, type, md5sum, message definition).
+      if (fields.op == kOpConnection) read_fields(at, data_at, data_size);
       if (top && fields.op == kOpFileHeader && fields.index_pos && *fields.index_pos != 0) {
         positions_.emplace_back(at, *fields.index_pos);
       }
       if (top && fields.op == kOpChunkInfo && fields.chunk_pos) positions_.emplace_back(at, *fields.chunk_pos);
       if (top && fields.op == kOpChunk) {
         chunk_uncompressed = fields.compression == "none";
+        chunk_size = fields.size;
         chunk_records.clear();
         if (chunk_uncompressed) {
           records_ = &chunk_records;
@@ -76,22 +82,26 @@ class RecordWalker {
           records_ = nullptr;
         }
       }
-      if (top && fields.op == kOpIndexData && chunk_uncompressed) check_index(at, data_at, data_size, chunk_records);
+      if (top && fields.op == kOpIndexData) check_index(at, data_at, data_size, chunk_uncompressed, chunk_size, chunk_records);
       if (!top && records_ != nullptr) records_->insert(at - begin);
       at = data_at + data_size;
     }
   }
 
   // An index data record (version 1): (u32 sec, u32 nsec, u32 offset) per message, offsets into
-  // the data of the chunk before it, each where a record of that chunk starts.
-  void check_index(std::uint64_t at, std::uint64_t data_at, std::uint64_t data_size,
-                   const std::set<std::uint64_t>& chunk_records) {
+  // the (uncompressed) data of the chunk before it: where a record of that chunk starts, or for a
+  // compressed chunk, whose records are not walked, at least room for a record's two lengths.
+  void check_index(std::uint64_t at, std::uint64_t data_at, std::uint64_t data_size, bool chunk_uncompressed,
+                   std::uint64_t chunk_size, const std::set<std::uint64_t>& chunk_records) {
     std::vector<char> data(data_size);
     if (!read_at(data_at, data.data(), data_size)) bad(at, "its data cannot be read");
     for (std::uint64_t p = 0; p + 12 <= data_size; p += 12) {
       std::uint32_t offset = 0;
       std::memcpy(&offset, data.data() + p + 8, 4);
-      if (!chunk_records.count(offset)) bad(at, "an index entry points at byte " + std::to_string(offset) + " of its chunk, where no record starts");
+      const bool fits = chunk_uncompressed ? chunk_records.count(offset) != 0 : offset + 8 <= chunk_size;
+      if (!fits) {
+        bad(at, "an index entry points at byte " + std::to_string(offset) + " of its chunk, where no record starts");
+      }
     }
   }
 
@@ -115,6 +125,11 @@ class RecordWalker {
       const std::string name = field.substr(0, equals), value = field.substr(equals + 1);
       if (name == "op" && value.size() == 1) fields.op = static_cast<std::uint8_t>(value[0]);
       if (name == "compression") fields.compression = value;
+      if (name == "size" && value.size() == 4) {
+        std::uint32_t size = 0;
+        std::memcpy(&size, value.data(), 4);
+        fields.size = size;
+      }
       if ((name == "index_pos" || name == "chunk_pos") && value.size() == 8) {
         std::uint64_t pos = 0;
         std::memcpy(&pos, value.data(), 8);

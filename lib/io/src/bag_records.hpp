@@ -7,9 +7,10 @@
 namespace es::io::detail {
 
 /// Walks the bag's records (and the records inside its uncompressed chunks): every record's header
-/// length, each header field's length and every data length must lie within what encloses it, and
-/// the offsets the library seeks to (the index position, each chunk's position, an uncompressed
-/// chunk's index entries) must start a record. Throws InputError naming the bag and the byte offset
+/// length, each header field's length (in a connection record's data too, itself a header) and
+/// every data length must lie within what encloses it, and the offsets the library seeks to (the
+/// index position, each chunk's position, an uncompressed chunk's index entries) must start a
+/// record. Throws InputError naming the bag and the byte offset
 /// of the first record that fails. The records inside a compressed chunk are left to the library.
 void check_bag_records(const std::filesystem::path& bag);
 
