@@ -127,8 +127,8 @@ TextTable settings_table(const Results& results, const std::vector<BestRun>& bes
   table.header.push_back("sequence");
   for (const auto& key : accumulator_keys) table.header.push_back(key);
   for (const auto& key : vio_keys) table.header.push_back("vio." + key);
-  // Over draws, how sure the choice is: the best set's size and the cells in it besides the best.
-  const bool sets = results.plan.draws > 1;
+  // Over draws and cells, how sure the choice is: the best set's size and the cells in it besides the best.
+  const bool sets = results.plan.draws > 1 && results.plan.cells > 1;
   if (sets) {
     table.header.push_back("draws");
     table.header.push_back("best_set_size");
