@@ -23,16 +23,12 @@ add_test(NAME cli_bad_flags_exit_2
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_flags.sh ${CMAKE_BINARY_DIR}/bin ${es_tools} ${es_benches} ${es_probes})
 set_tests_properties(cli_bad_flags_exit_2 PROPERTIES LABELS unit)
 
-# The scripts' own helpers.
-add_test(NAME research_screen_compare
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/research/test_screen_compare.py)
-set_tests_properties(research_screen_compare PROPERTIES LABELS unit)
-add_test(NAME scripts_acceptance_report_draws
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_acceptance_report_draws.py)
-set_tests_properties(scripts_acceptance_report_draws PROPERTIES LABELS unit)
-add_test(NAME scripts_report
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_report.py)
-set_tests_properties(scripts_report PROPERTIES LABELS unit)
-add_test(NAME scripts_acceptance_report_vins_fusion
-         COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_acceptance_report_vins_fusion.py)
-set_tests_properties(scripts_acceptance_report_vins_fusion PROPERTIES LABELS unit)
+# The scripts' own helpers: each test script runs under the system python, label unit.
+function(es_add_python_test name script)
+  add_test(NAME ${name} COMMAND ${ES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/${script})
+  set_tests_properties(${name} PROPERTIES LABELS unit)
+endfunction()
+es_add_python_test(research_screen_compare research/test_screen_compare.py)
+es_add_python_test(scripts_acceptance_report_draws scripts/test_acceptance_report_draws.py)
+es_add_python_test(scripts_report scripts/test_report.py)
+es_add_python_test(scripts_acceptance_report_vins_fusion scripts/test_acceptance_report_vins_fusion.py)

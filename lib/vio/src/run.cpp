@@ -78,14 +78,10 @@ VioRunResult run(const VioInput& input, const RunOptions& options) {
     result.stats.stage_ms["frame_generation"] -= reading_ms / n;
     return result;
   }
-  if (!options.decode_images_first) {
-    return run_vio(input.settings.vio,
-                   first_seconds(image_frame_source(sequence.images, options.first_image), options.max_seconds),
-                   sequence.imu, options);
-  }
-  std::vector<FrameInput> images;
   const FrameSource decode =
       first_seconds(image_frame_source(sequence.images, options.first_image), options.max_seconds);
+  if (!options.decode_images_first) return run_vio(input.settings.vio, decode, sequence.imu, options);
+  std::vector<FrameInput> images;
   for (FrameInput image; decode(image);) images.push_back(image);
   return run_vio(input.settings.vio, memory_frame_source(images), sequence.imu, options);
 }
