@@ -1,6 +1,7 @@
 // es-vio: the VINS-Mono-style estimator on a sequence, offline at the frame rate of the frames.
 //   es-vio SEQ --out TRAJ.txt [--settings S.yaml] [--vio V.yaml] [--frames events|images]
-//          [--sensor NAME] [--output-frame camera|body] [--duration S] [--json]
+//          [--sensor NAME] [--output-frame camera|body] [--duration S] [--draw K --draws N
+//          [--draw-seed S]] [--json]
 // SEQ is a directory, a .zip or a .bag; its events stream from the file as the frames need them.
 // Frames come from the accumulator (the catalog's settings for the sequence named by SEQ_DIR's
 // basename, then --settings) or from the sequence's images. Estimator settings: the catalog's
@@ -15,11 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "es/core/cli.hpp"
+#include "es/core/error.hpp"
 #include "es/core/paths.hpp"
 #include "es/core/tool.hpp"
 #include "es/eval/plot.hpp"
 #include "es/io/catalog.hpp"
 #include "es/io/tum.hpp"
+#include "es/vio/draws.hpp"
 #include "es/vio/run.hpp"
 
 int main(int argc, char** argv) {
@@ -30,6 +33,8 @@ int main(int argc, char** argv) {
     std::string states_file, plot_out, sensor;
     bool json = false;
     double duration_s = 0;
+    std::size_t draw = 0, draws = 1;
+    std::uint64_t draw_seed = 0;
     app.add_option("SEQ_DIR", sequence_dir, "sequence: ECD-layout directory, .zip or .bag")->required();
     app.add_option("--out", out_file, "trajectory file (TUM)")->required();
     app.add_option("--settings", settings_file, "YAML with an accumulator: map over the sequence's defaults");
@@ -43,6 +48,9 @@ int main(int argc, char** argv) {
     es::add_catalog_flag(app, catalog_file);
     app.add_option("--states", states_file, "CSV of the per-frame velocity, biases and td");
     app.add_option("--duration", duration_s, "only the frames of the first S seconds (0: all)")->check(CLI::NonNegativeNumber);
+    app.add_option("--draw", draw, "draw K of --draws: the frame clock moved by a fraction of a period (images: start at image K), as es-sweep's draws");
+    app.add_option("--draws", draws, "number of draws that --draw counts in (default 1: no draw)")->check(CLI::PositiveNumber);
+    app.add_option("--draw-seed", draw_seed, "0: the fractions k/N of a period; another seed: seeded uniform ones (es-sweep's draw_seed)");
     app.add_flag("--json", json, "print a JSON summary on stdout");
     app.add_option("--plot", plot_out, "also draw the run against the sequence's ground truth (es-eval --plot): OUT.png or DIR");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
@@ -60,6 +68,9 @@ int main(int argc, char** argv) {
     int last_percent = -1;
     es::vio::RunOptions options;
     options.max_seconds = duration_s;
+    if (draw >= draws) 
+      throw es::InputError("--draw", "expected a draw below --draws (" + std::to_string(draws) + "), got " + std::to_string(draw));
+    es::vio::set_draw(options, draw, draws, draw_seed, settings.accumulator.frame_rate_hz);
     options.progress = [&](double done) {
       const int percent = static_cast<int>(done * 100);
       if (terminal && percent != last_percent) {

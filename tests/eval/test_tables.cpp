@@ -29,8 +29,8 @@ TEST(Tables, ComparesAtThePapersTwoDecimals) {
 }
 
 TEST(Tables, Table1MarksTheBetterAndKeepsThePapersColumns) {
-  const std::vector<es::eval::SequenceScore> scores = {{"dynamic_6dof", 0.2868, 0.0235},
-                                                       {"boxes_6dof", 0.3100, 0.0400}};
+  const std::vector<es::eval::SequenceScore> scores = {{"dynamic_6dof", 0.2868, 0.0235, {}, {}},
+                                                       {"boxes_6dof", 0.3100, 0.0400, {}, {}}};
   const std::string md = es::eval::table1_markdown(scores, catalog());
   // dynamic_6dof: 0.29 ties 0.29 (both bold); 0.02 ties 0.02; state of the art 0.56, 0.41.
   EXPECT_NE(md.find("| dynamic_6dof | **0.29** | **0.29** | 0.56 | **0.02** | **0.02** | 0.41 |"), std::string::npos)
@@ -46,7 +46,7 @@ TEST(Tables, Table1MarksTheBetterAndKeepsThePapersColumns) {
             "yaw_deg_per_m_ours,yaw_deg_per_m_proposed,yaw_deg_per_m_state_of_the_art,better_yaw");
   EXPECT_NE(csv.find("\nboxes_6dof,0.3100,0.29,0.36,paper,0.0400,0.05,0.11,ours\n"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\nhdr_boxes,,0.27,0.59,,,0.02,0.20,\n"), std::string::npos) << csv;
-  EXPECT_THROW(es::eval::table1_csv({{"nowhere", 1, 1}}, catalog()), std::invalid_argument);
+  EXPECT_THROW(es::eval::table1_csv({{"nowhere", 1, 1, {}, {}}}, catalog()), std::invalid_argument);
 }
 
 TEST(Tables, Table1OverDrawsPrintsTheMedianWithItsRangeAndMarksMedians) {

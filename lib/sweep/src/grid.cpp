@@ -190,18 +190,6 @@ RaceMode parse_race_mode(const std::string& text, const std::string& where) {
   throw InputError(where, 0, text, "true, pooled or false");
 }
 
-std::vector<double> draw_fractions(std::size_t draws, std::uint64_t seed) {
-  std::vector<double> fractions;
-  if (seed == 0) {
-    for (std::size_t k = 0; k < draws; ++k) fractions.push_back(static_cast<double>(k) / static_cast<double>(draws));
-    return fractions;
-  }
-  std::mt19937_64 random(seed);
-  // 53 random bits: uniform in [0, 1) and the same on every platform (unlike uniform_real_distribution).
-  for (std::size_t k = 0; k < draws; ++k) fractions.push_back(static_cast<double>(random() >> 11) * 0x1.0p-53);
-  return fractions;
-}
-
 Grid load_grid(const std::filesystem::path& file, const io::Catalog& catalog) {
   return io::yaml_guard(file.string(), [&] { return parse_grid(io::load_yaml_file(file), file, catalog); });
 }

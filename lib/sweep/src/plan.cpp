@@ -211,7 +211,7 @@ Plan make_plan(const Grid& grid, const io::Catalog& catalog, const std::string& 
       for (RunSpec run : cells) {
         const double rate_hz = run.settings.at("resolved").at("accumulator").at("frame_rate_hz").get<double>();
         run.draw = k;
-        run.draw_offset_ns = static_cast<Nanoseconds>(std::floor(fractions[k] * 1e9 / rate_hz));
+        run.draw_offset_ns = vio::draw_offset_ns(fractions[k], rate_hz);
         run.settings["draw"] = {{"index", k}, {"offset_ns", run.draw_offset_ns}};
         run.index = plan.runs.size();
         run.key = run_key(sequence, run.settings, version + "/runner=" + runner);

@@ -24,7 +24,8 @@
 // offsets, so cells are compared on common draws (a paired design). Seed 0 takes the offsets
 // k/N of a period (k = 0..N-1, so draw 0 is the run of a grid without draws); another seed takes
 // N offsets uniform in [0, 1) of a period from std::mt19937_64(seed). On rendered images, which
-// have no frame clock of es's own, draw k starts the estimator at image k.#include <cstdint>
+// have no frame clock of es's own, draw k starts the estimator at image k (es/vio/draws.hpp).
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "es/io/catalog.hpp"
+#include "es/vio/draws.hpp"
 
 namespace es::sweep {
 
@@ -81,9 +83,8 @@ struct Grid {
 std::string to_string(RaceMode mode);
 RaceMode parse_race_mode(const std::string& text, const std::string& where);
 
-/// The draws' offsets as fractions of a frame period, in [0, 1): k/N for seed 0, else N uniform
-/// values from std::mt19937_64(seed) (the same for every cell and sequence).
-std::vector<double> draw_fractions(std::size_t draws, std::uint64_t seed);
+/// The draws' offsets as fractions of a frame period (es/vio/draws.hpp: es-vio --draw shares them).
+using vio::draw_fractions;
 
 /// The estimator setting names a grid may sweep (VioConfig's VINS-Mono names).
 const std::vector<std::string>& vio_setting_names();
