@@ -495,6 +495,67 @@ TEST(FeatureTracker, AGyroscopePredictionCarriesKltThroughAShiftBeyondItsReach) 
   EXPECT_GT(kept[1], 2 * kept[0]) << "without prediction " << kept[0] << ", with " << kept[1];
 }
 
+// VINS-Fusion's tracking with a prediction: around a good guess one level above the base finds
+// what the full pyramid finds, to a tenth of a pixel.
+TEST(FeatureTracker, PredictedLevelsFollowAGoodGuessAsTheFullPyramidDoes) {
+  const Texture texture(11);
+  const cv::Point2d step(60, 0);
+  const double theta = -std::atan(step.x / test_camera().fx);
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  std::map<int, Eigen::Vector2d> found[2];
+  for (int levels_on = 0; levels_on < 2; ++levels_on) {
+    TrackerOptions options;
+    options.max_cnt = 120;
+    if (levels_on) options.predicted_pyramid_levels = 1;
+    FeatureTracker tracker(test_camera(), options);
+    tracker.track(frame_time(0), shifted(texture, {0, 0}));
+    for (const FeatureObservation& f : tracker.track(frame_time(1), shifted(texture, step), &turn).features)
+      if (f.track_length == 2) found[levels_on][f.id] = f.pixel;
+  }
+  ASSERT_GT(found[0].size(), 30u);
+  EXPECT_GE(found[1].size() + 2, found[0].size()) << "full pyramid " << found[0].size() << ", one level " << found[1].size();
+  int common = 0;
+  for (const auto& [id, pixel] : found[1]) {
+    const auto full = found[0].find(id);
+    if (full == found[0].end()) continue;
+    ++common;
+    EXPECT_LT((pixel - full->second).norm(), 0.1) << "id " << id;
+  }
+  EXPECT_GT(common, static_cast<int>(found[0].size()) * 9 / 10);
+}
+
+// When fewer than ten tracks come through around their guesses (here a turn of half a revolution
+// the camera never made, which puts every guess behind it), every track is searched for again from
+// its old place over the whole pyramid; without predicted levels the guess alone decides.
+TEST(FeatureTracker, AGuessThatFailsFallsBackToTheFullPyramidFromTheOldPlaces) {
+  const Texture texture(7);
+  const cv::Point2d step(2.0, 1.0);
+  const Eigen::Matrix3d wrong_turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  int kept[2] = {0, 0};
+  std::size_t first_count = 0;
+  for (int levels_on = 0; levels_on < 2; ++levels_on) {
+    TrackerOptions options;
+    options.max_cnt = 120;
+    if (levels_on) options.predicted_pyramid_levels = 1;
+    FeatureTracker tracker(test_camera(), options);
+    const FeatureFrame first = tracker.track(frame_time(0), shifted(texture, {0, 0}));
+    first_count = first.features.size();
+    for (const FeatureObservation& f : tracker.track(frame_time(1), shifted(texture, step), &wrong_turn).features) {
+      const FeatureObservation* before = find_id(first, f.id);
+      if (!before) continue;
+      ++kept[levels_on];
+      const double tolerance = klt_tolerance(*before, f);
+      EXPECT_NEAR(f.pixel.x() - before->pixel.x(), step.x, tolerance) << "id " << f.id;
+      EXPECT_NEAR(f.pixel.y() - before->pixel.y(), step.y, tolerance) << "id " << f.id;
+    }
+    if (levels_on) {
+      EXPECT_EQ(tracker.losses().out_of_view, 0u);
+    }
+  }
+  EXPECT_EQ(kept[0], 0) << "every guess is behind the camera";
+  EXPECT_GT(kept[1], static_cast<int>(first_count * 8 / 10));
+}
+
 TEST(GyroCameraRotation, IntegratesAConstantRateOverAnIntervalBetweenReadings) {
   const Eigen::Vector3d rate(0.4, -1.1, 2.3), bias(0.05, 0.02, -0.1);
   es::ImuSamples imu;

@@ -157,6 +157,7 @@ TEST(VioConfig, TheReprojectionLossIsHuberOrCauchy) {
 
 TEST(VioConfig, BadTrackerKeysAreErrors) {
   for (const char* bad : {"{klt_window_px: 2}", "{klt_pyramid_levels: -1}", "{flow_back_max_px: 0}",
+                          "{klt_predicted_levels: -2}", "{klt_max_iterations: 0}",
                           "{quality_level: -0.1}", "{block_size: 0}", "{blur_sigma_px: -1}"}) {
     const CaughtError e = error_for(bad);
     ASSERT_TRUE(e.thrown) << bad;

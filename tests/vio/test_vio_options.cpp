@@ -48,6 +48,8 @@ TrackerOptions changed_tracker() {
   t.flow_back = false;
   t.pyramid_levels = 4;
   t.window_px = 15;
+  t.predicted_pyramid_levels = 1;
+  t.max_iterations = 20;
   t.flow_back_max_px = 0.25;
   t.quality_level = 0.02;
   t.block_size = 5;
@@ -118,7 +120,8 @@ TEST(VioOptions, TheComponentsKeysAreTheSettingNames) {
       "function_tolerance", "sfm_gyro_bias", "klt_window_px", "klt_pyramid_levels", "flow_back_max_px",
       "quality_level", "block_size", "blur_sigma_px", "anchor_refine_max_px", "outlier_reprojection_px",
       "predict_with_depth", "track_min_observations", "track_start_margin", "compensate_rotation",
-      "pixel_sigma_px", "reprojection_loss", "equalize", "keyframe_parallax_derotated"};
+      "pixel_sigma_px", "reprojection_loss", "equalize", "keyframe_parallax_derotated",
+      "klt_predicted_levels", "klt_max_iterations"};
   EXPECT_EQ(vio_setting_keys(), names);
   std::size_t component_keys = 0;
   for (const auto* keys :

@@ -28,6 +28,10 @@ constexpr std::uint64_t kRansacSeed = 0x5eed'f00d'1234'5678ULL;
 constexpr double kEqualizeClipLimit = 3.0;
 constexpr int kEqualizeTiles = 8;
 
+// VINS-Fusion's floor for tracking with a prediction: fewer tracks found than this around their
+// guesses, and every track is searched again from its old place with the full pyramid.
+constexpr std::size_t kMinPredictedFound = 10;
+
 // A predicted point nearer than this (m; FeatureManager::kMinDepth) is no guess: the turn's is taken.
 constexpr double kMinPredictedDepth = 0.1;
 
@@ -103,7 +107,7 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
     : camera_(camera), options_(options), state_(std::make_shared<State>()) {
   if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
       options_.flow_back_pyramid_levels < 0 ||
-      options_.window_px < 3 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
+      options_.window_px < 3 || options_.predicted_pyramid_levels < -1 || options_.max_iterations < 1 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
       options_.block_size < 1 || options_.blur_sigma_px < 0 || !(options_.anchor_refine_max_px >= 0) ||
       options_.static_check_frames < 0 ||
       options_.static_check_px <= 0)
@@ -179,7 +183,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   }
   const cv::Mat image = preprocess(gray);
   const cv::Size window(options_.window_px, options_.window_px);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, 0.01);
 
   // Pyramidal KLT of the points whose `status` is set, from `from` towards `to` (the initial guess
   // with OPTFLOW_USE_INITIAL_FLOW); clears the status of those lost. KLT treats every point on its
@@ -263,10 +267,24 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
     const auto count_zero = [](const std::vector<unsigned char>& v) {
       return static_cast<std::size_t>(std::count(v.begin(), v.end(), 0));
     };
-    const std::size_t out_of_view = count_zero(status);
-    s.losses.out_of_view += out_of_view;
+    std::size_t out_of_view = count_zero(status);
     std::vector<float> klt_errors(s.pixels.size(), std::numeric_limits<float>::quiet_NaN());
-    track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags, &klt_errors);
+    if (flags == cv::OPTFLOW_USE_INITIAL_FLOW && options_.predicted_pyramid_levels >= 0 &&
+        options_.predicted_pyramid_levels < options_.pyramid_levels) {
+      track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.predicted_pyramid_levels, flags,
+                   &klt_errors);
+      if (s.pixels.size() - count_zero(status) < kMinPredictedFound) {
+        // The guesses failed (a turn the gyroscope got wrong): every track, those the guess took out
+        // of view too, is searched for from its old place over the whole pyramid.
+        tracked = s.pixels;
+        status.assign(s.pixels.size(), 1);
+        out_of_view = 0;
+        track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, 0, &klt_errors);
+      }
+    } else {
+      track_points(s.previous_pyramid, pyramid, s.pixels, tracked, status, options_.pyramid_levels, flags, &klt_errors);
+    }
+    s.losses.out_of_view += out_of_view;
     s.losses.klt += count_zero(status) - out_of_view;
     for (std::size_t i = 0; i < status.size(); ++i) {
       s.klt_records.push_back({s.ids[i], Eigen::Vector2d(s.pixels[i].x, s.pixels[i].y),
@@ -500,7 +518,7 @@ void FeatureTracker::refine_against_anchors(const std::vector<cv::Mat>& pyramid,
                                             const std::vector<unsigned char>& status) const {
   const State& s = *state_;
   const cv::Size window(options_.window_px, options_.window_px);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, 0.01);
   const double max_sq = options_.anchor_refine_max_px * options_.anchor_refine_max_px;
   // One KLT call per anchor frame, over the live tracks that started there (not in the previous
   // frame: frame to frame is already against their first patch), in map order (deterministic).

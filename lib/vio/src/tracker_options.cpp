@@ -17,6 +17,8 @@ void TrackerOptions::read(const YAML::Node& map, const std::string& file) {
   option_keys::read(file, map, "flow_back", flow_back);
   read_at_least(file, map, "klt_window_px", 3, window_px);
   read_at_least(file, map, "klt_pyramid_levels", 0, pyramid_levels);
+  read_at_least(file, map, "klt_predicted_levels", -1, predicted_pyramid_levels);
+  read_positive(file, map, "klt_max_iterations", max_iterations);
   read_positive(file, map, "flow_back_max_px", flow_back_max_px);
   read_positive(file, map, "quality_level", quality_level);
   read_positive(file, map, "block_size", block_size);
@@ -33,6 +35,8 @@ void TrackerOptions::write(YAML::Node& map) const {
   map["flow_back"] = flow_back;
   map["klt_window_px"] = window_px;
   map["klt_pyramid_levels"] = pyramid_levels;
+  map["klt_predicted_levels"] = predicted_pyramid_levels;
+  map["klt_max_iterations"] = max_iterations;
   map["flow_back_max_px"] = flow_back_max_px;
   map["quality_level"] = quality_level;
   map["block_size"] = block_size;

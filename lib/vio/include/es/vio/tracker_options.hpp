@@ -17,6 +17,16 @@ struct TrackerOptions {
   bool flow_back = true;     ///< key flow_back: KLT's backward check
   int pyramid_levels = 3;    ///< key klt_pyramid_levels: pyramid levels above the base
   int window_px = 21;        ///< key klt_window_px: KLT's window side
+  /// Key klt_predicted_levels, VINS-Fusion's tracking with a prediction (-1 = off: every KLT uses
+  /// klt_pyramid_levels): once the tracks start at a guess (the gyroscope's turn, or the IMU pose
+  /// and the track's depth), forward KLT searches only this many levels above the base around it,
+  /// as VINS-Fusion's one; when fewer than kMinPredictedFound come through, every track is searched
+  /// again from its old place with the full pyramid. A good guess leaves the coarse levels nothing
+  /// to find, and each level costs a KLT solve per track.
+  int predicted_pyramid_levels = -1;
+  /// Key klt_max_iterations: KLT's Gauss-Newton steps per level at most (OpenCV's and VINS' 30;
+  /// it also stops at a step under 0.01 px).
+  int max_iterations = 30;
   double flow_back_max_px = 0.5;  ///< key flow_back_max_px: how near home the backward pass must come
   /// Pyramid levels above the base for the backward check (no key). It starts from the original
   /// corners, so a good track needs no coarse levels to come home; one, as VINS-Fusion uses, makes
