@@ -8,14 +8,17 @@
 # against sim.json's truth.gyr_bias_start: event frames start up to 0.09 rad/s off, which turns the
 # yaw for seconds). A draw is the same run with F_threshold moved by 1 %, which has no meaning of
 # its own: single runs of the estimator on event frames move by ~2x under it, so a setting is
-# judged by the medians, never by one run.
+# judged by the medians, never by one run. With --clock-draws N a draw is es-sweep's instead: the
+# frame clock moved by k/N of a period (images: the estimator starts at image k), the settings as
+# they are.
 #   research/screening/vio-screen.sh --twins DIR [--vio FILE] [--frames events|images]
-#       [--sequences a,b] [--draws 0.99,1.00,1.01] [--out DIR] [--against DIR] [-j N]
+#       [--sequences a,b] [--draws 0.99,1.00,1.01 | --clock-draws N] [--out DIR] [--against DIR] [-j N]
 #     --twins DIR       the twins, DIR/<sequence> (es-sim renders; scripts/acceptance.sh --twins)
 #     --vio FILE        estimator settings (VINS names, top level) put under each draw's F_threshold
 #     --frames          events (default) or images
 #     --sequences a,b   default: the 10 of sequences.yaml
 #     --draws a,b,c     F_threshold of each draw (default 0.99,1.00,1.01)
+#     --clock-draws N   N frame-clock draws (es-vio --draw k --draws N) in place of --draws
 #     --out DIR         default build/screen; summary.md and summary.json land there
 #     --against DIR     also compare with the screen in DIR (screen_compare.py beside this script:
 #                       the mean over the twins of each twin's mean log error, as a ratio with one
@@ -25,7 +28,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
-twins="" vio="" against="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
+twins="" vio="" against="" clock="" frames=events draws="0.99,1.00,1.01" out="" jobs=2
 sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
 fail() { echo "vio-screen.sh: $*" >&2; exit 2; }
 while (($#)); do
@@ -35,6 +38,7 @@ while (($#)); do
     --frames) frames=${2:?--frames needs events or images}; shift 2 ;;
     --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
     --draws) draws=${2:?--draws needs F_threshold values}; shift 2 ;;
+    --clock-draws) clock=${2:?--clock-draws needs a number}; shift 2 ;;
     --out) out=${2:?--out needs a directory}; shift 2 ;;
     --against) against=${2:?--against needs a screen directory}; shift 2 ;;
     -j) jobs=${2:?-j needs a number}; shift 2 ;;
@@ -47,6 +51,10 @@ done
 [[ -z $vio || -f $vio ]] || fail "--vio: no file '$vio'"
 [[ -z $against || -f $against/summary.json ]] || fail "--against: no screen summary '$against/summary.json'"
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || fail "-j: expected a positive integer, got '$jobs'"
+if [[ -n $clock ]]; then
+  [[ $clock =~ ^[1-9][0-9]*$ ]] || fail "--clock-draws: expected a positive integer, got '$clock'"
+  draws=$(seq -s, -f "k%gof$clock" 0 $((clock - 1)))
+fi
 build=${ES_BUILD_DIR:-build}
 for tool in es-vio es-eval; do
   [[ -x $build/bin/$tool ]] || fail "$build/bin/$tool is not built (cmake --build $build -j2)"
@@ -69,10 +77,11 @@ score_one() {
     return 1
   fi
 }
-# One run: es-vio, then es-eval.
+# One run: es-vio, then es-eval. A draw named kKofN is frame-clock draw K of N.
 run_one() {
-  local s=$1 f=$2 run=$out/$1.$2
-  if ! { "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" --out "$run.txt" \
+  local s=$1 f=$2 run=$out/$1.$2 draw=()
+  [[ $f =~ ^k([0-9]+)of([0-9]+)$ ]] && draw=(--draw "${BASH_REMATCH[1]}" --draws "${BASH_REMATCH[2]}")
+  if ! { "$build/bin/es-vio" "$twins/$s" --frames "$frames" --vio "$out/vio_$f.yaml" "${draw[@]}" --out "$run.txt" \
            --states "$run.states.csv" --json > "$run.json" 2> "$run.log" && score_one "$s" "$f"; }; then
     echo "vio-screen.sh: $s at F_threshold $f gave no result (see $run.log)" >&2
   fi
@@ -81,13 +90,13 @@ export -f score_one run_one
 export build twins frames out
 pending=()
 for f in "${draw_list[@]}"; do
-  [[ $f =~ ^[0-9]*\.?[0-9]+$ ]] || fail "--draws: '$f' is not a number"
+  [[ $f =~ ^[0-9]*\.?[0-9]+$ || $f =~ ^k[0-9]+of[0-9]+$ ]] || fail "--draws: '$f' is not a number"
   yaml=$out/vio_$f.yaml
   # The frame kind and the twins stand in the file as a comment, so that a change of either, like
   # one of the settings, makes this draw's finished runs stale. (grep finds no line in a file that
   # holds only F_threshold.)
   { echo "# frames: $frames, twins: $twins"; [[ -z $vio ]] || grep -v '^ *F_threshold *:' "$vio" || true
-    echo "F_threshold: $f"; } > "$yaml.new"
+    [[ $f == k* ]] && { [[ -z $vio ]] || grep '^ *F_threshold *:' "$vio" || true; } || echo "F_threshold: $f"; } > "$yaml.new"
   if [[ -f $yaml ]] && cmp -s "$yaml" "$yaml.new"; then rm "$yaml.new"; else mv "$yaml.new" "$yaml"; rm -f "$out"/*."$f".eval.json; fi
   for s in "${seq_list[@]}"; do
     [[ -s $out/$s.$f.eval.json ]] || pending+=("$s $f")
@@ -151,6 +160,9 @@ for s in seqs:
             reinit.append(json.load(open(f'{out}/{s}.{f}.json'))['reinitializations'])
         except (OSError, ValueError, KeyError):
             reinit.append(None)
+    # The spread from draw to draw: the standard deviation of log position error (None when a draw
+    # gave no result, or with one draw).
+    sd = statistics.stdev([math.log(p) for p in pos]) if len(pos) > 1 and all(p and p > 0 for p in pos) else None
     # A draw without a result counts as the worst.
     mp = statistics.median([math.inf if p is None else p for p in pos])
     my = statistics.median([math.inf if y is None else y for y in yaw])
@@ -162,17 +174,19 @@ for s in seqs:
     rows.append({'sequence': s, 'position_pct': pos, 'yaw_deg_per_m': yaw, 'reinitializations': reinit,
                  'median_position_pct': mp, 'median_yaw_deg_per_m': my, 'speed_ratio_0_25s': speed,
                  'median_speed_ratio_0_25s': ms, 'initial_gyro_bias_off_rad_s': bias,
-                 'median_initial_gyro_bias_off_rad_s': mb})
+                 'median_initial_gyro_bias_off_rad_s': mb, 'sd_log_position': sd})
 gm = math.exp(sum(logs) / len(logs)) if all(l < math.inf for l in logs) else math.inf
 gy = math.exp(sum(ylogs) / len(ylogs)) if all(l < math.inf for l in ylogs) else math.inf
 fmt = lambda x: '-' if x is None else ('inf' if x == math.inf else f'{x:.3f}')
-md = [f'# vio-screen: {frames}, draws F_threshold {", ".join(draws)}' + (f', settings {vio}' if vio else ''), '',
-      '| sequence | position % per draw | median | yaw deg/m median | speed 0-25 s median | gyro bias off, first s, rad/s, median | reinitializations |',
-      '|---|---|---|---|---|---|---|']
+clock = all(d.startswith('k') for d in draws)
+label = f'{len(draws)} frame-clock draws' if clock else f'draws F_threshold {", ".join(draws)}'
+md = [f'# vio-screen: {frames}, {label}' + (f', settings {vio}' if vio else ''), '',
+      '| sequence | position % per draw | median | sd of log position | yaw deg/m median | speed 0-25 s median | gyro bias off, first s, rad/s, median | reinitializations |',
+      '|---|---|---|---|---|---|---|---|']
 fmt4 = lambda x: '-' if x is None else f'{x:.4f}'
 for r in rows:
     md.append(f"| {r['sequence']} | {' '.join(fmt(p) for p in r['position_pct'])} | {fmt(r['median_position_pct'])} | "
-              f"{fmt(r['median_yaw_deg_per_m'])} | {fmt(r['median_speed_ratio_0_25s'])} | "
+              f"{fmt(r['sd_log_position'])} | {fmt(r['median_yaw_deg_per_m'])} | {fmt(r['median_speed_ratio_0_25s'])} | "
               f"{fmt4(r['median_initial_gyro_bias_off_rad_s'])} | "
               f"{' '.join('-' if n is None else str(n) for n in r['reinitializations'])} |")
 early = sum(slogs) / len(slogs) if slogs else None
