@@ -41,7 +41,7 @@ Plan fake_plan_with_seed(const std::string& grid_text, std::uint64_t seed) {
   if (it == planned.end()) it = planned.emplace(grid_text, fake_plan(grid_text)).first;
   Plan plan = it->second;
   const std::vector<double> fractions = draw_fractions(plan.draws, seed);
-  for (RunSpec& run : plan.runs) run.draw_offset_ns = static_cast<Nanoseconds>(std::floor(fractions[run.draw] * 1e9 / 30));
+  for (RunSpec& run : plan.runs) run.draw_offset_ns = vio::draw_offset_ns(fractions[run.draw], 30);
   plan.draw_seed = seed;
   return plan;
 }
