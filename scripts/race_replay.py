@@ -16,7 +16,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sweep_cells import (CellsError, best, best_set, by_sequence, markdown_table, race_replay,  # noqa: E402
-                         race_summary, read_cells)
+                         race_summary, read_cells, run_script)
 
 
 def main():
@@ -44,8 +44,4 @@ def main():
 
 
 if __name__ == '__main__':
-    try:
-        sys.exit(main())
-    except CellsError as e:
-        print(f'race_replay.py: {e}', file=sys.stderr)
-        sys.exit(2)
+    run_script(main, 'race_replay.py')

@@ -7,6 +7,7 @@ import csv
 import json
 import os
 import subprocess
+import sys
 
 FIXED_COLUMNS = {'sequence', 'draws', 'metric_median', 'metric_ci_low', 'metric_ci_high', 'yaw_median', 'yaw_ci_low',
                  'yaw_ci_high', 'in_best_set', 'best', 'eliminated_after'}
@@ -99,3 +100,12 @@ def race_summary(full_rows, raced_rows):
                           sum(int(r['draws']) for r in by_sequence(full_rows)[seq]))
                     for seq, rows in by_sequence(raced_rows).items()}
     return (sum(int(r['draws']) for r in raced_rows), sum(int(r['draws']) for r in full_rows), holds, per_sequence)
+
+
+def run_script(main, name):
+    """Runs a script's main(), its CellsError printed with the script's name and exit 2."""
+    try:
+        sys.exit(main())
+    except CellsError as e:
+        print(f'{name}: {e}', file=sys.stderr)
+        sys.exit(2)
