@@ -8,6 +8,10 @@ README's results block. Subcommands:
   benchmarks LOG_DIR COMMAND LOADAVG OUT  OUT.md and OUT.json from the benches' logs in LOG_DIR
                                           (KEY.log each, commands.tsv: KEY<tab>command)
   realism REALISM_MD COMMAND LOADAVG OUT  OUT.md: es-realism's table under the header
+  speed LOG_DIR COMMAND LOADAVG OUT BASELINE
+                                          OUT.md and OUT.json from es-bench-vio's logs
+                                          speed.<build>.<twin>.<frames>.<repeat>.log (build: new or
+                                          baseline, BASELINE its bin directory or empty)
   readme README RESULTS_DIR               rewrites README's block between the results markers
                                           from RESULTS_DIR/*.json (idempotent)
 Needs /usr/bin/python3 only."""
@@ -194,6 +198,85 @@ def realism(realism_md, command, loadavg, out):
     write_atomic(out + ".provenance.json", json.dumps(p, indent=2) + "\n")
 
 
+# The estimator's budget for 10x real time by CPU at 30 Hz: 3.3 ms per frame.
+SPEED_TARGET_MS = 1000.0 / 30 / 10
+SPEED_LOG = re.compile(r"speed\.(?P<build>new|baseline)\.(?P<twin>.+)\.(?P<frames>events|images)\.(?P<repeat>\d+)\.log$")
+
+
+def median(values):
+    values = sorted(v for v in values if v is not None)
+    if not values:
+        return None
+    mid = len(values) // 2
+    return values[mid] if len(values) % 2 else (values[mid - 1] + values[mid]) / 2
+
+
+def speed_rows(log_dir):
+    """Per build, twin and input: the median over the repeats of each stage's CPU ms per frame and of
+    the total, with the repeats' totals."""
+    runs = {}
+    for name in sorted(os.listdir(log_dir)):
+        m = SPEED_LOG.match(name)
+        if not m:
+            continue
+        parsed = parse_vio(read(os.path.join(log_dir, name)))
+        if not parsed or "total" not in parsed["ms_per_frame"]:
+            fail(f"{os.path.join(log_dir, name)}: expected es-bench-vio's stage table with a total")
+        runs.setdefault((m["build"], m["twin"], m["frames"]), []).append(parsed)
+    rows = []
+    for (build, twin, frames), parsed in sorted(runs.items()):
+        stages = sorted({k for p in parsed for k in p["ms_per_frame"]})
+        rows.append({"build": build, "twin": twin, "frames": frames, "repeats": len(parsed),
+                     "sequence_s": parsed[0]["sequence_s"],
+                     "total_ms": [p["ms_per_frame"]["total"] for p in parsed],
+                     "median_ms_per_frame": {k: median([p["ms_per_frame"].get(k) for p in parsed]) for k in stages},
+                     "median_realtime_factor_cpu": median([p["realtime_factor_cpu"] for p in parsed])})
+    return rows
+
+
+def speed(log_dir, command, loadavg, out, baseline):
+    p = provenance(command, loadavg)
+    rows = speed_rows(log_dir)
+    by_key = {(r["build"], r["twin"], r["frames"]): r for r in rows}
+    new_rows = [r for r in rows if r["build"] == "new"]
+    order = []
+    for r in new_rows:
+        if r["twin"] not in order:
+            order.append(r["twin"])
+    lines = header_lines("es-vio speed", p)
+    lines += [f"es-bench-vio on each twin, {new_rows[0]['repeats'] if new_rows else 0} runs per twin and input, one "
+              "at a time on one core; each figure is the median over the runs of CPU ms per 30 Hz frame (each stage's "
+              "median on its own, so the stages need not add up to the total). The budget for 10x real time by CPU is "
+              f"{SPEED_TARGET_MS:.1f} ms per frame." +
+              (f" The baseline is `{baseline}/es-bench-vio`, run alternately with this build in the same sitting."
+               if baseline else ""), ""]
+    for frames in ("events", "images"):
+        chosen = [by_key[("new", t, frames)] for t in order if ("new", t, frames) in by_key]
+        if not chosen:
+            continue
+        stages = ["tracking", "optimization", "marginalization", "event_reading", "frame_generation"]
+        head = "| twin | s | ms per frame | x real time (CPU) | " + " | ".join(stages) + " | runs' totals |"
+        if baseline:
+            head += " baseline ms per frame | speed-up |"
+        lines += [f"## {frames.capitalize()}", "", head, "|---" * (head.count("|") - 1) + "|"]
+        for r in chosen:
+            ms = r["median_ms_per_frame"]
+            cells = [r["twin"], fmt(r["sequence_s"], 1), fmt(ms["total"], 3), fmt(r["median_realtime_factor_cpu"], 2)]
+            cells += [fmt(ms.get(k), 3) for k in stages] + [" ".join(fmt(t, 3) for t in r["total_ms"])]
+            if baseline:
+                b = by_key.get(("baseline", r["twin"], frames))
+                old = b["median_ms_per_frame"]["total"] if b else None
+                cells += [fmt(old, 3), f"{old / ms['total']:.2f}x" if old and ms["total"] else "-"]
+            lines.append("| " + " | ".join(cells) + " |")
+        totals = [r["median_ms_per_frame"]["total"] for r in chosen]
+        met = sum(1 for t in totals if t <= SPEED_TARGET_MS)
+        lines += ["", f"{frames}: median over the twins {fmt(median(totals), 3)} ms per frame, slowest "
+                      f"{fmt(max(totals), 3)} ms; {met} of {len(totals)} twins within {SPEED_TARGET_MS:.1f} ms.", ""]
+    write_atomic(out + ".md", "\n".join(lines))
+    write_atomic(out + ".json", json.dumps({"provenance": p, "baseline": baseline or None,
+                                            "target_ms_per_frame": SPEED_TARGET_MS, "rows": rows}, indent=2) + "\n")
+
+
 def fmt(value, digits=2):
     return "-" if value is None else f"{value:.{digits}f}"
 
@@ -223,6 +306,19 @@ def readme_block(results):
             rows.append(("es-vio", f"{r['twin']} ({fmt(r.get('sequence_s'), 0)} s), {r['frames']}",
                          f"{fmt(r['realtime_factor_cpu'], 2)}x real time by CPU",
                          "benchmarks.md", when))
+    fast = json.loads(read(os.path.join(results, "speed.json")) or "null")
+    if fast:
+        when = f"{fast['provenance']['date_utc']}, `{fast['provenance']['commit']}`"
+        for frames in ("events", "images"):
+            chosen = [r for r in fast["rows"] if r["build"] == "new" and r["frames"] == frames]
+            if chosen:
+                totals = [r["median_ms_per_frame"]["total"] for r in chosen]
+                slowest = max(chosen, key=lambda r: r["median_ms_per_frame"]["total"])
+                met = sum(1 for t in totals if t <= fast["target_ms_per_frame"])
+                rows.append(("es-vio speed", f"{len(chosen)} twins, {frames}, {fmt(median([r['sequence_s'] for r in chosen]), 0)} s",
+                             f"median {fmt(median(totals), 2)} ms per frame by CPU, slowest {fmt(max(totals), 2)} "
+                             f"({slowest['twin']}); {met} of {len(chosen)} within {fast['target_ms_per_frame']:.1f} ms",
+                             "speed.md", when))
     real = json.loads(read(os.path.join(results, "realism.json")) or "null")
     real_p = json.loads(read(os.path.join(results, "realism.provenance.json")) or "null")
     if real:
@@ -281,6 +377,8 @@ def main(argv):
         benchmarks(*args)
     elif command == "realism" and len(args) == 4:
         realism(*args)
+    elif command == "speed" and len(args) == 5:
+        speed(*args)
     elif command == "readme" and len(args) == 2:
         readme(*args)
     else:

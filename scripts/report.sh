@@ -11,6 +11,12 @@
 #                                           $ES_SHARED_DIR) -> results/realism.md, .json, realism/*.png
 #   scripts/report.sh figures               the README's pictures of one run: es-vio --plot on a 10 s
 #                                           poster_6dof twin -> docs/figures/poster_6dof_{trajectory,errors}.png
+#   scripts/report.sh speed --twins DIR [--baseline BIN_DIR] [--repeats N] [--sequences a,b]
+#                                           es-bench-vio on every twin DIR/<sequence> (full length:
+#                                           scripts/acceptance.sh's renders or es-sweep's), events and
+#                                           images, N runs each (default 3, median reported), one at a
+#                                           time; --baseline: another build's bin/ alternated with
+#                                           this one in the same sitting -> results/speed.md, .json
 #   scripts/report.sh readme                only the README's results block, from results/*.json
 # The acceptance writes its own report: scripts/acceptance.sh -> results/acceptance.md.
 # ES_BUILD_DIR (default build) holds the tools (built if missing); ES_RESULTS_DIR (default results)
@@ -28,10 +34,15 @@ results=${ES_RESULTS_DIR:-results}
 (($#)) || { usage >&2; exit 2; }
 what=$1
 shift
-full=0
+full=0 twins="" baseline="" repeats=3
+sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
 while (($#)); do
   case $1 in
     --full) full=1; shift ;;
+    --twins) twins=${2:?--twins needs a directory}; shift 2 ;;
+    --baseline) baseline=${2:?--baseline needs a bin directory}; shift 2 ;;
+    --repeats) repeats=${2:?--repeats needs a number}; shift 2 ;;
+    --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -115,12 +126,43 @@ figures() {
   echo "report.sh: wrote docs/figures/poster_6dof_trajectory.png and _errors.png" >&2
 }
 
+# es-bench-vio, N times per twin and input, this build and the baseline's alternated run by run, so
+# that both see the same load; the CPU time of one core is what is compared.
+speed() {
+  need es-bench-vio
+  [[ -n ${twins} ]] || die "speed: --twins DIR is required"
+  [[ ${repeats} =~ ^[1-9][0-9]*$ ]] || die "--repeats: expected a positive integer, got '${repeats}'"
+  [[ -z ${baseline} || -x ${baseline}/es-bench-vio ]] || die "--baseline: no ${baseline}/es-bench-vio"
+  local sequence_list
+  IFS=, read -r -a sequence_list <<<"${sequences}"
+  for s in "${sequence_list[@]}"; do
+    [[ -f ${twins}/${s}/imu.txt ]] || die "speed: no twin ${twins}/${s} (its imu.txt)"
+  done
+  scratch
+  mkdir -p "${work}/logs"
+  local builds=("new:${bin}")
+  [[ -z ${baseline} ]] || builds+=("baseline:${baseline}")
+  for ((r = 1; r <= repeats; r++)); do
+    for s in "${sequence_list[@]}"; do
+      for frames in events images; do
+        for build_entry in "${builds[@]}"; do
+          logged "speed.${build_entry%%:*}.${s}.${frames}.${r}" "${build_entry#*:}/es-bench-vio" "${twins}/${s}" --frames "${frames}"
+        done
+      done
+    done
+  done
+  mkdir -p "${results}"
+  "${py}" "${helper}" speed "${work}/logs" "${invocation}" "${loadavg}" "${results}/speed" "${baseline}"
+  echo "report.sh: wrote ${results}/speed.md and .json" >&2
+}
+
 case ${what} in
+  speed) speed ;;
   benchmarks) benchmarks ;;
   realism) realism ;;
   figures) figures ;;
   readme) ;;
   -h|--help) usage; exit 0 ;;
-  *) die "unknown report '${what}' (benchmarks, realism, figures, readme)" ;;
+  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, readme)" ;;
 esac
 "${py}" "${helper}" readme README.md "${results}"

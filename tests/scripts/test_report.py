@@ -89,5 +89,50 @@ class ReadmeBlock(unittest.TestCase):
         self.assertIn('results:begin', result.stderr)
 
 
+def vio_log(total, tracking, span=59.8):
+    return (f"/x/t (events): 1794 frames, sequence {span} s, wall 10 s, CPU 9 s\n"
+            f"  real-time factor 6.0 (wall), {1000 / 30 / total:.3f} (CPU)\n  CPU ms per frame:\n"
+            f"    tracking {tracking:12.3f}\n    total {total:15.3f}\n  events 1, peak RSS 90.0 MB\n")
+
+
+class Speed(unittest.TestCase):
+    def test_each_twin_gets_the_median_of_its_runs_and_the_baseline_its_speed_up(self):
+        with tempfile.TemporaryDirectory() as d:
+            logs = os.path.join(d, 'logs')
+            os.makedirs(logs)
+            for r, (new, old) in enumerate([(3.0, 6.0), (3.4, 6.6), (3.2, 5.0)], start=1):
+                for build, total in (('new', new), ('baseline', old)):
+                    with open(os.path.join(logs, f'speed.{build}.poster_6dof.events.{r}.log'), 'w') as f:
+                        f.write(vio_log(total, total / 2))
+            out = os.path.join(d, 'speed')
+            report.speed(logs, 'scripts/report.sh speed --twins T', '0.1 0.1 0.1 1/1 1', out, '/old/bin')
+            with open(out + '.json') as f:
+                data = json.load(f)
+            [new] = [r for r in data['rows'] if r['build'] == 'new']
+            self.assertEqual(new['total_ms'], [3.0, 3.4, 3.2])
+            self.assertEqual(new['median_ms_per_frame'], {'total': 3.2, 'tracking': 1.6})
+            with open(out + '.md') as f:
+                md = f.read()
+            # median 3.2 ms against the baseline's 6.0: 1.88x; 3.2 <= 3.33 ms
+            self.assertIn('| poster_6dof | 59.8 | 3.200 |', md)
+            self.assertIn('| 6.000 | 1.88x |', md)
+            self.assertIn('1 of 1 twins within 3.3 ms', md)
+            results = os.path.join(d, 'results')
+            os.makedirs(results)
+            os.rename(out + '.json', os.path.join(results, 'speed.json'))
+            block = report.readme_block(results)
+            self.assertIn('| es-vio speed | 1 twins, events, 60 s | median 3.20 ms per frame by CPU, slowest 3.20 '
+                          '(poster_6dof); 1 of 1 within 3.3 ms |', block)
+
+    def test_a_log_without_the_stage_table_is_an_error_naming_it(self):
+        with tempfile.TemporaryDirectory() as d:
+            with open(os.path.join(d, 'speed.new.poster_6dof.events.1.log'), 'w') as f:
+                f.write('es-bench-vio: error: no such twin\n')
+            done = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'report.py'), 'speed', d, 'c', '0 0 0',
+                                   os.path.join(d, 'out'), ''], capture_output=True, text=True)
+            self.assertNotEqual(done.returncode, 0)
+            self.assertIn('speed.new.poster_6dof.events.1.log', done.stderr)
+
+
 if __name__ == '__main__':
     unittest.main()
