@@ -12,6 +12,8 @@ README's results block. Subcommands:
                                           OUT.md and OUT.json from es-bench-vio's logs
                                           speed.<build>.<twin>.<frames>.<repeat>.log (build: new or
                                           baseline, BASELINE its bin directory or empty)
+  steadiness SCREENS COMMAND LOADAVG OUT  OUT.md and OUT.json from vio-screen.sh's summaries in
+                                          SCREENS/events and SCREENS/images
   readme README RESULTS_DIR               rewrites README's block between the results markers
                                           from RESULTS_DIR/*.json (idempotent)
 Needs /usr/bin/python3 only."""
@@ -277,6 +279,52 @@ def speed(log_dir, command, loadavg, out, baseline):
                                             "target_ms_per_frame": SPEED_TARGET_MS, "rows": rows}, indent=2) + "\n")
 
 
+# The issue's bar for the spread from draw to draw: sd of log position error per twin.
+STEADINESS_SD = 0.10
+
+
+def steadiness(screens, command, loadavg, out):
+    p = provenance(command, loadavg)
+    data = {"provenance": p, "sd_target": STEADINESS_SD, "inputs": {}}
+    lines = header_lines("es-vio from draw to draw", p)
+    lines += ["research/screening/vio-screen.sh over frame-clock draws (es-vio --draw k --draws N: the frame clock "
+              "moved by k/N of a period; images: the estimator starts at image k), SE3 on seconds 3-8. Per twin: the "
+              "median over the draws, the spread (standard deviation of log position error; a failed draw makes it "
+              "'-') and the restarts of each draw.", ""]
+    for frames in ("events", "images"):
+        summary = os.path.join(screens, frames, "summary.json")
+        try:
+            with open(summary) as f:
+                screen = json.load(f)
+        except (OSError, ValueError) as e:
+            fail(f"{summary}: {e}")
+        rows = []
+        for r in screen.get("sequences", []):
+            restarts = [n for n in r.get("reinitializations", []) if n is not None]
+            rows.append({"sequence": r["sequence"], "position_pct": r["position_pct"],
+                         "median_position_pct": r["median_position_pct"],
+                         "median_yaw_deg_per_m": r["median_yaw_deg_per_m"], "sd_log_position": r.get("sd_log_position"),
+                         "restarts": sum(restarts), "failed_draws": sum(1 for x in r["position_pct"] if x is None)})
+        steady = sum(1 for r in rows if r["sd_log_position"] is not None and r["sd_log_position"] <= STEADINESS_SD)
+        data["inputs"][frames] = {"draws": len(screen.get("draws", [])), "rows": rows, "steady_twins": steady,
+                                  "geometric_mean_position_pct": screen.get("geometric_mean_position_pct"),
+                                  "geometric_mean_yaw_deg_per_m": screen.get("geometric_mean_yaw_deg_per_m")}
+        lines += [f"## {frames.capitalize()}, {len(screen.get('draws', []))} draws", "",
+                  "| twin | position % per draw | median | sd of log position | yaw deg/m median | restarts |",
+                  "|---|---|---|---|---|---|"]
+        for r in rows:
+            lines.append(f"| {r['sequence']} | {' '.join(fmt(x, 3) for x in r['position_pct'])} | "
+                         f"{fmt(r['median_position_pct'], 3)} | {fmt(r['sd_log_position'], 3)} | "
+                         f"{fmt(r['median_yaw_deg_per_m'], 3)} | {r['restarts']} |")
+        lines += ["", f"{frames}: {steady} of {len(rows)} twins with a spread of at most {STEADINESS_SD:.2f}; geometric "
+                      f"mean of the medians {fmt(screen.get('geometric_mean_position_pct'), 3)} % and "
+                      f"{fmt(screen.get('geometric_mean_yaw_deg_per_m'), 3)} deg/m; "
+                      f"{sum(r['restarts'] for r in rows)} restarts, {sum(r['failed_draws'] for r in rows)} failed draws.",
+                  ""]
+    write_atomic(out + ".md", "\n".join(lines))
+    write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
+
+
 def fmt(value, digits=2):
     return "-" if value is None else f"{value:.{digits}f}"
 
@@ -319,6 +367,14 @@ def readme_block(results):
                              f"median {fmt(median(totals), 2)} ms per frame by CPU, slowest {fmt(max(totals), 2)} "
                              f"({slowest['twin']}); {met} of {len(chosen)} within {fast['target_ms_per_frame']:.1f} ms",
                              "speed.md", when))
+    steady = json.loads(read(os.path.join(results, "steadiness.json")) or "null")
+    if steady:
+        when = f"{steady['provenance']['date_utc']}, `{steady['provenance']['commit']}`"
+        for frames, r in steady["inputs"].items():
+            rows.append(("es-vio over draws", f"{len(r['rows'])} twins, {frames}, {r['draws']} draws",
+                         f"spread (sd of log position) at most {steady['sd_target']:.2f} on {r['steady_twins']} of "
+                         f"{len(r['rows'])}; geometric mean of medians {fmt(r['geometric_mean_position_pct'], 3)} %; "
+                         f"{sum(x['restarts'] for x in r['rows'])} restarts", "steadiness.md", when))
     real = json.loads(read(os.path.join(results, "realism.json")) or "null")
     real_p = json.loads(read(os.path.join(results, "realism.provenance.json")) or "null")
     if real:
@@ -377,6 +433,8 @@ def main(argv):
         benchmarks(*args)
     elif command == "realism" and len(args) == 4:
         realism(*args)
+    elif command == "steadiness" and len(args) == 4:
+        steadiness(*args)
     elif command == "speed" and len(args) == 5:
         speed(*args)
     elif command == "readme" and len(args) == 2:

@@ -17,6 +17,12 @@
 #                                           images, N runs each (default 3, median reported), one at a
 #                                           time; --baseline: another build's bin/ alternated with
 #                                           this one in the same sitting -> results/speed.md, .json
+#   scripts/report.sh steadiness --twins DIR [--draws N] [--screens DIR]
+#                                           research/screening/vio-screen.sh --clock-draws N (default 5)
+#                                           on every twin, events and images: per twin the median, the
+#                                           spread (sd of log position error) and the restarts; the
+#                                           screens' runs are kept in DIR (default build/steadiness), so
+#                                           a second call reruns nothing -> results/steadiness.md, .json
 #   scripts/report.sh readme                only the README's results block, from results/*.json
 # The acceptance writes its own report: scripts/acceptance.sh -> results/acceptance.md.
 # ES_BUILD_DIR (default build) holds the tools (built if missing); ES_RESULTS_DIR (default results)
@@ -34,7 +40,7 @@ results=${ES_RESULTS_DIR:-results}
 (($#)) || { usage >&2; exit 2; }
 what=$1
 shift
-full=0 twins="" baseline="" repeats=3
+full=0 twins="" baseline="" repeats=3 draws=5 screens=""
 sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
 while (($#)); do
   case $1 in
@@ -43,6 +49,8 @@ while (($#)); do
     --baseline) baseline=${2:?--baseline needs a bin directory}; shift 2 ;;
     --repeats) repeats=${2:?--repeats needs a number}; shift 2 ;;
     --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
+    --draws) draws=${2:?--draws needs a number}; shift 2 ;;
+    --screens) screens=${2:?--screens needs a directory}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -156,13 +164,31 @@ speed() {
   echo "report.sh: wrote ${results}/speed.md and .json" >&2
 }
 
+# The draws' spread per twin: vio-screen.sh over frame-clock draws, on event frames and on images.
+steadiness() {
+  need es-vio es-eval
+  [[ -n ${twins} ]] || die "steadiness: --twins DIR is required"
+  [[ ${draws} =~ ^[1-9][0-9]*$ ]] || die "--draws: expected a positive integer, got '${draws}'"
+  screens=${screens:-${build}/steadiness}
+  for frames in events images; do
+    echo "report.sh: research/screening/vio-screen.sh --twins ${twins} --frames ${frames} --clock-draws ${draws}" >&2
+    ES_BUILD_DIR=${build} research/screening/vio-screen.sh --twins "${twins}" --frames "${frames}" \
+      --clock-draws "${draws}" --sequences "${sequences}" --out "${screens}/${frames}" -j 1 >/dev/null ||
+      die "vio-screen.sh on ${frames} failed (its runs' logs are in ${screens}/${frames})"
+  done
+  mkdir -p "${results}"
+  "${py}" "${helper}" steadiness "${screens}" "${invocation}" "${loadavg}" "${results}/steadiness"
+  echo "report.sh: wrote ${results}/steadiness.md and .json" >&2
+}
+
 case ${what} in
+  steadiness) steadiness ;;
   speed) speed ;;
   benchmarks) benchmarks ;;
   realism) realism ;;
   figures) figures ;;
   readme) ;;
   -h|--help) usage; exit 0 ;;
-  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, readme)" ;;
+  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, steadiness, readme)" ;;
 esac
 "${py}" "${helper}" readme README.md "${results}"

@@ -134,5 +134,33 @@ class Speed(unittest.TestCase):
             self.assertIn('speed.new.poster_6dof.events.1.log', done.stderr)
 
 
+class Steadiness(unittest.TestCase):
+    def test_each_input_counts_its_steady_twins_and_restarts(self):
+        with tempfile.TemporaryDirectory() as d:
+            for frames, rows in (('events', [('poster_6dof', [0.5, 0.55, 0.6], 0.09, [0, 0, 0]),
+                                             ('boxes_6dof', [0.3, 0.6, None], None, [0, 1, None])]),
+                                 ('images', [('poster_6dof', [0.1, 0.1, 0.1], 0.0, [0, 0, 0])])):
+                os.makedirs(os.path.join(d, frames))
+                with open(os.path.join(d, frames, 'summary.json'), 'w') as f:
+                    json.dump({'draws': ['k0of3', 'k1of3', 'k2of3'], 'geometric_mean_position_pct': 0.4,
+                               'geometric_mean_yaw_deg_per_m': 0.05,
+                               'sequences': [{'sequence': s, 'position_pct': p, 'median_position_pct': 0.55,
+                                              'median_yaw_deg_per_m': 0.1, 'sd_log_position': sd,
+                                              'reinitializations': n} for s, p, sd, n in rows]}, f)
+            out = os.path.join(d, 'steadiness')
+            report.steadiness(d, 'scripts/report.sh steadiness', '0 0 0', out)
+            with open(out + '.md') as f:
+                md = f.read()
+            self.assertIn('| poster_6dof | 0.500 0.550 0.600 | 0.550 | 0.090 | 0.100 | 0 |', md)
+            self.assertIn('| boxes_6dof | 0.300 0.600 - | 0.550 | - | 0.100 | 1 |', md)
+            self.assertIn('events: 1 of 2 twins with a spread of at most 0.10', md)
+            self.assertIn('1 restarts, 1 failed draws', md)
+            results = os.path.join(d, 'results')
+            os.makedirs(results)
+            os.rename(out + '.json', os.path.join(results, 'steadiness.json'))
+            self.assertIn('| es-vio over draws | 2 twins, events, 3 draws | spread (sd of log position) at most 0.10 on 1 '
+                          'of 2; geometric mean of medians 0.400 %; 1 restarts |', report.readme_block(results))
+
+
 if __name__ == '__main__':
     unittest.main()
