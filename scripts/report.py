@@ -200,8 +200,8 @@ def realism(realism_md, command, loadavg, out):
     write_atomic(out + ".provenance.json", json.dumps(p, indent=2) + "\n")
 
 
-# The estimator's budget for 10x real time by CPU at 30 Hz: 3.3 ms per frame.
-SPEED_TARGET_MS = 1000.0 / 30 / 10
+# The estimator's target: 10x real time by CPU (3.3 ms per 30 Hz event frame, 4.2 per 24 Hz image).
+SPEED_TARGET_REALTIME = 10.0
 SPEED_LOG = re.compile(r"speed\.(?P<build>new|baseline)\.(?P<twin>.+)\.(?P<frames>events|images)\.(?P<repeat>\d+)\.log$")
 
 
@@ -237,19 +237,27 @@ def speed_rows(log_dir):
 
 
 def speed(log_dir, command, loadavg, out, baseline):
-    p = provenance(command, loadavg)
-    rows = speed_rows(log_dir)
+    data = {"provenance": provenance(command, loadavg), "baseline": baseline or None,
+            "target_realtime_factor": SPEED_TARGET_REALTIME, "rows": speed_rows(log_dir)}
+    write_atomic(out + ".md", speed_markdown(data))
+    write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
+
+
+def speed_markdown(data):
+    rows, baseline = data["rows"], data["baseline"]
     by_key = {(r["build"], r["twin"], r["frames"]): r for r in rows}
     new_rows = [r for r in rows if r["build"] == "new"]
     order = []
     for r in new_rows:
         if r["twin"] not in order:
             order.append(r["twin"])
-    lines = header_lines("es-vio speed", p)
+    lines = header_lines("es-vio speed", data["provenance"])
     lines += [f"es-bench-vio on each twin, {new_rows[0]['repeats'] if new_rows else 0} runs per twin and input, one "
-              "at a time on one core; each figure is the median over the runs of CPU ms per 30 Hz frame (each stage's "
-              "median on its own, so the stages need not add up to the total). The budget for 10x real time by CPU is "
-              f"{SPEED_TARGET_MS:.1f} ms per frame." +
+              "at a time on one core; each figure is the median over the runs of CPU ms per frame (30 Hz event "
+              "frames; the rendered images come at the APS's 24 Hz), each stage's median on its own, so the stages "
+              f"need not add up to the total. The target is {SPEED_TARGET_REALTIME:.0f}x real time by CPU: "
+              f"{1000 / 30 / SPEED_TARGET_REALTIME:.1f} ms per event frame, {1000 / 24 / SPEED_TARGET_REALTIME:.1f} ms "
+              "per image." +
               (f" The baseline is `{baseline}/es-bench-vio`, run alternately with this build in the same sitting."
                if baseline else ""), ""]
     for frames in ("events", "images"):
@@ -271,12 +279,12 @@ def speed(log_dir, command, loadavg, out, baseline):
                 cells += [fmt(old, 3), f"{old / ms['total']:.2f}x" if old and ms["total"] else "-"]
             lines.append("| " + " | ".join(cells) + " |")
         totals = [r["median_ms_per_frame"]["total"] for r in chosen]
-        met = sum(1 for t in totals if t <= SPEED_TARGET_MS)
+        factors = [r["median_realtime_factor_cpu"] for r in chosen]
+        met = sum(1 for f in factors if f is not None and f >= SPEED_TARGET_REALTIME)
         lines += ["", f"{frames}: median over the twins {fmt(median(totals), 3)} ms per frame, slowest "
-                      f"{fmt(max(totals), 3)} ms; {met} of {len(totals)} twins within {SPEED_TARGET_MS:.1f} ms.", ""]
-    write_atomic(out + ".md", "\n".join(lines))
-    write_atomic(out + ".json", json.dumps({"provenance": p, "baseline": baseline or None,
-                                            "target_ms_per_frame": SPEED_TARGET_MS, "rows": rows}, indent=2) + "\n")
+                      f"{fmt(max(totals), 3)} ms; slowest {fmt(min(factors), 2)}x real time by CPU; {met} of "
+                      f"{len(chosen)} twins at {SPEED_TARGET_REALTIME:.0f}x or more.", ""]
+    return "\n".join(lines)
 
 
 # The bar for the spread from draw to draw: sd of log position error per twin.
@@ -362,11 +370,12 @@ def readme_block(results):
             if chosen:
                 totals = [r["median_ms_per_frame"]["total"] for r in chosen]
                 slowest = max(chosen, key=lambda r: r["median_ms_per_frame"]["total"])
-                met = sum(1 for t in totals if t <= fast["target_ms_per_frame"])
+                factors = [r["median_realtime_factor_cpu"] for r in chosen]
+                met = sum(1 for f in factors if f is not None and f >= fast["target_realtime_factor"])
                 rows.append(("es-vio speed", f"{len(chosen)} twins, {frames}, {fmt(median([r['sequence_s'] for r in chosen]), 0)} s",
                              f"median {fmt(median(totals), 2)} ms per frame by CPU, slowest {fmt(max(totals), 2)} "
-                             f"({slowest['twin']}); {met} of {len(chosen)} within {fast['target_ms_per_frame']:.1f} ms",
-                             "speed.md", when))
+                             f"({slowest['twin']}); {met} of {len(chosen)} at "
+                             f"{fast['target_realtime_factor']:.0f}x real time or more", "speed.md", when))
     steady = json.loads(read(os.path.join(results, "steadiness.json")) or "null")
     if steady:
         when = f"{steady['provenance']['date_utc']}, `{steady['provenance']['commit']}`"

@@ -113,16 +113,16 @@ class Speed(unittest.TestCase):
             self.assertEqual(new['median_ms_per_frame'], {'total': 3.2, 'tracking': 1.6})
             with open(out + '.md') as f:
                 md = f.read()
-            # median 3.2 ms against the baseline's 6.0: 1.88x; 3.2 <= 3.33 ms
-            self.assertIn('| poster_6dof | 59.8 | 3.200 |', md)
+            # median 3.2 ms against the baseline's 6.0: 1.88x; 1000 / 30 / 3.2 = 10.4x real time
+            self.assertIn('| poster_6dof | 59.8 | 3.200 | 10.42 |', md)
             self.assertIn('| 6.000 | 1.88x |', md)
-            self.assertIn('1 of 1 twins within 3.3 ms', md)
+            self.assertIn('1 of 1 twins at 10x or more', md)
             results = os.path.join(d, 'results')
             os.makedirs(results)
             os.rename(out + '.json', os.path.join(results, 'speed.json'))
             block = report.readme_block(results)
             self.assertIn('| es-vio speed | 1 twins, events, 60 s | median 3.20 ms per frame by CPU, slowest 3.20 '
-                          '(poster_6dof); 1 of 1 within 3.3 ms |', block)
+                          '(poster_6dof); 1 of 1 at 10x real time or more |', block)
 
     def test_a_log_without_the_stage_table_is_an_error_naming_it(self):
         with tempfile.TemporaryDirectory() as d:
