@@ -89,6 +89,14 @@ class ReadmeBlock(unittest.TestCase):
         self.assertIn('results:begin', result.stderr)
 
 
+def readme_block_of(report_json, name, scratch):
+    """The README block of a results directory that holds only `report_json`, as `name`."""
+    results = os.path.join(scratch, 'results')
+    os.makedirs(results)
+    os.rename(report_json, os.path.join(results, name))
+    return report.readme_block(results)
+
+
 def vio_log(total, tracking, span=59.8):
     return (f"/x/t (events): 1794 frames, sequence {span} s, wall 10 s, CPU 9 s\n"
             f"  real-time factor 6.0 (wall), {1000 / 30 / total:.3f} (CPU)\n  CPU ms per frame:\n"
@@ -117,10 +125,7 @@ class Speed(unittest.TestCase):
             self.assertIn('| poster_6dof | 59.8 | 3.200 | 10.42 |', md)
             self.assertIn('| 6.000 | 1.88x |', md)
             self.assertIn('1 of 1 twins at 10x or more', md)
-            results = os.path.join(d, 'results')
-            os.makedirs(results)
-            os.rename(out + '.json', os.path.join(results, 'speed.json'))
-            block = report.readme_block(results)
+            block = readme_block_of(out + '.json', 'speed.json', d)
             self.assertIn('| es-vio speed | 1 twins, events, 60 s | median 3.20 ms per frame by CPU, slowest 3.20 '
                           '(poster_6dof); 1 of 1 at 10x real time or more |', block)
 
@@ -155,11 +160,9 @@ class Steadiness(unittest.TestCase):
             self.assertIn('| boxes_6dof | 0.300 0.600 - | 0.550 | - | 0.100 | 1 |', md)
             self.assertIn('events: 1 of 2 twins with a spread of at most 0.10', md)
             self.assertIn('1 restarts, 1 failed draws', md)
-            results = os.path.join(d, 'results')
-            os.makedirs(results)
-            os.rename(out + '.json', os.path.join(results, 'steadiness.json'))
             self.assertIn('| es-vio over draws | 2 twins, events, 3 draws | spread (sd of log position) at most 0.10 on 1 '
-                          'of 2; geometric mean of medians 0.400 %; 1 restarts |', report.readme_block(results))
+                          'of 2; geometric mean of medians 0.400 %; 1 restarts |',
+                          readme_block_of(out + '.json', 'steadiness.json', d))
 
 
 if __name__ == '__main__':
