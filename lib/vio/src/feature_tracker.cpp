@@ -35,6 +35,12 @@ constexpr std::size_t kMinPredictedFound = 10;
 // A predicted point nearer than this (m; FeatureManager::kMinDepth) is no guess: the turn's is taken.
 constexpr double kMinPredictedDepth = 0.1;
 
+// KLT stops after `max_iterations` Gauss-Newton steps or at a step under 0.01 px (OpenCV's and
+// VINS' criteria but for the cap); frame to frame, backwards and against the anchors alike.
+cv::TermCriteria klt_criteria(int max_iterations) {
+  return {cv::TermCriteria::COUNT | cv::TermCriteria::EPS, max_iterations, 0.01};
+}
+
 bool in_border(const cv::Point2f& p, const cv::Size& size, float border) {
   return p.x >= border && p.y >= border && p.x < size.width - border && p.y < size.height - border;
 }
@@ -107,7 +113,8 @@ FeatureTracker::FeatureTracker(const PinholeRadtan& camera, const TrackerOptions
     : camera_(camera), options_(options), state_(std::make_shared<State>()) {
   if (options_.max_cnt < 0 || options_.min_dist < 0 || options_.F_threshold <= 0 || options_.pyramid_levels < 0 ||
       options_.flow_back_pyramid_levels < 0 ||
-      options_.window_px < 3 || options_.predicted_pyramid_levels < -1 || options_.max_iterations < 1 || options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
+      options_.window_px < 3 || options_.predicted_pyramid_levels < -1 || options_.max_iterations < 1 ||
+      options_.flow_back_max_px <= 0 || options_.quality_level <= 0 ||
       options_.block_size < 1 || options_.blur_sigma_px < 0 || !(options_.anchor_refine_max_px >= 0) ||
       options_.static_check_frames < 0 ||
       options_.static_check_px <= 0)
@@ -183,7 +190,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
   }
   const cv::Mat image = preprocess(gray);
   const cv::Size window(options_.window_px, options_.window_px);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, 0.01);
+  const cv::TermCriteria criteria = klt_criteria(options_.max_iterations);
 
   // Pyramidal KLT of the points whose `status` is set, from `from` towards `to` (the initial guess
   // with OPTFLOW_USE_INITIAL_FLOW); clears the status of those lost. KLT treats every point on its
@@ -518,7 +525,7 @@ void FeatureTracker::refine_against_anchors(const std::vector<cv::Mat>& pyramid,
                                             const std::vector<unsigned char>& status) const {
   const State& s = *state_;
   const cv::Size window(options_.window_px, options_.window_px);
-  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options_.max_iterations, 0.01);
+  const cv::TermCriteria criteria = klt_criteria(options_.max_iterations);
   const double max_sq = options_.anchor_refine_max_px * options_.anchor_refine_max_px;
   // One KLT call per anchor frame, over the live tracks that started there (not in the previous
   // frame: frame to frame is already against their first patch), in map order (deterministic).
