@@ -21,6 +21,7 @@ import datetime
 import json
 import os
 import re
+import statistics
 import subprocess
 import sys
 
@@ -206,11 +207,9 @@ SPEED_LOG = re.compile(r"speed\.(?P<build>new|baseline)\.(?P<twin>.+)\.(?P<frame
 
 
 def median(values):
-    values = sorted(v for v in values if v is not None)
-    if not values:
-        return None
-    mid = len(values) // 2
-    return values[mid] if len(values) % 2 else (values[mid - 1] + values[mid]) / 2
+    """The median of the values that are known (None without any)."""
+    known = [v for v in values if v is not None]
+    return statistics.median(known) if known else None
 
 
 def speed_rows(log_dir):

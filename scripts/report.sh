@@ -40,8 +40,7 @@ results=${ES_RESULTS_DIR:-results}
 (($#)) || { usage >&2; exit 2; }
 what=$1
 shift
-full=0 twins="" baseline="" repeats=3 draws=5 screens=""
-sequences="poster_6dof,boxes_6dof,shapes_6dof,dynamic_6dof,poster_translation,boxes_translation,dynamic_translation,shapes_translation,hdr_poster,hdr_boxes"
+full=0 twins="" baseline="" repeats=3 draws=5 screens="" sequences=""
 while (($#)); do
   case $1 in
     --full) full=1; shift ;;
@@ -134,6 +133,10 @@ figures() {
   echo "report.sh: wrote docs/figures/poster_6dof_trajectory.png and _errors.png" >&2
 }
 
+# The catalog's sequences (sequences.yaml, as scripts/acceptance.sh takes them), comma-separated:
+# what speed and steadiness cover unless --sequences names others.
+catalog_sequences() { "${py}" scripts/acceptance_report.py twins sequences.yaml | awk '{print $1}' | paste -sd, -; }
+
 # es-bench-vio, N times per twin and input, this build and the baseline's alternated run by run, so
 # that both see the same load; the CPU time of one core is what is compared.
 speed() {
@@ -142,7 +145,7 @@ speed() {
   [[ ${repeats} =~ ^[1-9][0-9]*$ ]] || die "--repeats: expected a positive integer, got '${repeats}'"
   [[ -z ${baseline} || -x ${baseline}/es-bench-vio ]] || die "--baseline: no ${baseline}/es-bench-vio"
   local sequence_list
-  IFS=, read -r -a sequence_list <<<"${sequences}"
+  IFS=, read -r -a sequence_list <<<"${sequences:-$(catalog_sequences)}"
   for s in "${sequence_list[@]}"; do
     [[ -f ${twins}/${s}/imu.txt ]] || die "speed: no twin ${twins}/${s} (its imu.txt)"
   done
@@ -173,7 +176,7 @@ steadiness() {
   for frames in events images; do
     echo "report.sh: research/screening/vio-screen.sh --twins ${twins} --frames ${frames} --clock-draws ${draws}" >&2
     ES_BUILD_DIR=${build} research/screening/vio-screen.sh --twins "${twins}" --frames "${frames}" \
-      --clock-draws "${draws}" --sequences "${sequences}" --out "${screens}/${frames}" -j 1 >/dev/null ||
+      --clock-draws "${draws}" --sequences "${sequences:-$(catalog_sequences)}" --out "${screens}/${frames}" -j 1 >/dev/null ||
       die "vio-screen.sh on ${frames} failed (its runs' logs are in ${screens}/${frames})"
   done
   mkdir -p "${results}"

@@ -95,8 +95,14 @@ for f in "${draw_list[@]}"; do
   # The frame kind and the twins stand in the file as a comment, so that a change of either, like
   # one of the settings, makes this draw's finished runs stale. (grep finds no line in a file that
   # holds only F_threshold.)
-  { echo "# frames: $frames, twins: $twins"; [[ -z $vio ]] || grep -v '^ *F_threshold *:' "$vio" || true
-    [[ $f == k* ]] && { [[ -z $vio ]] || grep '^ *F_threshold *:' "$vio" || true; } || echo "F_threshold: $f"; } > "$yaml.new"
+  # A frame-clock draw (kKofN) takes the settings as they are; an F_threshold draw puts its own.
+  { echo "# frames: $frames, twins: $twins"
+    if [[ $f == k* ]]; then
+      [[ -z $vio ]] || cat "$vio"
+    else
+      [[ -z $vio ]] || grep -v '^ *F_threshold *:' "$vio" || true
+      echo "F_threshold: $f"
+    fi; } > "$yaml.new"
   if [[ -f $yaml ]] && cmp -s "$yaml" "$yaml.new"; then rm "$yaml.new"; else mv "$yaml.new" "$yaml"; rm -f "$out"/*."$f".eval.json; fi
   for s in "${seq_list[@]}"; do
     [[ -s $out/$s.$f.eval.json ]] || pending+=("$s $f")
