@@ -14,9 +14,14 @@ README's results block. Subcommands:
                                           baseline, BASELINE its bin directory or empty)
   steadiness SCREENS COMMAND LOADAVG OUT  OUT.md and OUT.json from vio-screen.sh's summaries in
                                           SCREENS/events and SCREENS/images
-  readme README RESULTS_DIR               rewrites README's block between the results markers
-                                          from RESULTS_DIR/*.json (idempotent)
+  verdict SWEEP COMMAND LOADAVG OUT       OUT.md and OUT.json: the paper grid's verdict from the
+                                          files es-sweep collect writes in SWEEP (manifest.json,
+                                          results.csv, cells.csv, paper_verdict.csv), its runs and
+                                          their time
+  readme README RESULTS_DIR               rewrites README's blocks between the results markers and
+                                          the verdict markers from RESULTS_DIR/*.json (idempotent)
 Needs /usr/bin/python3 only."""
+import csv
 import datetime
 import json
 import os
@@ -27,6 +32,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
+VERDICT_BEGIN, VERDICT_END = "<!-- verdict:begin -->", "<!-- verdict:end -->"
 
 
 def fail(message):
@@ -332,6 +338,80 @@ def steadiness(screens, command, loadavg, out):
     write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
 
 
+def read_csv(path):
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        fail(f"{path}: {e} (run es-sweep collect on the sweep first)")
+
+
+def verdict(sweep, command, loadavg, out):
+    """The paper grid's verdict (is each sequence's Table 2 setting in its best set?) with what the
+    sweep cost: the runs it ran against the full grid's, and their time on one core and on two."""
+    try:
+        with open(os.path.join(sweep, "manifest.json")) as f:
+            manifest = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{os.path.join(sweep, 'manifest.json')}: {e}")
+    runs = read_csv(os.path.join(sweep, "results.csv"))
+    cells = read_csv(os.path.join(sweep, "cells.csv"))
+    table = read_csv(os.path.join(sweep, "paper_verdict.csv"))
+    finished = [r for r in runs if r["status"] in ("ok", "failed")]
+    walls = [float(r["wall_s"]) for r in finished if r.get("wall_s") not in (None, "", "nan")]
+    planned = len(manifest.get("runs", []))
+    # A race's eliminated cells leave runs unrun; a race ends when no cell has a draw pending.
+    pending = planned - len(finished)
+    eliminated = sum(1 for c in cells if c.get("eliminated_after"))
+    run_s, median_s = sum(walls), median(walls)
+    p = provenance(command, loadavg)
+    data = {"provenance": p, "sweep": os.path.abspath(sweep), "version": manifest.get("version"),
+            "draws": manifest.get("draws"), "draw_seed": manifest.get("draw_seed"), "race": manifest.get("race"),
+            "swept_keys": manifest.get("swept_keys"), "cells_per_sequence": manifest.get("cells"),
+            "runs_planned": planned, "runs_finished": len(finished),
+            "runs_failed": sum(1 for r in finished if r["status"] == "failed"),
+            "cells_eliminated": eliminated, "run_hours_one_core": run_s / 3600,
+            "hours_on_two_cores": run_s / 3600 / 2, "median_run_s": median_s,
+            "full_grid_hours_on_two_cores": planned * median_s / 3600 / 2 if median_s else None,
+            "rows": table, "in_best_set": sum(1 for r in table if r.get("in the best set") == "yes"),
+            "sequences": len(table)}
+    lines = header_lines("The paper's Table 2 settings over draws", p)
+    lines += [f"es-sweep over {', '.join(data['swept_keys'] or [])}: {data['cells_per_sequence']} cells per sequence, "
+              f"{data['draws']} draws (draw_seed {data['draw_seed']}), race {data['race']}; es {data['version']}. "
+              "Per sequence: is the cell with the paper's Table 2 setting in the best set (the cells that a paired "
+              "test on log errors, Holm-corrected, cannot tell from the best at 5 %)?", ""]
+    lines += ["| " + " | ".join(table[0].keys()) + " |" if table else "| (no verdict) |",
+              "|---" * (len(table[0]) if table else 1) + "|"]
+    lines += ["| " + " | ".join(r.values()) + " |" for r in table]
+    lines += ["", f"The Table 2 setting is in the best set on {data['in_best_set']} of {data['sequences']} sequences.", "",
+              f"Runs: {len(finished)} of the full grid's {planned} ({100 * len(finished) / planned:.0f} %)"
+              f"{'' if pending == 0 or eliminated else f'; {pending} not run yet'}, {data['runs_failed']} of them "
+              f"failed (no initialization or no score: a setting's failure, counted as the worst); {eliminated} "
+              f"sequence-cells dropped by the race.",
+              f"Time: the runs took {fmt(data['run_hours_one_core'], 2)} h on one core (median "
+              f"{fmt(median_s, 1)} s per run), {fmt(data['hours_on_two_cores'], 2)} h on the 2 cores with two "
+              f"workers; the full grid would take about {fmt(data['full_grid_hours_on_two_cores'], 1)} h on 2 cores.", ""]
+    write_atomic(out + ".md", "\n".join(lines))
+    write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
+
+
+def verdict_block(results):
+    """The README's verdict table, from RESULTS_DIR/paper_verdict.json."""
+    data = json.loads(read(os.path.join(results, "paper_verdict.json")) or "null")
+    lines = [VERDICT_BEGIN, "<!-- written by scripts/report.sh verdict; edit the report, not this table -->"]
+    if not data or not data.get("rows"):
+        return "\n".join(lines + ["(no verdict measured yet: scripts/report.sh verdict --sweep DIR)", VERDICT_END])
+    p = data["provenance"]
+    keys = ["sequence", "Table 2 setting", "in the best set", "best cell", "best set size", "draws"]
+    lines += ["| " + " | ".join(keys) + " |", "|---" * len(keys) + "|"]
+    lines += ["| " + " | ".join(r.get(k, "") for k in keys) + " |" for r in data["rows"]]
+    lines += ["", f"In the best set on {data['in_best_set']} of {data['sequences']}; {data['runs_finished']} of the "
+                  f"full grid's {data['runs_planned']} runs, {fmt(data['hours_on_two_cores'], 2)} h on 2 cores (the full "
+                  f"grid: about {fmt(data['full_grid_hours_on_two_cores'], 1)} h). "
+                  f"[results/paper_verdict.md](results/paper_verdict.md), {p['date_utc']}, `{p['commit']}`.", VERDICT_END]
+    return "\n".join(lines)
+
+
 def fmt(value, digits=2):
     return "-" if value is None else f"{value:.{digits}f}"
 
@@ -383,6 +463,13 @@ def readme_block(results):
                          f"spread (sd of log position) at most {steady['sd_target']:.2f} on {r['steady_twins']} of "
                          f"{len(r['rows'])}; geometric mean of medians {fmt(r['geometric_mean_position_pct'], 3)} %; "
                          f"{sum(x['restarts'] for x in r['rows'])} restarts", "steadiness.md", when))
+    ver = json.loads(read(os.path.join(results, "paper_verdict.json")) or "null")
+    if ver:
+        when = f"{ver['provenance']['date_utc']}, `{ver['provenance']['commit']}`"
+        rows.append(("paper's Table 2 over draws", f"{ver['sequences']} twins, {ver['draws']} draws, race {ver['race']}",
+                     f"Table 2 setting in the best set on {ver['in_best_set']} of {ver['sequences']}; "
+                     f"{ver['runs_finished']} of {ver['runs_planned']} runs, {fmt(ver['hours_on_two_cores'], 2)} h on 2 cores",
+                     "paper_verdict.md", when))
     real = json.loads(read(os.path.join(results, "realism.json")) or "null")
     real_p = json.loads(read(os.path.join(results, "realism.provenance.json")) or "null")
     if real:
@@ -418,13 +505,19 @@ def readme_block(results):
     return "\n".join(lines)
 
 
+def replace_block(text, begin, end, block):
+    head, rest = text.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    return head + block + tail
+
+
 def readme(readme_path, results):
     text = read(readme_path)
     if BEGIN not in text or END not in text:
         fail(f"{readme_path}: no {BEGIN} ... {END} block")
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    new = head + readme_block(results) + tail
+    new = replace_block(text, BEGIN, END, readme_block(results))
+    if VERDICT_BEGIN in new and VERDICT_END in new:
+        new = replace_block(new, VERDICT_BEGIN, VERDICT_END, verdict_block(results))
     if new != text:
         write_atomic(readme_path, new)
 
@@ -445,6 +538,8 @@ def main(argv):
         steadiness(*args)
     elif command == "speed" and len(args) == 5:
         speed(*args)
+    elif command == "verdict" and len(args) == 4:
+        verdict(*args)
     elif command == "readme" and len(args) == 2:
         readme(*args)
     else:

@@ -23,6 +23,10 @@
 #                                           spread (sd of log position error) and the restarts; the
 #                                           screens' runs are kept in DIR (default build/steadiness), so
 #                                           a second call reruns nothing -> results/steadiness.md, .json
+#   scripts/report.sh verdict --sweep DIR   es-sweep collect DIR (a sweep of configs/sweeps/paper_grid.yaml
+#                                           over draws, raced or not), then the verdict per sequence on
+#                                           the paper's Table 2 setting, the runs and their time ->
+#                                           results/paper_verdict.md, .json and the README's verdict table
 #   scripts/report.sh readme                only the README's results block, from results/*.json
 # The acceptance writes its own report: scripts/acceptance.sh -> results/acceptance.md.
 # ES_BUILD_DIR (default build) holds the tools (built if missing); ES_RESULTS_DIR (default results)
@@ -40,7 +44,7 @@ results=${ES_RESULTS_DIR:-results}
 (($#)) || { usage >&2; exit 2; }
 what=$1
 shift
-full=0 twins="" baseline="" repeats=3 draws=5 screens="" sequences=""
+full=0 twins="" baseline="" repeats=3 draws=5 screens="" sequences="" sweep=""
 while (($#)); do
   case $1 in
     --full) full=1; shift ;;
@@ -50,6 +54,7 @@ while (($#)); do
     --sequences) sequences=${2:?--sequences needs names}; shift 2 ;;
     --draws) draws=${2:?--draws needs a number}; shift 2 ;;
     --screens) screens=${2:?--screens needs a directory}; shift 2 ;;
+    --sweep) sweep=${2:?--sweep needs a directory}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -184,7 +189,23 @@ steadiness() {
   echo "report.sh: wrote ${results}/steadiness.md and .json" >&2
 }
 
+# The verdict of a paper-grid sweep: collect refreshes its tables (a race not finished is reported
+# with the runs it still needs), then report.py reads them.
+verdict() {
+  need es-sweep
+  [[ -n ${sweep} ]] || die "verdict: --sweep DIR is required"
+  [[ -f ${sweep}/manifest.json ]] || die "verdict: ${sweep} is not a sweep (no manifest.json)"
+  echo "report.sh: ${bin}/es-sweep collect ${sweep} --no-plots" >&2
+  "${bin}/es-sweep" collect "${sweep}" --no-plots >/dev/null ||
+    echo "report.sh: es-sweep collect: the sweep has runs not finished; the report counts them" >&2
+  [[ -f ${sweep}/paper_verdict.csv ]] || die "verdict: no ${sweep}/paper_verdict.csv (a grid of accumulator settings over 2 or more draws gives one)"
+  mkdir -p "${results}"
+  "${py}" "${helper}" verdict "${sweep}" "${invocation}" "${loadavg}" "${results}/paper_verdict"
+  echo "report.sh: wrote ${results}/paper_verdict.md and .json" >&2
+}
+
 case ${what} in
+  verdict) verdict ;;
   steadiness) steadiness ;;
   speed) speed ;;
   benchmarks) benchmarks ;;
@@ -192,6 +213,6 @@ case ${what} in
   figures) figures ;;
   readme) ;;
   -h|--help) usage; exit 0 ;;
-  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, steadiness, readme)" ;;
+  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, steadiness, verdict, readme)" ;;
 esac
 "${py}" "${helper}" readme README.md "${results}"

@@ -80,10 +80,9 @@ int collect_and_report(const std::filesystem::path& dir, const io::Catalog& cata
             << results.records.size() << " runs, " << results.failed() << " failed, " << results.missing()
             << " not finished; " << (dir / "results.csv").string() << ", " << (dir / "cells.csv").string()
             << "\nreport: " << page.string() << "\n";
-  const bool sweeps_accumulator = std::any_of(results.plan.swept_keys.begin(), results.plan.swept_keys.end(),
-                                              [](const std::string& k) { return k.rfind("accumulator.", 0) == 0; });
-  if (sweeps_accumulator && results.plan.draws > 1) {
-    std::cout << "\nIs the paper's Table 2 setting in the best set?\n\n" << paper_verdict_table(results, analyze(results, 0.05, false), catalog).markdown();
+  if (gives_paper_verdict(results.plan)) {
+    std::cout << "\nIs the paper's Table 2 setting in the best set? (" << (dir / "paper_verdict.md").string() << ")\n\n"
+              << paper_verdict_table(results, analysis, catalog).markdown();
   }
   if (results.plan.race != RaceMode::off) {
     std::cout << "race (" << to_string(results.plan.race) << "): " << analysis.runs_used << " of the full grid's "

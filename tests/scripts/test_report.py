@@ -165,5 +165,59 @@ class Steadiness(unittest.TestCase):
                           readme_block_of(out + '.json', 'steadiness.json', d))
 
 
+class Verdict(unittest.TestCase):
+    def sweep(self, d):
+        """A raced sweep of 2 cells on 2 sequences, 5 draws: 20 runs planned, 14 run, one cell dropped."""
+        with open(os.path.join(d, 'manifest.json'), 'w') as f:
+            json.dump({'draws': 5, 'draw_seed': 0, 'race': 'per_sequence', 'cells': 2, 'version': 'v1',
+                       'swept_keys': ['accumulator.event_window_size'], 'runs': [{}] * 20}, f)
+        with open(os.path.join(d, 'results.csv'), 'w') as f:
+            f.write('sequence,draw,status,wall_s\n')
+            f.write(''.join(f'a,{k},ok,10\n' for k in range(5)) + ''.join(f'a,{k},missing,\n' for k in range(3, 5)))
+            f.write(''.join(f'a,{k},failed,2\n' for k in range(3)) + ''.join(f'b,{k},ok,20\n' for k in range(6)))
+        with open(os.path.join(d, 'cells.csv'), 'w') as f:
+            f.write('sequence,accumulator.event_window_size,draws,eliminated_after\na,5000,5,\na,10000,3,3\n'
+                    'b,5000,3,\nb,10000,3,\n')
+        with open(os.path.join(d, 'paper_verdict.csv'), 'w') as f:
+            f.write('sequence,Table 2 setting,in the best set,best cell,best set size,draws\n'
+                    'a,event_window_size=10000,no,accumulator.event_window_size=5000,1,3\n'
+                    'b,event_window_size=5000,yes,accumulator.event_window_size=5000,2,3\n')
+
+    def test_the_verdict_counts_the_runs_and_their_time_and_fills_the_readme(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.sweep(d)
+            out = os.path.join(d, 'paper_verdict')
+            report.verdict(d, 'scripts/report.sh verdict', '0 0 0', out)
+            with open(out + '.json') as f:
+                data = json.load(f)
+            self.assertEqual((data['runs_planned'], data['runs_finished'], data['runs_failed']), (20, 14, 3))
+            self.assertAlmostEqual(data['run_hours_one_core'], (5 * 10 + 3 * 2 + 6 * 20) / 3600)
+            self.assertAlmostEqual(data['hours_on_two_cores'], data['run_hours_one_core'] / 2)
+            self.assertAlmostEqual(data['full_grid_hours_on_two_cores'], 20 * 10 / 3600 / 2)  # median 10 s
+            self.assertEqual((data['in_best_set'], data['sequences'], data['cells_eliminated']), (1, 2, 1))
+            with open(out + '.md') as f:
+                md = f.read()
+            self.assertIn('| b | event_window_size=5000 | yes | accumulator.event_window_size=5000 | 2 | 3 |', md)
+            self.assertIn('Runs: 14 of the full grid\'s 20 (70 %)', md)
+            results = os.path.join(d, 'results')
+            os.makedirs(results)
+            os.rename(out + '.json', os.path.join(results, 'paper_verdict.json'))
+            block = report.verdict_block(results)
+            self.assertTrue(block.startswith(report.VERDICT_BEGIN) and block.endswith(report.VERDICT_END))
+            self.assertIn('| a | event_window_size=10000 | no | accumulator.event_window_size=5000 | 1 | 3 |', block)
+            self.assertIn('In the best set on 1 of 2; 14 of the full grid\'s 20 runs', block)
+            self.assertIn('| paper\'s Table 2 over draws | 2 twins, 5 draws, race per_sequence | Table 2 setting in '
+                          'the best set on 1 of 2; 14 of 20 runs', report.readme_block(results))
+
+    def test_a_sweep_without_its_verdict_is_an_error_naming_the_file(self):
+        with tempfile.TemporaryDirectory() as d:
+            self.sweep(d)
+            os.remove(os.path.join(d, 'paper_verdict.csv'))
+            result = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'report.py'), 'verdict', d, 'c', '0',
+                                     os.path.join(d, 'out')], capture_output=True, text=True)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn('paper_verdict.csv', result.stderr)
+
+
 if __name__ == '__main__':
     unittest.main()

@@ -13,7 +13,9 @@
 #include "es/sweep/cells.hpp"
 #include "es/sweep/fake_run.hpp"
 #include "es/sweep/grid.hpp"
+#include "es/sweep/paper.hpp"
 #include "es/sweep/plan.hpp"
+#include "es/sweep/results.hpp"
 #include "sweep_fixture.hpp"
 
 namespace es::sweep {
@@ -273,6 +275,31 @@ TEST(Race, IsAPureFunctionOfTheFinishedRuns) {
   const SweepAnalysis end = analyze(results);
   EXPECT_EQ(end.runs_finished, whole.runs_finished);
   for (std::size_t c = 0; c < end.cells.size(); ++c) EXPECT_EQ(end.cells[c].in_best_set, whole.cells[c].in_best_set);
+}
+
+TEST(PaperVerdict, SaysWhetherEachSequencesTable2CellIsInItsBestSet) {
+  // Without noise 10000 is the one best window of every sequence (see kUniqueBest). The catalog's
+  // Table 2 has 10000 for poster_6dof, 15000 for boxes_6dof; hdr_boxes's 20000 is not a cell here.
+  const std::string grid =
+      "sequences: [poster_6dof, boxes_6dof, hdr_boxes]\nsource: data\ndata_root: /nonexistent\n"
+      "axes: {accumulator.event_window_size: [10000, 12000, 15000]}\ndraws: 5\nfake: {noise: 0, common_noise: 0}\n";
+  Results results = unrun(fake_plan(grid));
+  for (const RunSpec& run : results.plan.runs) results.records[run.index] = fake_record(run);
+  ASSERT_TRUE(gives_paper_verdict(results.plan));
+  const std::filesystem::path dir = fresh_dir("verdict");
+  write_results(dir, results, catalog());
+  EXPECT_EQ(read_text(dir / "paper_verdict.csv"),
+            "sequence,Table 2 setting,in the best set,best cell,best set size,draws\n"
+            "poster_6dof,event_window_size=10000,yes,accumulator.event_window_size=10000,1,5\n"
+            "boxes_6dof,event_window_size=15000,no,accumulator.event_window_size=10000,1,5\n"
+            "hdr_boxes,(not a cell of this grid),-,accumulator.event_window_size=10000,1,-\n");
+  const std::string markdown = read_text(dir / "paper_verdict.md");
+  EXPECT_EQ(markdown.rfind("| sequence ", 0), 0u) << markdown;
+  EXPECT_NE(markdown.find("| (not a cell of this grid) |"), std::string::npos) << markdown;
+  // One draw has no best set to speak of, and a grid of estimator settings no Table 2 cell.
+  EXPECT_FALSE(gives_paper_verdict(fake_plan(one_sequence_grid(kUniqueBest, 0, 1))));
+  EXPECT_FALSE(gives_paper_verdict(fake_plan(
+      "sequences: [poster_6dof]\nsource: data\ndata_root: /nonexistent\naxes: {vio.F_threshold: [1.0, 1.01]}\ndraws: 3\n")));
 }
 
 }  // namespace

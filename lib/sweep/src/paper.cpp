@@ -116,4 +116,9 @@ TextTable paper_verdict_table(const Results& results, const SweepAnalysis& analy
   return table;
 }
 
+bool gives_paper_verdict(const Plan& plan) {
+  return plan.draws > 1 && std::any_of(plan.swept_keys.begin(), plan.swept_keys.end(),
+                                       [](const std::string& key) { return key.rfind("accumulator.", 0) == 0; });
+}
+
 }  // namespace es::sweep

@@ -7,6 +7,7 @@
 
 #include "es/core/atomic_file.hpp"
 #include "es/sweep/cells.hpp"
+#include "es/sweep/paper.hpp"
 #include "es/sweep/statistics.hpp"
 
 namespace es::sweep {
@@ -192,6 +193,11 @@ void write_results(const std::filesystem::path& sweep_dir, const Results& result
   write_file_atomic(sweep_dir / "best_table1.csv", eval::table1_csv(scores, catalog));
   write_file_atomic(sweep_dir / "best_table2.md", table2.markdown());
   write_file_atomic(sweep_dir / "best_table2.csv", table2.csv());
+  if (gives_paper_verdict(results.plan)) {
+    const TextTable verdict = paper_verdict_table(results, analysis, catalog);
+    write_file_atomic(sweep_dir / "paper_verdict.md", verdict.markdown());
+    write_file_atomic(sweep_dir / "paper_verdict.csv", verdict.csv());
+  }
 }
 
 }  // namespace es::sweep

@@ -52,4 +52,9 @@ std::string render_paper_report(const PaperReport& report, const io::Catalog& ca
 /// setting is not a cell of the grid say so.
 TextTable paper_verdict_table(const Results& results, const SweepAnalysis& analysis, const io::Catalog& catalog);
 
+/// Whether a sweep can give that verdict: it sweeps accumulator settings over more than one draw
+/// (with one draw there is no best set to speak of). write_results then writes
+/// paper_verdict.md and .csv beside cells.csv.
+bool gives_paper_verdict(const Plan& plan);
+
 }  // namespace es::sweep
