@@ -16,13 +16,13 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sweep_cells import (CellsError, axes_of, best, best_set, by_sequence, markdown_table, race_replay,  # noqa: E402
-                         race_summary, read_cells, run_script)
+                         default_es_sweep, race_summary, read_cells, run_script)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     parser.add_argument('sweeps', nargs=2, metavar='SWEEP')
-    parser.add_argument('--es-sweep', default='es-sweep', help='es-sweep binary (for --race)')
+    parser.add_argument('--es-sweep', default=default_es_sweep(), help='es-sweep binary (for --race; default: build/bin/es-sweep when built, else PATH)')
     parser.add_argument('--race', action='store_true', help="also replay a race over each sweep's runs")
     args = parser.parse_args()
     cells = [read_cells(s) for s in args.sweeps]

@@ -363,7 +363,9 @@ def verdict(sweep, command, loadavg, out):
     # A race's eliminated cells leave runs unrun; a race ends when no cell has a draw pending.
     pending = planned - len(finished)
     eliminated = sum(1 for c in cells if c.get("eliminated_after"))
-    run_s, median_s = sum(walls), median(walls)
+    run_s = sum(walls)
+    mean_s = run_s / len(walls) if walls else None
+    judged = [r for r in table if r.get("in the best set") in ("yes", "no")]  # Table 2 a cell of the grid
     p = provenance(command, loadavg)
     data = {"provenance": p, "sweep": os.path.abspath(sweep), "version": manifest.get("version"),
             "draws": manifest.get("draws"), "draw_seed": manifest.get("draw_seed"), "race": manifest.get("race"),
@@ -371,10 +373,10 @@ def verdict(sweep, command, loadavg, out):
             "runs_planned": planned, "runs_finished": len(finished),
             "runs_failed": sum(1 for r in finished if r["status"] == "failed"),
             "cells_eliminated": eliminated, "run_hours_one_core": run_s / 3600,
-            "hours_on_two_cores": run_s / 3600 / 2, "median_run_s": median_s,
-            "full_grid_hours_on_two_cores": planned * median_s / 3600 / 2 if median_s else None,
-            "rows": table, "in_best_set": sum(1 for r in table if r.get("in the best set") == "yes"),
-            "sequences": len(table)}
+            "hours_on_two_cores": run_s / 3600 / 2, "mean_run_s": mean_s,
+            "full_grid_hours_on_two_cores": planned * mean_s / 3600 / 2 if mean_s else None,
+            "rows": table, "in_best_set": sum(1 for r in judged if r["in the best set"] == "yes"),
+            "sequences": len(judged)}
     lines = header_lines("The paper's Table 2 settings over draws", p)
     lines += [f"es-sweep over {', '.join(data['swept_keys'] or [])}: {data['cells_per_sequence']} cells per sequence, "
               f"{data['draws']} draws (draw_seed {data['draw_seed']}), race {data['race']}; es {data['version']}. "
@@ -383,14 +385,16 @@ def verdict(sweep, command, loadavg, out):
     lines += ["| " + " | ".join(table[0].keys()) + " |" if table else "| (no verdict) |",
               "|---" * (len(table[0]) if table else 1) + "|"]
     lines += ["| " + " | ".join(r.values()) + " |" for r in table]
-    lines += ["", f"The Table 2 setting is in the best set on {data['in_best_set']} of {data['sequences']} sequences.", "",
+    lines += ["", f"The Table 2 setting is in the best set on {data['in_best_set']} of the {data['sequences']} sequences "
+                  f"whose Table 2 setting is a cell of the grid ({len(table)} sequences swept).", "",
               f"Runs: {len(finished)} of the full grid's {planned} ({100 * len(finished) / planned:.0f} %)"
               f"{'' if pending == 0 or eliminated else f'; {pending} not run yet'}, {data['runs_failed']} of them "
               f"failed (no initialization or no score: a setting's failure, counted as the worst); {eliminated} "
               f"sequence-cells dropped by the race.",
-              f"Time: the runs took {fmt(data['run_hours_one_core'], 2)} h on one core (median "
-              f"{fmt(median_s, 1)} s per run), {fmt(data['hours_on_two_cores'], 2)} h on the 2 cores with two "
-              f"workers; the full grid would take about {fmt(data['full_grid_hours_on_two_cores'], 1)} h on 2 cores.", ""]
+              f"Time: the runs' wall times add up to {fmt(data['run_hours_one_core'], 2)} h (a mean of "
+              f"{fmt(mean_s, 1)} s per run), {fmt(data['hours_on_two_cores'], 2)} h on 2 cores (two workers, one "
+              f"run each at a time); the full grid would take about {fmt(data['full_grid_hours_on_two_cores'], 1)} h "
+              "on 2 cores.", ""]
     write_atomic(out + ".md", "\n".join(lines))
     write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
 

@@ -70,6 +70,13 @@ def markdown_table(rows):
     return '\n'.join(lines)
 
 
+def default_es_sweep():
+    """The checkout's build/bin/es-sweep ($ES_BUILD_DIR/bin) when it is built, else es-sweep on PATH."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    built = os.path.join(root, os.environ.get('ES_BUILD_DIR', 'build'), 'bin', 'es-sweep')
+    return built if os.access(built, os.X_OK) else 'es-sweep'
+
+
 def race_replay(sweep, es_sweep, scratch):
     """cells.csv of an F-Race (per sequence) over SWEEP's finished runs: a copy of its manifest with
     race: per_sequence beside the same runs/, collected by es-sweep collect in `scratch`."""
@@ -85,7 +92,10 @@ def race_replay(sweep, es_sweep, scratch):
     with open(os.path.join(replay, 'manifest.json'), 'w') as f:
         json.dump(manifest, f)
     os.symlink(os.path.abspath(os.path.join(sweep, 'runs')), os.path.join(replay, 'runs'))
-    done = subprocess.run([es_sweep, 'collect', replay, '--no-plots'], capture_output=True, text=True)
+    try:
+        done = subprocess.run([es_sweep, 'collect', replay, '--no-plots'], capture_output=True, text=True)
+    except OSError as e:
+        raise CellsError(f'{es_sweep}: {e.strerror} (build es-sweep, or name it with --es-sweep BIN)')
     if done.returncode != 0:
         raise CellsError(f'es-sweep collect {replay} failed: {done.stderr.strip()}')
     return read_cells(replay)

@@ -1,5 +1,5 @@
 # Does racing save runs on real runs? Eight window sizes from far too few events per frame to far
-# too many, on three replay twins (20 s each), ten draws: run as a full grid, then raced over the
+# too many, on three replay twins (20 s each), twenty draws: run as a full grid, then raced over the
 # same runs (scripts/race_replay.py: the race's runs are the full grid's first draws, the pipeline
 # being deterministic). results/draws/racing.md is this grid's measurement.
 #   es-sweep configs/sweeps/race_check.yaml --out sweeps/race-check -j 2
@@ -9,5 +9,5 @@ source: sim
 sim: {duration_s: 20}
 axes:
   accumulator.event_window_size: [500, 1000, 2000, 5000, 10000, 20000, 50000, 100000]
-draws: 10
+draws: 20
 metric: mean_position_error_pct

@@ -181,7 +181,8 @@ class Verdict(unittest.TestCase):
         with open(os.path.join(d, 'paper_verdict.csv'), 'w') as f:
             f.write('sequence,Table 2 setting,in the best set,best cell,best set size,draws\n'
                     'a,event_window_size=10000,no,accumulator.event_window_size=5000,1,3\n'
-                    'b,event_window_size=5000,yes,accumulator.event_window_size=5000,2,3\n')
+                    'b,event_window_size=5000,yes,accumulator.event_window_size=5000,2,3\n'
+                    'c,(not a cell of this grid),-,accumulator.event_window_size=5000,1,-\n')
 
     def test_the_verdict_counts_the_runs_and_their_time_and_fills_the_readme(self):
         with tempfile.TemporaryDirectory() as d:
@@ -193,12 +194,13 @@ class Verdict(unittest.TestCase):
             self.assertEqual((data['runs_planned'], data['runs_finished'], data['runs_failed']), (20, 14, 3))
             self.assertAlmostEqual(data['run_hours_one_core'], (5 * 10 + 3 * 2 + 6 * 20) / 3600)
             self.assertAlmostEqual(data['hours_on_two_cores'], data['run_hours_one_core'] / 2)
-            self.assertAlmostEqual(data['full_grid_hours_on_two_cores'], 20 * 10 / 3600 / 2)  # median 10 s
+            self.assertAlmostEqual(data['full_grid_hours_on_two_cores'], 20 * (176 / 14) / 3600 / 2)  # the mean run
             self.assertEqual((data['in_best_set'], data['sequences'], data['cells_eliminated']), (1, 2, 1))
             with open(out + '.md') as f:
                 md = f.read()
             self.assertIn('| b | event_window_size=5000 | yes | accumulator.event_window_size=5000 | 2 | 3 |', md)
             self.assertIn('Runs: 14 of the full grid\'s 20 (70 %)', md)
+            self.assertIn('best set on 1 of the 2 sequences whose Table 2 setting is a cell of the grid (3 sequences', md)
             results = os.path.join(d, 'results')
             os.makedirs(results)
             os.rename(out + '.json', os.path.join(results, 'paper_verdict.json'))

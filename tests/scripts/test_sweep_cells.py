@@ -75,6 +75,18 @@ class RaceSummary(unittest.TestCase):
         self.assertEqual((race_runs, full_runs, holds), (17, 30, True))
         self.assertEqual(per_sequence, {'s': (17, 30)})
 
+    def test_an_es_sweep_that_is_not_there_is_exit_2_naming_it(self):
+        with tempfile.TemporaryDirectory() as d:
+            full = sweep(d, 'full', cells([('poster_6dof', 5000, 5, True, True, '')]))
+            with open(os.path.join(full, 'manifest.json'), 'w') as f:
+                f.write('{"draws": 5, "runs": []}')
+            os.makedirs(os.path.join(full, 'runs'))
+            missing = os.path.join(d, 'no-es-sweep')
+            done = subprocess.run([sys.executable, os.path.join(SCRIPTS, 'race_replay.py'), full, '--es-sweep', missing],
+                                  capture_output=True, text=True)
+            self.assertEqual(done.returncode, 2, done.stderr)
+            self.assertIn(f'race_replay.py: {missing}: No such file or directory', done.stderr)
+
 
 if __name__ == '__main__':
     unittest.main()
