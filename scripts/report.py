@@ -367,7 +367,7 @@ def verdict(sweep, command, loadavg, out):
     mean_s = run_s / len(walls) if walls else None
     judged = [r for r in table if r.get("in the best set") in ("yes", "no")]  # Table 2 a cell of the grid
     p = provenance(command, loadavg)
-    data = {"provenance": p, "sweep": os.path.abspath(sweep), "version": manifest.get("version"),
+    data = {"provenance": p, "version": manifest.get("version"),
             "draws": manifest.get("draws"), "draw_seed": manifest.get("draw_seed"), "race": manifest.get("race"),
             "swept_keys": manifest.get("swept_keys"), "cells_per_sequence": manifest.get("cells"),
             "runs_planned": planned, "runs_finished": len(finished),
