@@ -360,9 +360,9 @@ def verdict(sweep, command, loadavg, out):
     finished = [r for r in runs if r["status"] in ("ok", "failed")]
     walls = [float(r["wall_s"]) for r in finished if r.get("wall_s") not in (None, "", "nan")]
     planned = len(manifest.get("runs", []))
-    # A race's eliminated cells leave runs unrun; a race ends when no cell has a draw pending.
-    pending = planned - len(finished)
+    # The runs still to run: the draws that the cells left in the race (all, without a race) lack.
     eliminated = sum(1 for c in cells if c.get("eliminated_after"))
+    pending = sum(manifest.get("draws", 1) - int(c["draws"]) for c in cells if not c.get("eliminated_after"))
     run_s = sum(walls)
     mean_s = run_s / len(walls) if walls else None
     judged = [r for r in table if r.get("in the best set") in ("yes", "no")]  # Table 2 a cell of the grid
@@ -370,9 +370,9 @@ def verdict(sweep, command, loadavg, out):
     data = {"provenance": p, "version": manifest.get("version"),
             "draws": manifest.get("draws"), "draw_seed": manifest.get("draw_seed"), "race": manifest.get("race"),
             "swept_keys": manifest.get("swept_keys"), "cells_per_sequence": manifest.get("cells"),
-            "runs_planned": planned, "runs_finished": len(finished),
+            "runs_planned": planned, "runs_finished": len(finished), "runs_pending": pending,
             "runs_failed": sum(1 for r in finished if r["status"] == "failed"),
-            "cells_eliminated": eliminated, "run_hours_one_core": run_s / 3600,
+            "sequence_cells": len(cells), "cells_eliminated": eliminated, "run_hours_one_core": run_s / 3600,
             "hours_on_two_cores": run_s / 3600 / 2, "mean_run_s": mean_s,
             "full_grid_hours_on_two_cores": planned * mean_s / 3600 / 2 if mean_s else None,
             "rows": table, "in_best_set": sum(1 for r in judged if r["in the best set"] == "yes"),
@@ -382,13 +382,11 @@ def verdict(sweep, command, loadavg, out):
               f"{data['draws']} draws (draw_seed {data['draw_seed']}), race {data['race']}; es {data['version']}. "
               "Per sequence: is the cell with the paper's Table 2 setting in the best set (the cells that a paired "
               "test on log errors, Holm-corrected, cannot tell from the best at 5 %)?", ""]
-    lines += ["| " + " | ".join(table[0].keys()) + " |" if table else "| (no verdict) |",
-              "|---" * (len(table[0]) if table else 1) + "|"]
-    lines += ["| " + " | ".join(r.values()) + " |" for r in table]
+    lines += verdict_table(table)
     lines += ["", f"The Table 2 setting is in the best set on {data['in_best_set']} of the {data['sequences']} sequences "
                   f"whose Table 2 setting is a cell of the grid ({len(table)} sequences swept).", "",
               f"Runs: {len(finished)} of the full grid's {planned} ({100 * len(finished) / planned:.0f} %)"
-              f"{'' if pending == 0 or eliminated else f'; {pending} not run yet'}, {data['runs_failed']} of them "
+              f"{f'; {pending} not run yet' if pending else ''}, {data['runs_failed']} of them "
               f"failed (no initialization or no score: a setting's failure, counted as the worst); {eliminated} "
               f"sequence-cells dropped by the race.",
               f"Time: the runs' wall times add up to {fmt(data['run_hours_one_core'], 2)} h (a mean of "
@@ -399,6 +397,15 @@ def verdict(sweep, command, loadavg, out):
     write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
 
 
+def verdict_table(rows):
+    """paper_verdict.csv's rows as a Markdown table, its columns in their order."""
+    if not rows:
+        return ["| (no verdict) |", "|---|"]
+    keys = list(rows[0].keys())
+    return (["| " + " | ".join(keys) + " |", "|---" * len(keys) + "|"] +
+            ["| " + " | ".join(r.get(k, "") for k in keys) + " |" for r in rows])
+
+
 def verdict_block(results):
     """The README's verdict table, from RESULTS_DIR/paper_verdict.json."""
     data = json.loads(read(os.path.join(results, "paper_verdict.json")) or "null")
@@ -406,10 +413,12 @@ def verdict_block(results):
     if not data or not data.get("rows"):
         return "\n".join(lines + ["(no verdict measured yet: scripts/report.sh verdict --sweep DIR)", VERDICT_END])
     p = data["provenance"]
-    keys = ["sequence", "Table 2 setting", "in the best set", "best cell", "best set size", "draws"]
-    lines += ["| " + " | ".join(keys) + " |", "|---" * len(keys) + "|"]
-    lines += ["| " + " | ".join(r.get(k, "") for k in keys) + " |" for r in data["rows"]]
-    lines += ["", f"In the best set on {data['in_best_set']} of {data['sequences']}; {data['runs_finished']} of the "
+    lines += verdict_table(data["rows"])
+    sizes = [int(r["best set size"]) for r in data["rows"] if r.get("best set size", "").isdigit()]
+    lines += ["", f"In the best set on {data['in_best_set']} of {data['sequences']}; best sets of "
+                  f"{min(sizes, default=0)}-{max(sizes, default=0)} of the {data['cells_per_sequence']} cells; the race "
+                  f"dropped {data['cells_eliminated']} of {data['sequence_cells']} "
+                  f"sequence-cells; {data['runs_finished']} of the "
                   f"full grid's {data['runs_planned']} runs, {fmt(data['hours_on_two_cores'], 2)} h on 2 cores (the full "
                   f"grid: about {fmt(data['full_grid_hours_on_two_cores'], 1)} h). "
                   f"[results/paper_verdict.md](results/paper_verdict.md), {p['date_utc']}, `{p['commit']}`.", VERDICT_END]

@@ -196,8 +196,11 @@ verdict() {
   [[ -n ${sweep} ]] || die "verdict: --sweep DIR is required"
   [[ -f ${sweep}/manifest.json ]] || die "verdict: ${sweep} is not a sweep (no manifest.json)"
   echo "report.sh: ${bin}/es-sweep collect ${sweep} --no-plots" >&2
-  "${bin}/es-sweep" collect "${sweep}" --no-plots >/dev/null ||
-    echo "report.sh: es-sweep collect: the sweep has runs not finished; the report counts them" >&2
+  # Exit 1: runs not finished (the report counts them); any other failure leaves its tables stale.
+  local status=0
+  "${bin}/es-sweep" collect "${sweep}" --no-plots >/dev/null || status=$?
+  ((status == 0 || status == 1)) || die "verdict: es-sweep collect ${sweep} failed (exit ${status})"
+  ((status == 0)) || echo "report.sh: es-sweep collect: the sweep has runs not finished; the report counts them" >&2
   [[ -f ${sweep}/paper_verdict.csv ]] || die "verdict: no ${sweep}/paper_verdict.csv (a grid of accumulator settings over 2 or more draws gives one)"
   mkdir -p "${results}"
   "${py}" "${helper}" verdict "${sweep}" "${invocation}" "${loadavg}" "${results}/paper_verdict"

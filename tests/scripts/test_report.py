@@ -199,7 +199,8 @@ class Verdict(unittest.TestCase):
             with open(out + '.md') as f:
                 md = f.read()
             self.assertIn('| b | event_window_size=5000 | yes | accumulator.event_window_size=5000 | 2 | 3 |', md)
-            self.assertIn('Runs: 14 of the full grid\'s 20 (70 %)', md)
+            self.assertIn('Runs: 14 of the full grid\'s 20 (70 %); 4 not run yet, 3 of them failed', md)
+            self.assertEqual(data['runs_pending'], 4)  # b's two cells lack draws 3 and 4; a's 10000 was dropped
             self.assertIn('best set on 1 of the 2 sequences whose Table 2 setting is a cell of the grid (3 sequences', md)
             results = os.path.join(d, 'results')
             os.makedirs(results)
@@ -207,7 +208,8 @@ class Verdict(unittest.TestCase):
             block = report.verdict_block(results)
             self.assertTrue(block.startswith(report.VERDICT_BEGIN) and block.endswith(report.VERDICT_END))
             self.assertIn('| a | event_window_size=10000 | no | accumulator.event_window_size=5000 | 1 | 3 |', block)
-            self.assertIn('In the best set on 1 of 2; 14 of the full grid\'s 20 runs', block)
+            self.assertIn('In the best set on 1 of 2; best sets of 1-2 of the 2 cells; the race dropped 1 of 4 '
+                          'sequence-cells; 14 of the full grid\'s 20 runs', block)
             self.assertIn('| paper\'s Table 2 over draws | 2 twins, 5 draws, race per_sequence | Table 2 setting in '
                           'the best set on 1 of 2; 14 of 20 runs', report.readme_block(results))
 
