@@ -14,6 +14,10 @@ README's results block. Subcommands:
                                           baseline, BASELINE its bin directory or empty)
   steadiness SCREENS COMMAND LOADAVG OUT  OUT.md and OUT.json from vio-screen.sh's summaries in
                                           SCREENS/events and SCREENS/images
+  scenes SCREENS SEEDS COMMAND LOADAVG OUT
+                                          OUT.md and OUT.json: the summaries in SCREENS/seed<S>/events
+                                          and /images for each of the comma-separated SEEDS against
+                                          the default scene's in SCREENS/events and /images
   verdict SWEEP COMMAND LOADAVG OUT       OUT.md and OUT.json: the paper grid's verdict from the
                                           files es-sweep collect writes in SWEEP (manifest.json,
                                           results.csv, cells.csv, paper_verdict.csv), its runs and
@@ -24,6 +28,7 @@ Needs /usr/bin/python3 only."""
 import csv
 import datetime
 import json
+import math
 import os
 import re
 import statistics
@@ -292,8 +297,32 @@ def speed_markdown(data):
     return "\n".join(lines)
 
 
-# The issue's bar for the spread from draw to draw: sd of log position error per twin.
+# The bar for the spread from draw to draw: sd of log position error per twin.
 STEADINESS_SD = 0.10
+# The bar for a twin on another scene: its median position error at most this many times the
+# default scene's (and no restart, no failed draw).
+SCENE_RATIO = 1.5
+
+
+def screen_rows(summary):
+    """A vio-screen.sh summary.json: the screen, and per twin its draws' position errors, the
+    median position and yaw, the spread, the restarts over the draws and the draws without a result."""
+    try:
+        with open(summary) as f:
+            screen = json.load(f)
+    except (OSError, ValueError) as e:
+        fail(f"{summary}: {e}")
+    rows = []
+    try:
+        for r in screen.get("sequences", []):
+            restarts = [n for n in r.get("reinitializations", []) if n is not None]
+            rows.append({"sequence": r["sequence"], "position_pct": r["position_pct"],
+                         "median_position_pct": r["median_position_pct"],
+                         "median_yaw_deg_per_m": r["median_yaw_deg_per_m"], "sd_log_position": r.get("sd_log_position"),
+                         "restarts": sum(restarts), "failed_draws": sum(1 for x in r["position_pct"] if x is None)})
+    except (KeyError, TypeError) as e:
+        fail(f"{summary}: expected vio-screen.sh's rows ({e})")
+    return screen, rows
 
 
 def steadiness(screens, command, loadavg, out):
@@ -305,19 +334,7 @@ def steadiness(screens, command, loadavg, out):
               "median over the draws, the spread (standard deviation of log position error; a failed draw makes it "
               "'-') and the restarts of each draw.", ""]
     for frames in ("events", "images"):
-        summary = os.path.join(screens, frames, "summary.json")
-        try:
-            with open(summary) as f:
-                screen = json.load(f)
-        except (OSError, ValueError) as e:
-            fail(f"{summary}: {e}")
-        rows = []
-        for r in screen.get("sequences", []):
-            restarts = [n for n in r.get("reinitializations", []) if n is not None]
-            rows.append({"sequence": r["sequence"], "position_pct": r["position_pct"],
-                         "median_position_pct": r["median_position_pct"],
-                         "median_yaw_deg_per_m": r["median_yaw_deg_per_m"], "sd_log_position": r.get("sd_log_position"),
-                         "restarts": sum(restarts), "failed_draws": sum(1 for x in r["position_pct"] if x is None)})
+        screen, rows = screen_rows(os.path.join(screens, frames, "summary.json"))
         steady = sum(1 for r in rows if r["sd_log_position"] is not None and r["sd_log_position"] <= STEADINESS_SD)
         data["inputs"][frames] = {"draws": len(screen.get("draws", [])), "rows": rows, "steady_twins": steady,
                                   "geometric_mean_position_pct": screen.get("geometric_mean_position_pct"),
@@ -334,6 +351,79 @@ def steadiness(screens, command, loadavg, out):
                       f"{fmt(screen.get('geometric_mean_yaw_deg_per_m'), 3)} deg/m; "
                       f"{sum(r['restarts'] for r in rows)} restarts, {sum(r['failed_draws'] for r in rows)} failed draws.",
                   ""]
+    write_atomic(out + ".md", "\n".join(lines))
+    write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
+
+
+def finite(value):
+    return value is not None and math.isfinite(value)
+
+
+def geometric_mean(values):
+    """None unless every value is finite and positive (a failed twin has no figure)."""
+    if not values or not all(finite(v) and v > 0 for v in values):
+        return None
+    return math.exp(sum(math.log(v) for v in values) / len(values))
+
+
+def scenes(screens, seeds, command, loadavg, out):
+    """es-vio on each twin rendered with other seeds against the default scene: per twin and seed
+    the median over the draws, its ratio to the default scene's, the restarts and the draws without
+    a result. A twin holds when, on every seed, no draw restarted or failed and the median is at
+    most SCENE_RATIO times the default scene's."""
+    seed_list = seeds.split(",")
+    p = provenance(command, loadavg)
+    data = {"provenance": p, "ratio_target": SCENE_RATIO, "seeds": seed_list, "inputs": {}}
+    lines = header_lines("es-vio on other scenes", p)
+    lines += [f"Each twin rendered again by es-sim with seed {', '.join(seed_list)} (`--seed`: the scene's layout and "
+              "texture, the events' noise and the IMU's noise drawn anew; the motion is the recording's), then "
+              "research/screening/vio-screen.sh over the same frame-clock draws as the default scene's screens (the "
+              "steadiness report's), SE3 on seconds 3-8. Per twin and seed: the median position error over the draws, "
+              "its ratio to the default scene's median, and the restarts and failed draws over the draws. A twin holds "
+              f"when on every seed no draw restarted or failed and the median is at most {SCENE_RATIO:g}x the default "
+              "scene's.", ""]
+    for frames in ("events", "images"):
+        base_screen, base = screen_rows(os.path.join(screens, frames, "summary.json"))
+        per_seed = {}
+        for seed in seed_list:
+            screen, rows = screen_rows(os.path.join(screens, f"seed{seed}", frames, "summary.json"))
+            if len(screen.get("draws", [])) != len(base_screen.get("draws", [])):
+                fail(f"{screens}/seed{seed}/{frames}: {len(screen.get('draws', []))} draws, the default scene's "
+                     f"screen {len(base_screen.get('draws', []))}")
+            per_seed[seed] = {r["sequence"]: r for r in rows}
+        rows = []
+        for b in base:
+            row = {"sequence": b["sequence"], "default": b, "seeds": {}}
+            for seed in seed_list:
+                r = per_seed[seed].get(b["sequence"])
+                if r is None:
+                    fail(f"{screens}/seed{seed}/{frames}/summary.json: no row for {b['sequence']}")
+                ratio = (r["median_position_pct"] / b["median_position_pct"]
+                         if finite(r["median_position_pct"]) and finite(b["median_position_pct"]) and
+                         b["median_position_pct"] > 0 else None)
+                holds = r["restarts"] == 0 and r["failed_draws"] == 0 and ratio is not None and ratio <= SCENE_RATIO
+                row["seeds"][seed] = dict(r, ratio=ratio, holds=holds)
+            row["holds"] = all(x["holds"] for x in row["seeds"].values())
+            rows.append(row)
+        held = sum(1 for r in rows if r["holds"])
+        means = {"default": geometric_mean([r["default"]["median_position_pct"] for r in rows])}
+        for seed in seed_list:
+            means[f"seed{seed}"] = geometric_mean([r["seeds"][seed]["median_position_pct"] for r in rows])
+        data["inputs"][frames] = {"draws": len(base_screen.get("draws", [])), "rows": rows, "twins_holding": held,
+                                  "geometric_mean_position_pct": means}
+        seed_heads = " | ".join(f"seed {seed}: median (x default), yaw, restarts, failed" for seed in seed_list)
+        lines += [f"## {frames.capitalize()}, {len(base_screen.get('draws', []))} draws per twin and scene", "",
+                  f"| twin | default scene: median, yaw, restarts | {seed_heads} | holds |",
+                  "|---|---|" + "---|" * len(seed_list) + "---|"]
+        for r in rows:
+            d = r["default"]
+            cells = [f"{fmt(x['median_position_pct'], 3)} (x{fmt(x['ratio'])}), {fmt(x['median_yaw_deg_per_m'], 3)}, "
+                     f"{x['restarts']}, {x['failed_draws']}" for x in (r["seeds"][seed] for seed in seed_list)]
+            lines.append(f"| {r['sequence']} | {fmt(d['median_position_pct'], 3)}, {fmt(d['median_yaw_deg_per_m'], 3)}, "
+                         f"{d['restarts']} | {' | '.join(cells)} | {'yes' if r['holds'] else 'no'} |")
+        lines += ["", f"{frames}: {held} of {len(rows)} twins hold on every seed; geometric mean of the medians "
+                      + ", ".join(f"{k.replace('seed', 'seed ')} {fmt(v, 3)} %" for k, v in means.items())
+                      + " ('-': a twin without a median).", ""]
     write_atomic(out + ".md", "\n".join(lines))
     write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
 
@@ -426,7 +516,8 @@ def verdict_block(results):
 
 
 def fmt(value, digits=2):
-    return "-" if value is None else f"{value:.{digits}f}"
+    """A figure, or '-' for none (None, or the infinity a screen gives a twin with a failed draw)."""
+    return "-" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
 
 
 def readme_block(results):
@@ -476,6 +567,16 @@ def readme_block(results):
                          f"spread (sd of log position) at most {steady['sd_target']:.2f} on {r['steady_twins']} of "
                          f"{len(r['rows'])}; geometric mean of medians {fmt(r['geometric_mean_position_pct'], 3)} %; "
                          f"{sum(x['restarts'] for x in r['rows'])} restarts", "steadiness.md", when))
+    other = json.loads(read(os.path.join(results, "scenes.json")) or "null")
+    if other:
+        when = f"{other['provenance']['date_utc']}, `{other['provenance']['commit']}`"
+        for frames, r in other["inputs"].items():
+            restarts = sum(x["restarts"] for row in r["rows"] for x in row["seeds"].values())
+            failed = sum(x["failed_draws"] for row in r["rows"] for x in row["seeds"].values())
+            rows.append(("es-vio on other scenes", f"{len(r['rows'])} twins, {frames}, seeds {', '.join(other['seeds'])}, "
+                         f"{r['draws']} draws", f"{r['twins_holding']} of {len(r['rows'])} hold (no restart, median at "
+                         f"most {other['ratio_target']:g}x the default scene's); {restarts} restarts, {failed} failed draws",
+                         "scenes.md", when))
     ver = json.loads(read(os.path.join(results, "paper_verdict.json")) or "null")
     if ver:
         when = f"{ver['provenance']['date_utc']}, `{ver['provenance']['commit']}`"
@@ -549,6 +650,8 @@ def main(argv):
         realism(*args)
     elif command == "steadiness" and len(args) == 4:
         steadiness(*args)
+    elif command == "scenes" and len(args) == 5:
+        scenes(*args)
     elif command == "speed" and len(args) == 5:
         speed(*args)
     elif command == "verdict" and len(args) == 4:

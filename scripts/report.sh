@@ -23,6 +23,16 @@
 #                                           spread (sd of log position error) and the restarts; the
 #                                           screens' runs are kept in DIR (default build/steadiness), so
 #                                           a second call reruns nothing -> results/steadiness.md, .json
+#   scripts/report.sh scenes --screens DIR [--seeds a,b] [--draws N] [-j N]
+#                                           every twin of the catalog rendered again by es-sim with another
+#                                           seed (scene, events and IMU drawn anew; default seeds 1,2),
+#                                           then vio-screen.sh --clock-draws N on its event frames and
+#                                           images, against the default scene's screens that the
+#                                           steadiness report left in --screens DIR: per twin and seed
+#                                           the median, its ratio to the default scene's and the
+#                                           restarts. Screens land in DIR/seed<S>/; a seed's renders
+#                                           (and their event cache) are removed once its screens are
+#                                           done, so a second call reruns nothing -> results/scenes.md, .json
 #   scripts/report.sh verdict --sweep DIR   es-sweep collect DIR (a sweep of configs/sweeps/paper_grid.yaml
 #                                           over draws, raced or not), then the verdict per sequence on
 #                                           the paper's Table 2 setting, the runs and their time ->
@@ -44,7 +54,7 @@ results=${ES_RESULTS_DIR:-results}
 (($#)) || { usage >&2; exit 2; }
 what=$1
 shift
-full=0 twins="" baseline="" repeats=3 draws=5 screens="" sequences="" sweep=""
+full=0 twins="" baseline="" repeats=3 draws=5 screens="" sequences="" sweep="" seeds="1,2" jobs=2
 while (($#)); do
   case $1 in
     --full) full=1; shift ;;
@@ -55,6 +65,8 @@ while (($#)); do
     --draws) draws=${2:?--draws needs a number}; shift 2 ;;
     --screens) screens=${2:?--screens needs a directory}; shift 2 ;;
     --sweep) sweep=${2:?--sweep needs a directory}; shift 2 ;;
+    --seeds) seeds=${2:?--seeds needs seeds}; shift 2 ;;
+    -j) jobs=${2:?-j needs a number}; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -189,6 +201,66 @@ steadiness() {
   echo "report.sh: wrote ${results}/steadiness.md and .json" >&2
 }
 
+# The twins with other scenes: each seed's renders, screened like the default scene's, then removed.
+scenes() {
+  [[ -n ${screens} ]] || die "scenes: --screens DIR is required (the steadiness report's screens of the default scene)"
+  [[ ${draws} =~ ^[1-9][0-9]*$ ]] || die "--draws: expected a positive integer, got '${draws}'"
+  [[ ${jobs} =~ ^[1-9][0-9]*$ ]] || die "-j: expected a positive integer, got '${jobs}'"
+  [[ ${seeds} =~ ^[0-9]+(,[0-9]+)*$ ]] || die "--seeds: expected comma-separated integers, got '${seeds}'"
+  local frames seed s sequence_list seed_list
+  for frames in events images; do
+    [[ -f ${screens}/${frames}/summary.json ]] ||
+      die "scenes: no ${screens}/${frames}/summary.json (scripts/report.sh steadiness --twins DIR --screens ${screens} first)"
+  done
+  need es-sim es-vio es-eval
+  IFS=, read -r -a sequence_list <<<"${sequences:-$(catalog_sequences)}"
+  IFS=, read -r -a seed_list <<<"${seeds}"
+  for seed in "${seed_list[@]}"; do
+    local dir=${screens}/seed${seed}
+    # Done: both screens summarized over N draws and the renders gone.
+    if [[ ! -d ${dir}/twins ]] && "${py}" -c 'import json, sys
+sys.exit(0 if all(len(json.load(open(f"{sys.argv[1]}/{k}/summary.json"))["draws"]) == int(sys.argv[2])
+                  for k in ("events", "images")) else 1)' "${dir}" "${draws}" 2>/dev/null; then
+      echo "report.sh: seed ${seed}: screens done, nothing to rerun" >&2
+      continue
+    fi
+    mkdir -p "${dir}/twins"
+    # Renders, -j at a time; a twin is rendered once (its marker is written last).
+    local pending=() pids=() failed=0
+    for s in "${sequence_list[@]}"; do
+      [[ -f ${dir}/twins/${s}/rendered ]] || pending+=("${s}")
+    done
+    for s in "${pending[@]}"; do
+      local config
+      config=$("${py}" scripts/acceptance_report.py twins sequences.yaml | awk -v s="${s}" '$1 == s {print $2}')
+      [[ -n ${config} ]] || die "scenes: ${s} has no sim_twin in sequences.yaml"
+      rm -rf "${dir}/twins/${s}"
+      echo "report.sh: ${bin}/es-sim --config ${config} --seed ${seed} --out ${dir}/twins/${s}" >&2
+      { "${bin}/es-sim" --config "${config}" --seed "${seed}" --out "${dir}/twins/${s}" >"${dir}/render.${s}.log" 2>&1 &&
+          touch "${dir}/twins/${s}/rendered"; } &
+      pids+=($!)
+      if ((${#pids[@]} >= jobs)); then wait "${pids[0]}" || failed=1; pids=("${pids[@]:1}"); fi
+    done
+    for pid in "${pids[@]}"; do wait "${pid}" || failed=1; done
+    ((failed == 0)) || die "scenes: es-sim failed on seed ${seed} (logs: ${dir}/render.*.log)"
+    for frames in events images; do
+      echo "report.sh: research/screening/vio-screen.sh --twins ${dir}/twins --frames ${frames} --clock-draws ${draws}" >&2
+      # Exit 1 is a draw without a result, a finding the report counts; anything else is a failure.
+      local status=0
+      ES_CACHE_DIR=${dir}/cache ES_BUILD_DIR=${build} research/screening/vio-screen.sh --twins "${dir}/twins" \
+        --frames "${frames}" --clock-draws "${draws}" --sequences "${sequences:-$(catalog_sequences)}" \
+        --out "${dir}/${frames}" -j "${jobs}" >/dev/null || status=$?
+      ((status == 0 || status == 1)) ||
+        die "vio-screen.sh on seed ${seed}, ${frames} failed (exit ${status}; its runs' logs are in ${dir}/${frames})"
+    done
+    # A 60 s twin is up to 2 GB of text: a seed's renders go once they are screened.
+    rm -rf "${dir}/twins" "${dir}/cache"
+  done
+  mkdir -p "${results}"
+  "${py}" "${helper}" scenes "${screens}" "${seeds}" "${invocation}" "${loadavg}" "${results}/scenes"
+  echo "report.sh: wrote ${results}/scenes.md and .json" >&2
+}
+
 # The verdict of a paper-grid sweep: collect refreshes its tables (a race not finished is reported
 # with the runs it still needs), then report.py reads them.
 verdict() {
@@ -210,12 +282,13 @@ verdict() {
 case ${what} in
   verdict) verdict ;;
   steadiness) steadiness ;;
+  scenes) scenes ;;
   speed) speed ;;
   benchmarks) benchmarks ;;
   realism) realism ;;
   figures) figures ;;
   readme) ;;
   -h|--help) usage; exit 0 ;;
-  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, steadiness, verdict, readme)" ;;
+  *) die "unknown report '${what}' (benchmarks, realism, figures, speed, steadiness, scenes, verdict, readme)" ;;
 esac
 "${py}" "${helper}" readme README.md "${results}"

@@ -9,6 +9,7 @@ import tempfile
 import unittest
 
 SCRIPTS = os.path.join(os.path.dirname(__file__), '..', '..', 'scripts')
+REPORT = os.path.join(SCRIPTS, 'report.py')
 sys.path.insert(0, SCRIPTS)
 import report  # noqa: E402
 
@@ -139,23 +140,32 @@ class Speed(unittest.TestCase):
             self.assertIn('speed.new.poster_6dof.events.1.log', done.stderr)
 
 
+def written_report(writer, d, name, *args):
+    """Runs a report writer on the inputs in d; its output path (d/name) and its Markdown."""
+    out = os.path.join(d, name)
+    writer(d, *args, f'scripts/report.sh {name}', '0 0 0', out)
+    with open(out + '.md') as f:
+        return out, f.read()
+
+
+def write_screen(directory, rows, draws=3):
+    """A vio-screen.sh summary.json: rows of (sequence, position per draw, median, sd of log, restarts per draw)."""
+    os.makedirs(directory)
+    with open(os.path.join(directory, 'summary.json'), 'w') as f:
+        json.dump({'draws': [f'k{k}of{draws}' for k in range(draws)], 'geometric_mean_position_pct': 0.4,
+                   'geometric_mean_yaw_deg_per_m': 0.05,
+                   'sequences': [{'sequence': s, 'position_pct': p, 'median_position_pct': m, 'median_yaw_deg_per_m': 0.1,
+                                  'sd_log_position': sd, 'reinitializations': n} for s, p, m, sd, n in rows]}, f)
+
+
 class Steadiness(unittest.TestCase):
     def test_each_input_counts_its_steady_twins_and_restarts(self):
         with tempfile.TemporaryDirectory() as d:
-            for frames, rows in (('events', [('poster_6dof', [0.5, 0.55, 0.6], 0.09, [0, 0, 0]),
-                                             ('boxes_6dof', [0.3, 0.6, None], None, [0, 1, None])]),
-                                 ('images', [('poster_6dof', [0.1, 0.1, 0.1], 0.0, [0, 0, 0])])):
-                os.makedirs(os.path.join(d, frames))
-                with open(os.path.join(d, frames, 'summary.json'), 'w') as f:
-                    json.dump({'draws': ['k0of3', 'k1of3', 'k2of3'], 'geometric_mean_position_pct': 0.4,
-                               'geometric_mean_yaw_deg_per_m': 0.05,
-                               'sequences': [{'sequence': s, 'position_pct': p, 'median_position_pct': 0.55,
-                                              'median_yaw_deg_per_m': 0.1, 'sd_log_position': sd,
-                                              'reinitializations': n} for s, p, sd, n in rows]}, f)
-            out = os.path.join(d, 'steadiness')
-            report.steadiness(d, 'scripts/report.sh steadiness', '0 0 0', out)
-            with open(out + '.md') as f:
-                md = f.read()
+            for frames, rows in (('events', [('poster_6dof', [0.5, 0.55, 0.6], 0.55, 0.09, [0, 0, 0]),
+                                             ('boxes_6dof', [0.3, 0.6, None], 0.55, None, [0, 1, None])]),
+                                 ('images', [('poster_6dof', [0.1, 0.1, 0.1], 0.55, 0.0, [0, 0, 0])])):
+                write_screen(os.path.join(d, frames), rows)
+            out, md = written_report(report.steadiness, d, 'steadiness')
             self.assertIn('| poster_6dof | 0.500 0.550 0.600 | 0.550 | 0.090 | 0.100 | 0 |', md)
             self.assertIn('| boxes_6dof | 0.300 0.600 - | 0.550 | - | 0.100 | 1 |', md)
             self.assertIn('events: 1 of 2 twins with a spread of at most 0.10', md)
@@ -163,6 +173,55 @@ class Steadiness(unittest.TestCase):
             self.assertIn('| es-vio over draws | 2 twins, events, 3 draws | spread (sd of log position) at most 0.10 on 1 '
                           'of 2; geometric mean of medians 0.400 %; 1 restarts |',
                           readme_block_of(out + '.json', 'steadiness.json', d))
+
+
+class Scenes(unittest.TestCase):
+    def test_a_twin_holds_only_without_restarts_or_failures_and_within_the_ratio_on_every_seed(self):
+        with tempfile.TemporaryDirectory() as d:
+            base = [(name, [1.0] * 3, 1.0, 0.1, [0] * 3) for name in 'abcd']
+            # a holds (1.5x is within); b is 1.6x on seed 2; c restarts once on seed 1; d fails a draw.
+            seeds = {'1': [('a', [1.5] * 3, 1.5, 0.1, [0] * 3), ('b', [1.0] * 3, 1.0, 0.1, [0] * 3),
+                           ('c', [1.0] * 3, 1.0, 0.1, [0, 1, 0]), ('d', [1.0, None, 1.0], float('inf'), None, [0, None, 0])],
+                     '2': [('a', [0.5] * 3, 0.5, 0.1, [0] * 3), ('b', [1.6] * 3, 1.6, 0.1, [0] * 3),
+                           ('c', [1.0] * 3, 1.0, 0.1, [0] * 3), ('d', [1.0] * 3, 1.0, 0.1, [0] * 3)]}
+            for frames in ('events', 'images'):
+                write_screen(os.path.join(d, frames), base)
+                for seed, rows in seeds.items():
+                    write_screen(os.path.join(d, f'seed{seed}', frames), rows)
+            out, md = written_report(report.scenes, d, 'scenes', '1,2')
+            self.assertIn('| a | 1.000, 0.100, 0 | 1.500 (x1.50), 0.100, 0, 0 | 0.500 (x0.50), 0.100, 0, 0 | yes |', md)
+            self.assertIn('| b | 1.000, 0.100, 0 | 1.000 (x1.00), 0.100, 0, 0 | 1.600 (x1.60), 0.100, 0, 0 | no |', md)
+            self.assertIn('| c | 1.000, 0.100, 0 | 1.000 (x1.00), 0.100, 1, 0 | 1.000 (x1.00), 0.100, 0, 0 | no |', md)
+            self.assertIn('| d | 1.000, 0.100, 0 | - (x-), 0.100, 0, 1 |', md)
+            self.assertIn('events: 1 of 4 twins hold on every seed; geometric mean of the medians default 1.000 %, '
+                          'seed 1 - %', md)
+            self.assertIn('| es-vio on other scenes | 4 twins, events, seeds 1, 2, 3 draws | 1 of 4 hold (no restart, '
+                          "median at most 1.5x the default scene's); 1 restarts, 1 failed draws |",
+                          readme_block_of(out + '.json', 'scenes.json', d))
+
+    def test_a_seed_screened_over_other_draws_is_an_error(self):
+        with tempfile.TemporaryDirectory() as d:
+            for frames in ('events', 'images'):
+                write_screen(os.path.join(d, frames), [('a', [1.0] * 3, 1.0, 0.1, [0] * 3)])
+                write_screen(os.path.join(d, 'seed1', frames), [('a', [1.0] * 5, 1.0, 0.1, [0] * 5)], draws=5)
+            result = subprocess.run([sys.executable, REPORT, 'scenes', d, '1', 'cmd', '0 0 0', os.path.join(d, 'x')],
+                                    capture_output=True, text=True)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn('5 draws', result.stderr)
+
+
+    def test_report_sh_refuses_bad_seeds_and_missing_screens_before_building_anything(self):
+        with tempfile.TemporaryDirectory() as d:
+            env = dict(os.environ, ES_BUILD_DIR=os.path.join(d, 'no-build'))
+            script = os.path.join(SCRIPTS, 'report.sh')
+            bad = subprocess.run(['bash', script, 'scenes', '--screens', d, '--seeds', '1,x'], capture_output=True,
+                                 text=True, env=env)
+            self.assertEqual(bad.returncode, 2)
+            self.assertIn("--seeds: expected comma-separated integers, got '1,x'", bad.stderr)
+            missing = subprocess.run(['bash', script, 'scenes', '--screens', d], capture_output=True, text=True, env=env)
+            self.assertEqual(missing.returncode, 2)
+            self.assertIn(f'no {d}/events/summary.json', missing.stderr)
+            self.assertFalse(os.path.exists(env['ES_BUILD_DIR']))
 
 
 class Verdict(unittest.TestCase):
