@@ -17,8 +17,9 @@
 #                                           images, N runs each (default 3, median reported), one at a
 #                                           time; --baseline: another build's bin/ alternated with
 #                                           this one in the same sitting -> results/speed.md, .json
-#   scripts/report.sh steadiness --twins DIR [--draws N] [--screens DIR]
-#                                           research/screening/vio-screen.sh --clock-draws N (default 5)
+#   scripts/report.sh steadiness --twins DIR [--draws N] [--screens DIR] [-j N]
+#                                           research/screening/vio-screen.sh --clock-draws N (default 5,
+#                                           -j N runs at a time, default 2)
 #                                           on every twin, events and images: per twin the median, the
 #                                           spread (sd of log position error) and the restarts; the
 #                                           screens' runs are kept in DIR (default build/steadiness), so
@@ -189,11 +190,12 @@ steadiness() {
   need es-vio es-eval
   [[ -n ${twins} ]] || die "steadiness: --twins DIR is required"
   [[ ${draws} =~ ^[1-9][0-9]*$ ]] || die "--draws: expected a positive integer, got '${draws}'"
+  [[ ${jobs} =~ ^[1-9][0-9]*$ ]] || die "-j: expected a positive integer, got '${jobs}'"
   screens=${screens:-${build}/steadiness}
   for frames in events images; do
     echo "report.sh: research/screening/vio-screen.sh --twins ${twins} --frames ${frames} --clock-draws ${draws}" >&2
     ES_BUILD_DIR=${build} research/screening/vio-screen.sh --twins "${twins}" --frames "${frames}" \
-      --clock-draws "${draws}" --sequences "${sequences:-$(catalog_sequences)}" --out "${screens}/${frames}" -j 1 >/dev/null ||
+      --clock-draws "${draws}" --sequences "${sequences:-$(catalog_sequences)}" --out "${screens}/${frames}" -j "${jobs}" >/dev/null ||
       die "vio-screen.sh on ${frames} failed (its runs' logs are in ${screens}/${frames})"
   done
   mkdir -p "${results}"

@@ -23,7 +23,8 @@
 #     --against DIR     also compare with the screen in DIR (screen_compare.py beside this script:
 #                       the mean over the twins of each twin's mean log error, as a ratio with one
 #                       standard error from the draws' spread); added to summary.md
-# Finished runs are kept: a second call with the same settings and out dir reruns nothing.
+# Finished runs are kept: a second call with the same settings, es-vio binary, catalog and out dir
+# reruns nothing.
 # ES_BUILD_DIR (default build) holds the binaries. Exit 2 on bad arguments, 1 if a run gave no result.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -61,6 +62,11 @@ for tool in es-vio es-eval; do
 done
 out=${out:-$build/screen}
 mkdir -p "$out"
+# The catalog es-vio reads (lib/core paths.cpp: $ES_SEQUENCES_YAML, else the data directory's).
+catalog=${ES_SEQUENCES_YAML:-${ES_DATA_DIR:-$build/share/es}/sequences.yaml}
+[[ -f $catalog ]] || fail "no catalog $catalog (cmake --build $build writes $build/share/es)"
+vio_hash=$(sha256sum "$build/bin/es-vio" | cut -c1-16)
+catalog_hash=$(sha256sum "$catalog" | cut -c1-16)
 IFS=, read -r -a seq_list <<< "$sequences"
 IFS=, read -r -a draw_list <<< "$draws"
 for s in "${seq_list[@]}"; do
@@ -92,11 +98,13 @@ pending=()
 for f in "${draw_list[@]}"; do
   [[ $f =~ ^[0-9]*\.?[0-9]+$ || $f =~ ^k[0-9]+of[0-9]+$ ]] || fail "--draws: '$f' is not a number"
   yaml=$out/vio_$f.yaml
-  # The frame kind and the twins stand in the file as a comment, so that a change of either, like
-  # one of the settings, makes this draw's finished runs stale. (grep finds no line in a file that
-  # holds only F_threshold.)
+  # The frame kind, the twins, the es-vio binary and the catalog it reads stand in the file as a
+  # comment, so that a change of any, like one of the settings, makes this draw's finished runs
+  # stale: the catalog's defaults are settings too. (grep finds no line in a file that holds only
+  # F_threshold.)
   # A frame-clock draw (kKofN) takes the settings as they are; an F_threshold draw puts its own.
   { echo "# frames: $frames, twins: $twins"
+    echo "# es-vio: $vio_hash, catalog: $catalog_hash"
     if [[ $f == k* ]]; then
       [[ -z $vio ]] || cat "$vio"
     else

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """research/screening/vio-screen.sh: its bad arguments are exit 2 with a message that names them,
-before any run (--clock-draws among them)."""
+before any run (--clock-draws among them); a finished run is stale once the catalog changes."""
 import os
 import subprocess
 import tempfile
@@ -9,10 +9,14 @@ import unittest
 SCRIPT = os.path.join(os.path.dirname(__file__), '..', '..', 'research', 'screening', 'vio-screen.sh')
 
 
-def screen(*args):
-    # Stand-ins for the tools, so that the checks before any run are what is tested, whatever is built.
+def screen(*args, catalog='sequences: {}\n'):
+    # Stand-ins for the tools and the catalog, so that the checks before any run are what is tested,
+    # whatever is built.
     with tempfile.TemporaryDirectory() as build:
         os.makedirs(os.path.join(build, 'bin'))
+        os.makedirs(os.path.join(build, 'share', 'es'))
+        with open(os.path.join(build, 'share', 'es', 'sequences.yaml'), 'w') as f:
+            f.write(catalog)
         for tool in ('es-vio', 'es-eval'):
             path = os.path.join(build, 'bin', tool)
             with open(path, 'w') as f:
@@ -44,6 +48,25 @@ class BadArguments(unittest.TestCase):
                           os.path.join(twins, 'out'))
             self.assertEqual(done.returncode, 2)
             self.assertIn("--draws: 'abc' is not a number", done.stderr)
+
+
+
+class FinishedRuns(unittest.TestCase):
+    def test_a_changed_catalog_makes_a_finished_run_stale_and_the_same_one_keeps_it(self):
+        with tempfile.TemporaryDirectory() as twins:
+            os.makedirs(os.path.join(twins, 'poster_6dof'))
+            open(os.path.join(twins, 'poster_6dof', 'groundtruth.txt'), 'w').close()
+            out = os.path.join(twins, 'out')
+            finished = os.path.join(out, 'poster_6dof.k0of1.eval.json')
+            args = ('--twins', twins, '--clock-draws', '1', '--sequences', 'poster_6dof', '--out', out)
+            screen(*args)
+            with open(os.path.join(out, 'vio_k0of1.yaml')) as f:
+                self.assertIn('catalog: ', f.read())
+            open(finished, 'w').close()
+            screen(*args)
+            self.assertTrue(os.path.exists(finished), 'the same catalog keeps the finished run')
+            screen(*args, catalog='sequences: {}\nestimator: {max_cnt: 150}\n')
+            self.assertFalse(os.path.exists(finished), 'a changed catalog makes it stale')
 
 
 if __name__ == '__main__':
