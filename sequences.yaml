@@ -96,11 +96,17 @@ estimator:
   # 16+ frames; over three draws of the 10 twins the geometric mean of the medians 0.636 -> 0.531 %,
   # better on 6 of 10; 2 px drifts less but one hdr_poster draw did not initialize before 16 s).
   # The commit that set it has the figures (git log -S on the key). Images are not screened with it.
-  # Ours, on images only: VINS-Fusion's post-solve outlier rejection (outliersRejection) at 5 px (x 460
-  # on the normalized plane; VINS-Fusion's is 3). Two screens of three draws of the 10 twins, median
+  # VINS-Fusion's post-solve outlier rejection (outliersRejection), on images at 5 px (x 460 on the
+  # normalized plane; VINS-Fusion's is 3): two screens of three draws of the 10 twins, median
   # per twin: geometric mean 0.154 -> 0.133 % and 0.158 -> 0.132 % (the twins
   # of the new sampler), position better on 7 and 8 of 10, dynamic_translation 0.575 -> 0.209, no
-  # restart. On event frames it did not help (0.636 -> 0.607, position better on 4 of 10).
+  # restart. On event frames, at VINS-Fusion's own 3 px: over five frame-clock draws of the 10
+  # full-length twins the geometric mean of the medians 0.496 -> 0.478 % (x0.92 +- 0.07 by
+  # screen_compare.py, better on 6 of 10) and 0.069 -> 0.056 deg/m (x0.72 +- 0.14, 9 of 10), no
+  # restart; most of it the person of dynamic_*, whose tracks the front end's checks keep almost as
+  # often as the static scene's (es-probe-person: 86 % against 91 %): dynamic_6dof yaw 0.351 -> 0.252,
+  # dynamic_translation 0.569 -> 0.256 deg/m. 2 px: x1.00 and x0.94, not kept. (On the older twins
+  # 5 px had not helped: 0.636 -> 0.607 %, better on 4 of 10.)
   # VINS-Fusion's predictPtsInNextFrame from the IMU-propagated pose (predict_with_depth) on event
   # frames: over five draws of the 10 twins (F_threshold 0.98-1.02) the geometric mean of the
   # medians 0.593 -> 0.547 %, 0.098 -> 0.082 deg/m, better on 7 of 10 in each, no restart (most of
@@ -129,7 +135,8 @@ estimator:
   # there. The commit that set it has the figures (git log -S on the key).
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
-           compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}
+           compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2,
+           outlier_reprojection_px: 3}
   images: {outlier_reprojection_px: 5, reprojection_loss: cauchy, keyframe_parallax_derotated: true}
 
 evaluation:
