@@ -13,7 +13,8 @@ README's results block. Subcommands:
                                           speed.<build>.<twin>.<frames>.<repeat>.log (build: new or
                                           baseline, BASELINE its bin directory or empty)
   steadiness SCREENS COMMAND LOADAVG OUT  OUT.md and OUT.json from vio-screen.sh's summaries in
-                                          SCREENS/events and SCREENS/images
+                                          SCREENS/events and SCREENS/images, each twin's medians
+                                          beside VINS-Fusion's (sequences.yaml's vins_fusion)
   scenes SCREENS SEEDS COMMAND LOADAVG OUT
                                           OUT.md and OUT.json: the summaries in SCREENS/seed<S>/events
                                           and /images for each of the comma-separated SEEDS against
@@ -24,7 +25,7 @@ README's results block. Subcommands:
                                           their time
   readme README RESULTS_DIR               rewrites README's blocks between the results markers and
                                           the verdict markers from RESULTS_DIR/*.json (idempotent)
-Needs /usr/bin/python3 only."""
+Needs /usr/bin/python3 (and python3-yaml for the steadiness report's VINS-Fusion column)."""
 import csv
 import datetime
 import json
@@ -325,7 +326,17 @@ def screen_rows(summary):
     return screen, rows
 
 
-def steadiness(screens, command, loadavg, out):
+def vins_fusion(catalog):
+    """{sequence: {frames: (position %, yaw deg/m)}}: the figures at or below which es-vio's median is
+    at or below VINS-Fusion's, as the acceptance takes them (scripts/acceptance_report.py, which
+    reads sequences.yaml's vins_fusion blocks)."""
+    import acceptance_report  # imported here: it imports this module for its report header
+    return {name: {frames: acceptance_report.vins_fusion_targets(figures)
+                   for frames, figures in by_frames.items()}
+            for name, by_frames in acceptance_report.vins_fusion_figures(catalog).items()}
+
+
+def steadiness(screens, command, loadavg, out, catalog=os.path.join(ROOT, "sequences.yaml")):
     p = provenance(command, loadavg)
     data = {"provenance": p, "sd_target": STEADINESS_SD, "inputs": {}}
     lines = header_lines("es-vio from draw to draw", p)
@@ -333,23 +344,38 @@ def steadiness(screens, command, loadavg, out):
               "moved by k/N of a period; images: the estimator starts at image k), SE3 on seconds 3-8. Per twin: the "
               "median over the draws, the spread (standard deviation of log position error; a failed draw makes it "
               "'-') and the restarts of each draw.", ""]
+    peer = vins_fusion(catalog)
     for frames in ("events", "images"):
         screen, rows = screen_rows(os.path.join(screens, frames, "summary.json"))
         steady = sum(1 for r in rows if r["sd_log_position"] is not None and r["sd_log_position"] <= STEADINESS_SD)
+        for r in rows:
+            target = peer.get(r["sequence"], {}).get(frames)
+            r["vins_fusion_position_pct"], r["vins_fusion_yaw_deg_per_m"] = target or (None, None)
+            r["ahead_of_vins_fusion"] = (None if target is None else
+                                         finite(r["median_position_pct"]) and finite(r["median_yaw_deg_per_m"]) and
+                                         r["median_position_pct"] <= target[0] and r["median_yaw_deg_per_m"] <= target[1])
+        judged = [r for r in rows if r["ahead_of_vins_fusion"] is not None]
+        ahead = sum(1 for r in judged if r["ahead_of_vins_fusion"])
         data["inputs"][frames] = {"draws": len(screen.get("draws", [])), "rows": rows, "steady_twins": steady,
+                                  "ahead_of_vins_fusion": ahead, "judged_against_vins_fusion": len(judged),
                                   "geometric_mean_position_pct": screen.get("geometric_mean_position_pct"),
                                   "geometric_mean_yaw_deg_per_m": screen.get("geometric_mean_yaw_deg_per_m")}
         lines += [f"## {frames.capitalize()}, {len(screen.get('draws', []))} draws", "",
-                  "| twin | position % per draw | median | sd of log position | yaw deg/m median | restarts |",
-                  "|---|---|---|---|---|---|"]
+                  "| twin | position % per draw | median | sd of log position | yaw deg/m median | restarts | "
+                  "VINS-Fusion position / yaw | at or below it |",
+                  "|---|---|---|---|---|---|---|---|"]
         for r in rows:
+            verdict = {None: "-", True: "yes", False: "no"}[r["ahead_of_vins_fusion"]]
             lines.append(f"| {r['sequence']} | {' '.join(fmt(x, 3) for x in r['position_pct'])} | "
                          f"{fmt(r['median_position_pct'], 3)} | {fmt(r['sd_log_position'], 3)} | "
-                         f"{fmt(r['median_yaw_deg_per_m'], 3)} | {r['restarts']} |")
+                         f"{fmt(r['median_yaw_deg_per_m'], 3)} | {r['restarts']} | "
+                         f"{fmt(r['vins_fusion_position_pct'], 3)} / {fmt(r['vins_fusion_yaw_deg_per_m'], 3)} | {verdict} |")
+        behind = ", ".join(r["sequence"] for r in judged if not r["ahead_of_vins_fusion"]) or "none"
         lines += ["", f"{frames}: {steady} of {len(rows)} twins with a spread of at most {STEADINESS_SD:.2f}; geometric "
                       f"mean of the medians {fmt(screen.get('geometric_mean_position_pct'), 3)} % and "
                       f"{fmt(screen.get('geometric_mean_yaw_deg_per_m'), 3)} deg/m; "
-                      f"{sum(r['restarts'] for r in rows)} restarts, {sum(r['failed_draws'] for r in rows)} failed draws.",
+                      f"{sum(r['restarts'] for r in rows)} restarts, {sum(r['failed_draws'] for r in rows)} failed draws; "
+                      f"medians at or below VINS-Fusion's in position and yaw on {ahead} of {len(judged)} (not: {behind}).",
                   ""]
     write_atomic(out + ".md", "\n".join(lines))
     write_atomic(out + ".json", json.dumps(data, indent=2) + "\n")
@@ -566,7 +592,10 @@ def readme_block(results):
             rows.append(("es-vio over draws", f"{len(r['rows'])} twins, {frames}, {r['draws']} draws",
                          f"spread (sd of log position) at most {steady['sd_target']:.2f} on {r['steady_twins']} of "
                          f"{len(r['rows'])}; geometric mean of medians {fmt(r['geometric_mean_position_pct'], 3)} %; "
-                         f"{sum(x['restarts'] for x in r['rows'])} restarts", "steadiness.md", when))
+                         f"{sum(x['restarts'] for x in r['rows'])} restarts"
+                         + (f"; medians at or below VINS-Fusion's on {r['ahead_of_vins_fusion']} of "
+                            f"{r['judged_against_vins_fusion']}" if "ahead_of_vins_fusion" in r else ""),
+                         "steadiness.md", when))
     other = json.loads(read(os.path.join(results, "scenes.json")) or "null")
     if other:
         when = f"{other['provenance']['date_utc']}, `{other['provenance']['commit']}`"

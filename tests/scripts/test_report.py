@@ -162,16 +162,24 @@ class Steadiness(unittest.TestCase):
     def test_each_input_counts_its_steady_twins_and_restarts(self):
         with tempfile.TemporaryDirectory() as d:
             for frames, rows in (('events', [('poster_6dof', [0.5, 0.55, 0.6], 0.55, 0.09, [0, 0, 0]),
-                                             ('boxes_6dof', [0.3, 0.6, None], 0.55, None, [0, 1, None])]),
+                                             ('boxes_6dof', [0.3, 0.6, None], 0.55, None, [0, 1, None]),
+                                             ('dynamic_6dof', [2.0] * 3, 2.0, 0.0, [0] * 3),
+                                             ('not_in_the_catalog', [0.1] * 3, 0.1, 0.0, [0] * 3)]),
                                  ('images', [('poster_6dof', [0.1, 0.1, 0.1], 0.55, 0.0, [0, 0, 0])])):
                 write_screen(os.path.join(d, frames), rows)
             out, md = written_report(report.steadiness, d, 'steadiness')
-            self.assertIn('| poster_6dof | 0.500 0.550 0.600 | 0.550 | 0.090 | 0.100 | 0 |', md)
-            self.assertIn('| boxes_6dof | 0.300 0.600 - | 0.550 | - | 0.100 | 1 |', md)
-            self.assertIn('events: 1 of 2 twins with a spread of at most 0.10', md)
-            self.assertIn('1 restarts, 1 failed draws', md)
-            self.assertIn('| es-vio over draws | 2 twins, events, 3 draws | spread (sd of log position) at most 0.10 on 1 '
-                          'of 2; geometric mean of medians 0.400 %; 1 restarts |',
+            # VINS-Fusion's figures are the catalog's (poster_6dof events 60.9 % / 1.2 deg/m, the lowest
+            # draw's yaw where only the range is known; dynamic_6dof 1.82 % / 0.21).
+            self.assertIn('| poster_6dof | 0.500 0.550 0.600 | 0.550 | 0.090 | 0.100 | 0 | 60.900 / 1.200 | yes |', md)
+            self.assertIn('| boxes_6dof | 0.300 0.600 - | 0.550 | - | 0.100 | 1 | 804.000 / 1.200 | yes |', md)
+            self.assertIn('| dynamic_6dof | 2.000 2.000 2.000 | 2.000 | 0.000 | 0.100 | 0 | 1.820 / 0.210 | no |', md)
+            self.assertIn('| not_in_the_catalog | 0.100 0.100 0.100 | 0.100 | 0.000 | 0.100 | 0 | - / - | - |', md)
+            self.assertIn('events: 3 of 4 twins with a spread of at most 0.10', md)
+            self.assertIn("1 restarts, 1 failed draws; medians at or below VINS-Fusion's in position and yaw on 2 of 3 "
+                          "(not: dynamic_6dof).", md)
+            self.assertIn('| es-vio over draws | 4 twins, events, 3 draws | spread (sd of log position) at most 0.10 on 3 '
+                          "of 4; geometric mean of medians 0.400 %; 1 restarts; medians at or below VINS-Fusion's on 2 "
+                          'of 3 |',
                           readme_block_of(out + '.json', 'steadiness.json', d))
 
 
