@@ -74,7 +74,6 @@ estimator:
   # change at which a solve stops. 1e-3 scores like 1e-6 on the twins with 40-60 % fewer
   # iterations (lib/vio/include/es/vio/estimator_options.hpp).
   function_tolerance: 1.0e-3
-  outlier_reprojection_px: 3    # VINS-Fusion's outliersRejection (see below)
   # Ours: whether the initial SfM's bundle adjustment estimates a gyroscope bias correction (true)
   # or takes the gyroscope's rotations as they are and leaves the bias to the window solves
   # (false). On event frames of a camera sliding past a plane its correction was 0.10-0.18 rad/s
@@ -97,18 +96,17 @@ estimator:
   # 16+ frames; over three draws of the 10 twins the geometric mean of the medians 0.636 -> 0.531 %,
   # better on 6 of 10; 2 px drifts less but one hdr_poster draw did not initialize before 16 s).
   # The commit that set it has the figures (git log -S on the key). Images are not screened with it.
-  # VINS-Fusion's post-solve outlier rejection (outliersRejection) at its own 3 px (x 460 on the
-  # normalized plane), on both inputs. Images had taken 5 px (two screens of three draws: geometric
-  # mean 0.154 -> 0.133 %, dynamic_translation 0.575 -> 0.209). Against no rejection on events
-  # and against 5 px on images, five frame-clock draws of the 10 full-length twins (screen_compare.py):
-  #   events: position 0.496 -> 0.478 % (x0.92 +- 0.07, better on 6 of 10), yaw 0.069 -> 0.056
-  #     deg/m (x0.72 +- 0.14, 9 of 10); on a scene of another seed x0.86 +- 0.07 and x0.78 +- 0.14;
-  #     dynamic_6dof yaw 0.351 -> 0.252, dynamic_translation 0.569 -> 0.256;
-  #   images: position 0.093 -> 0.096 % (x1.02 +- 0.05), yaw 0.023 -> 0.017 deg/m (x0.78 +- 0.09,
-  #     7 of 10); dynamic_translation yaw 0.057 -> 0.015, dynamic_6dof 0.102 -> 0.056;
-  # no restart. Most of it is the person of dynamic_*, whose tracks the front end's checks keep
-  # almost as often as the static scene's (es-probe-person: 86 % against 91 % on events). 2 px:
-  # events x1.00 and x0.94, images x1.09 +- 0.04 in position: not kept.
+  # VINS-Fusion's post-solve outlier rejection (outliersRejection), on images at 5 px (x 460 on the
+  # normalized plane; VINS-Fusion's is 3): two screens of three draws of the 10 twins, median
+  # per twin: geometric mean 0.154 -> 0.133 % and 0.158 -> 0.132 % (the twins
+  # of the new sampler), position better on 7 and 8 of 10, dynamic_translation 0.575 -> 0.209, no
+  # restart. On event frames, at VINS-Fusion's own 3 px: over five frame-clock draws of the 10
+  # full-length twins the geometric mean of the medians 0.496 -> 0.478 % (x0.92 +- 0.07 by
+  # screen_compare.py, better on 6 of 10) and 0.069 -> 0.056 deg/m (x0.72 +- 0.14, 9 of 10), no
+  # restart; most of it the person of dynamic_*, whose tracks the front end's checks keep almost as
+  # often as the static scene's (es-probe-person: 86 % against 91 %): dynamic_6dof yaw 0.351 -> 0.252,
+  # dynamic_translation 0.569 -> 0.256 deg/m. 2 px: x1.00 and x0.94, not kept. (On the older twins
+  # 5 px had not helped: 0.636 -> 0.607 %, better on 4 of 10.)
   # VINS-Fusion's predictPtsInNextFrame from the IMU-propagated pose (predict_with_depth) on event
   # frames: over five draws of the 10 twins (F_threshold 0.98-1.02) the geometric mean of the
   # medians 0.593 -> 0.547 %, 0.098 -> 0.082 deg/m, better on 7 of 10 in each, no restart (most of
@@ -137,8 +135,9 @@ estimator:
   # there. The commit that set it has the figures (git log -S on the key).
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
-           compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2}
-  images: {reprojection_loss: cauchy, keyframe_parallax_derotated: true}
+           compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2,
+           outlier_reprojection_px: 3}
+  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy, keyframe_parallax_derotated: true}
 
 evaluation:
   align: se3
