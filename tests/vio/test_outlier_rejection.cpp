@@ -69,7 +69,7 @@ Track track_of(const WindowPoses& poses, const Eigen::Vector3d& world, int n,
 
 const Eigen::Vector3d kPointAhead(0.3, -0.2, 2.5);  // in front of every camera of turning_window
 
-TEST(OutlierRejection, TheKeyIsReadOffByDefaultOnForImagesAndNeverNegative) {
+TEST(OutlierRejection, TheKeyIsReadOffByDefaultOnInTheCatalogAndNeverNegative) {
   const io::Catalog& catalog = io::Catalog::load_default();
   EXPECT_EQ(VioConfig{}.window.outlier_reprojection_px, 0.0);
   EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Load("{outlier_reprojection_px: 3}"), "vio.yaml")
@@ -77,9 +77,10 @@ TEST(OutlierRejection, TheKeyIsReadOffByDefaultOnForImagesAndNeverNegative) {
             3.0);
   EXPECT_THROW(make_vio_config(catalog, "DAVIS240C", YAML::Load("{outlier_reprojection_px: -1}"), "vio.yaml"),
                InputError);
-  // The catalog turns it on for images only (sequences.yaml's estimator `images:` map).
+  // The catalog turns it on for both (sequences.yaml's estimator `events:` and `images:` maps):
+  // VINS-Fusion's 3 px on event frames, 5 px on images.
   EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "images").window.outlier_reprojection_px, 5.0);
-  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "events").window.outlier_reprojection_px, 0.0);
+  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "events").window.outlier_reprojection_px, 3.0);
 }
 
 TEST(OutlierRejection, TheMeanReprojectionErrorIsTheMeanOffsetOfTheNonAnchorObservations) {
