@@ -385,13 +385,6 @@ def finite(value):
     return value is not None and math.isfinite(value)
 
 
-def geometric_mean(values):
-    """None unless every value is finite and positive (a failed twin has no figure)."""
-    if not values or not all(finite(v) and v > 0 for v in values):
-        return None
-    return math.exp(sum(math.log(v) for v in values) / len(values))
-
-
 def scenes(screens, seeds, command, loadavg, out):
     """es-vio on each twin rendered with other seeds against the default scene: per twin and seed
     the median over the draws, its ratio to the default scene's, the restarts and the draws without
@@ -410,6 +403,8 @@ def scenes(screens, seeds, command, loadavg, out):
               "scene's.", ""]
     for frames in ("events", "images"):
         base_screen, base = screen_rows(os.path.join(screens, frames, "summary.json"))
+        # Each screen's own geometric mean of its twins' medians (vio-screen.sh's: none when a twin has none).
+        means = {"default": base_screen.get("geometric_mean_position_pct")}
         per_seed = {}
         for seed in seed_list:
             screen, rows = screen_rows(os.path.join(screens, f"seed{seed}", frames, "summary.json"))
@@ -417,6 +412,7 @@ def scenes(screens, seeds, command, loadavg, out):
                 fail(f"{screens}/seed{seed}/{frames}: {len(screen.get('draws', []))} draws, the default scene's "
                      f"screen {len(base_screen.get('draws', []))}")
             per_seed[seed] = {r["sequence"]: r for r in rows}
+            means[f"seed{seed}"] = screen.get("geometric_mean_position_pct")
         rows = []
         for b in base:
             row = {"sequence": b["sequence"], "default": b, "seeds": {}}
@@ -432,9 +428,6 @@ def scenes(screens, seeds, command, loadavg, out):
             row["holds"] = all(x["holds"] for x in row["seeds"].values())
             rows.append(row)
         held = sum(1 for r in rows if r["holds"])
-        means = {"default": geometric_mean([r["default"]["median_position_pct"] for r in rows])}
-        for seed in seed_list:
-            means[f"seed{seed}"] = geometric_mean([r["seeds"][seed]["median_position_pct"] for r in rows])
         data["inputs"][frames] = {"draws": len(base_screen.get("draws", [])), "rows": rows, "twins_holding": held,
                                   "geometric_mean_position_pct": means}
         seed_heads = " | ".join(f"seed {seed}: median (x default), yaw, restarts, failed" for seed in seed_list)

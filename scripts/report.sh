@@ -215,7 +215,11 @@ scenes() {
       die "scenes: no ${screens}/${frames}/summary.json (scripts/report.sh steadiness --twins DIR --screens ${screens} first)"
   done
   need es-sim es-vio es-eval
-  IFS=, read -r -a sequence_list <<<"${sequences:-$(catalog_sequences)}"
+  # The catalog's twins and their es-sim configurations, read once.
+  local names=${sequences:-$(catalog_sequences)} name config
+  local -A twin_config=()
+  while read -r name config _; do twin_config[${name}]=${config}; done < <("${py}" scripts/acceptance_report.py twins sequences.yaml)
+  IFS=, read -r -a sequence_list <<<"${names}"
   IFS=, read -r -a seed_list <<<"${seeds}"
   for seed in "${seed_list[@]}"; do
     local dir=${screens}/seed${seed}
@@ -233,8 +237,7 @@ sys.exit(0 if all(len(json.load(open(f"{sys.argv[1]}/{k}/summary.json"))["draws"
       [[ -f ${dir}/twins/${s}/rendered ]] || pending+=("${s}")
     done
     for s in "${pending[@]}"; do
-      local config
-      config=$("${py}" scripts/acceptance_report.py twins sequences.yaml | awk -v s="${s}" '$1 == s {print $2}')
+      config=${twin_config[${s}]:-}
       [[ -n ${config} ]] || die "scenes: ${s} has no sim_twin in sequences.yaml"
       rm -rf "${dir}/twins/${s}"
       echo "report.sh: ${bin}/es-sim --config ${config} --seed ${seed} --out ${dir}/twins/${s}" >&2
@@ -250,7 +253,7 @@ sys.exit(0 if all(len(json.load(open(f"{sys.argv[1]}/{k}/summary.json"))["draws"
       # Exit 1 is a draw without a result, a finding the report counts; anything else is a failure.
       local status=0
       ES_CACHE_DIR=${dir}/cache ES_BUILD_DIR=${build} research/screening/vio-screen.sh --twins "${dir}/twins" \
-        --frames "${frames}" --clock-draws "${draws}" --sequences "${sequences:-$(catalog_sequences)}" \
+        --frames "${frames}" --clock-draws "${draws}" --sequences "${names}" \
         --out "${dir}/${frames}" -j "${jobs}" >/dev/null || status=$?
       ((status == 0 || status == 1)) ||
         die "vio-screen.sh on seed ${seed}, ${frames} failed (exit ${status}; its runs' logs are in ${dir}/${frames})"

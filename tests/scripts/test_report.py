@@ -148,11 +148,12 @@ def written_report(writer, d, name, *args):
         return out, f.read()
 
 
-def write_screen(directory, rows, draws=3):
-    """A vio-screen.sh summary.json: rows of (sequence, position per draw, median, sd of log, restarts per draw)."""
+def write_screen(directory, rows, draws=3, geometric_mean=0.4):
+    """A vio-screen.sh summary.json: rows of (sequence, position per draw, median, sd of log, restarts
+    per draw), and the screen's geometric mean of the medians (None: a twin without one)."""
     os.makedirs(directory)
     with open(os.path.join(directory, 'summary.json'), 'w') as f:
-        json.dump({'draws': [f'k{k}of{draws}' for k in range(draws)], 'geometric_mean_position_pct': 0.4,
+        json.dump({'draws': [f'k{k}of{draws}' for k in range(draws)], 'geometric_mean_position_pct': geometric_mean,
                    'geometric_mean_yaw_deg_per_m': 0.05,
                    'sequences': [{'sequence': s, 'position_pct': p, 'median_position_pct': m, 'median_yaw_deg_per_m': 0.1,
                                   'sd_log_position': sd, 'reinitializations': n} for s, p, m, sd, n in rows]}, f)
@@ -192,10 +193,12 @@ class Scenes(unittest.TestCase):
                            ('c', [1.0] * 3, 1.0, 0.1, [0, 1, 0]), ('d', [1.0, None, 1.0], float('inf'), None, [0, None, 0])],
                      '2': [('a', [0.5] * 3, 0.5, 0.1, [0] * 3), ('b', [1.6] * 3, 1.6, 0.1, [0] * 3),
                            ('c', [1.0] * 3, 1.0, 0.1, [0] * 3), ('d', [1.0] * 3, 1.0, 0.1, [0] * 3)]}
+            # The screens' geometric means as vio-screen.sh gives them: none where a twin has no median.
+            means = {'1': None, '2': (0.5 * 1.6) ** 0.25}
             for frames in ('events', 'images'):
-                write_screen(os.path.join(d, frames), base)
+                write_screen(os.path.join(d, frames), base, geometric_mean=1.0)
                 for seed, rows in seeds.items():
-                    write_screen(os.path.join(d, f'seed{seed}', frames), rows)
+                    write_screen(os.path.join(d, f'seed{seed}', frames), rows, geometric_mean=means[seed])
             out, md = written_report(report.scenes, d, 'scenes', '1,2')
             self.assertIn('| a | 1.000, 0.100, 0 | 1.500 (x1.50), 0.100, 0, 0 | 0.500 (x0.50), 0.100, 0, 0 | yes |', md)
             self.assertIn('| b | 1.000, 0.100, 0 | 1.000 (x1.00), 0.100, 0, 0 | 1.600 (x1.60), 0.100, 0, 0 | no |', md)
