@@ -15,7 +15,7 @@
 // translational and rotational parts (flow_gain.hpp; the translation's is what the scale is
 // read from); --drift-shift-ms scores against the poses that much later (a timing probe).
 //   es-probe-person SEQ_DIR --config configs/sim/dynamic_6dof.yaml [--frames events|images] [--duration S] [--bin S]
-//                   [--vio FILE] [--drift-shift-ms MS]
+//                   [--vio FILE] [--drift-shift-ms MS] [--draw K --draws N] [--estimate OUT.txt] [--drop-on-body]
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +23,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@
 #include "es/sim/config.hpp"
 #include "es/sim/renderer.hpp"
 #include "es/sim/simulate.hpp"
+#include "es/io/tum.hpp"
+#include "es/vio/draws.hpp"
+#include "es/vio/estimator.hpp"
 #include "es/vio/run.hpp"
 
 namespace {
@@ -98,12 +102,20 @@ int main(int argc, char** argv) {
     CLI::App app{"Counts the tracks on the twin's moving bodies, and those the epipolar check drops"};
     std::string sequence_dir, config_file, vio_file, frames_kind = "events";
     double duration_s = 0, bin_s = 2, shift_ms = 0;
+    std::string estimate_file;
+    bool drop_on_body = false;
+    std::size_t draw = 0, draws = 1;
     app.add_option("SEQ_DIR", sequence_dir, "a twin rendered by es-sim from --config, from its start")->required();
     app.add_option("--config", config_file, "the es-sim configuration of the twin")->required();
     app.add_option("--frames", frames_kind, "events (accumulated) or images")->check(CLI::IsMember({"events", "images"}));
     app.add_option("--vio", vio_file, "YAML with estimator settings (VINS-Mono names)");
     app.add_option("--duration", duration_s, "only the frames of the first S seconds (0: all)")->check(CLI::NonNegativeNumber);
     app.add_option("--bin", bin_s, "seconds per printed row");
+    app.add_option("--estimate", estimate_file, "also write the run's camera trajectory (TUM) here");
+    app.add_flag("--drop-on-body", drop_on_body,
+                 "the oracle: features within 2 px of a moving body never reach the estimator (how much the body costs)");
+    app.add_option("--draw", draw, "draw K of --draws, as es-vio's (frame-clock draws, seed 0)");
+    app.add_option("--draws", draws, "number of draws that --draw counts in")->check(CLI::PositiveNumber);
     app.add_option("--drift-shift-ms", shift_ms,
                    "score the drift against the true poses this much after each frame's time (a timing probe)");
     if (const auto code = es::parse_flags(app, argc, argv)) return *code;
@@ -147,24 +159,41 @@ int main(int argc, char** argv) {
     std::vector<TranslationBin> translation_bins;
     Eigen::Matrix3d prev_R = Eigen::Matrix3d::Identity();
     Eigen::Vector3d prev_p = Eigen::Vector3d::Zero();
+    // Whether a pixel lies within 2 px of a moving body in the frame's ray cast.
+    auto near_body = [&](const es::sim::Renderer::Frame& frame, const Eigen::Vector2d& pixel) {
+      const int cx = static_cast<int>(std::lround(pixel.x())), cy = static_cast<int>(std::lround(pixel.y()));
+      for (int y = cy - 2; y <= cy + 2; ++y)
+        for (int x = cx - 2; x <= cx + 2; ++x) {
+          if (x < 0 || y < 0 || x >= w || y >= h) continue;
+          std::uint8_t surface = es::sim::Renderer::kNoSurface;
+          renderer.shade(frame, renderer.tile_mask(frame, renderer.tile_of(x, y)), x, y, surface);
+          if (surface != es::sim::Renderer::kNoSurface && built.scene.rects[surface].body >= 0) return true;
+        }
+      return false;
+    };
     es::vio::RunOptions options;
     options.max_seconds = duration_s;
+    if (draw >= draws)
+      throw es::InputError("--draw", "expected a draw below --draws (" + std::to_string(draws) + "), got " + std::to_string(draw));
+    es::vio::set_draw(options, draw, draws, 0, settings.accumulator.frame_rate_hz);
+    std::size_t dropped_on_body = 0;
+    if (drop_on_body)
+      options.feature_filter = [&](es::vio::FeatureFrame& features) {
+        const double t = es::to_seconds(features.t);
+        const auto state = motion.state(t);
+        es::sim::Renderer::Frame frame;
+        renderer.prepare(state.R, state.p, frame, t + config.start_s);
+        auto& f = features.features;
+        const std::size_t before = f.size();
+        f.erase(std::remove_if(f.begin(), f.end(), [&](const auto& o) { return near_body(frame, o.pixel); }), f.end());
+        dropped_on_body += before - f.size();
+      };
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
       const double t = es::to_seconds(features.t);
       const auto state = motion.state(t);
       es::sim::Renderer::Frame frame;
       renderer.prepare(state.R, state.p, frame, t + config.start_s);
-      auto on_body = [&](const Eigen::Vector2d& pixel) {
-        const int cx = static_cast<int>(std::lround(pixel.x())), cy = static_cast<int>(std::lround(pixel.y()));
-        for (int y = cy - 2; y <= cy + 2; ++y)
-          for (int x = cx - 2; x <= cx + 2; ++x) {
-            if (x < 0 || y < 0 || x >= w || y >= h) continue;
-            std::uint8_t surface = es::sim::Renderer::kNoSurface;
-            renderer.shade(frame, renderer.tile_mask(frame, renderer.tile_of(x, y)), x, y, surface);
-            if (surface != es::sim::Renderer::kNoSurface && built.scene.rects[surface].body >= 0) return true;
-          }
-        return false;
-      };
+      auto on_body = [&](const Eigen::Vector2d& pixel) { return near_body(frame, pixel); };
       const auto k = static_cast<std::size_t>(t / bin_s);
       if (bins.size() <= k) bins.resize(k + 1);
       Bin& b = bins[k];
@@ -317,7 +346,70 @@ int main(int argc, char** argv) {
       prev_R = drift_state.R;
       prev_p = drift_state.p;
     };
+    // After each solve: every solvable track's mean reprojection error (px at the virtual focal
+    // length, as outlier_reprojection_px), for tracks ever seen on a body and the others.
+    std::set<int> ever_on_body;
+    std::vector<double> solved_error[2], region_error[2], region_count[2];
+    const double region_px = 70;
+    const auto observe_tracks = options.track_observer;
+    options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
+      observe_tracks(features, tracker);
+      const double t = es::to_seconds(features.t);
+      const auto state = motion.state(t);
+      es::sim::Renderer::Frame frame;
+      renderer.prepare(state.R, state.p, frame, t + config.start_s);
+      for (const auto& f : features.features)
+        if (near_body(frame, f.pixel)) ever_on_body.insert(f.id);
+    };
+    options.observer = [&](const es::vio::Estimator& estimator) {
+      if (!estimator.initialized()) return true;
+      const es::vio::FeatureManager& manager = estimator.feature_manager();
+      const es::vio::WindowPoses poses = estimator.window_poses();
+      struct Solved { Eigen::Vector2d x; double error; int body; };
+      std::vector<Solved> newest;
+      const int last = static_cast<int>(poses.R.size()) - 1;
+      for (const auto& [id, track] : manager.tracks())
+        if (manager.solvable(track) && track.observations.size() >= 2) {
+          const double e = es::vio::kVirtualFocalPx * manager.mean_reprojection_error(track, poses);
+          const int body = ever_on_body.count(id) ? 1 : 0;
+          solved_error[body].push_back(e);
+          if (track.observations.back().frame == last)
+            newest.push_back({es::vio::kVirtualFocalPx * track.observations.back().point.head<2>(), e, body});
+        }
+      // The median error of the tracks within region_px (virtual px) in the newest frame.
+      for (const Solved& a : newest) {
+        std::vector<double> near;
+        for (const Solved& b : newest)
+          if ((a.x - b.x).norm() <= region_px) near.push_back(b.error);
+        std::nth_element(near.begin(), near.begin() + near.size() / 2, near.end());
+        region_error[a.body].push_back(near[near.size() / 2]);
+        region_count[a.body].push_back(static_cast<double>(near.size()));
+      }
+      return true;
+    };
     const es::vio::VioRunResult result = es::vio::run(es::vio::load_run(settings, sequence_dir), options);
+    if (!estimate_file.empty()) es::io::write_tum(estimate_file, result.camera_trajectory);
+    for (int k = 0; k < 2; ++k) {
+      for (auto* v : {&region_error[k], &region_count[k]}) {
+        auto& e = *v;
+        if (e.empty()) continue;
+        std::sort(e.begin(), e.end());
+        auto q = [&](double f) { return e[static_cast<std::size_t>(f * (e.size() - 1))]; };
+        std::cout << (v == &region_error[k] ? "region median error" : "region count") << (k ? " body" : " static")
+                  << ": 10 % " << q(0.1) << ", 25 % " << q(0.25) << ", median " << q(0.5) << ", 75 % " << q(0.75)
+                  << ", 90 % " << q(0.9) << ", 99 % " << q(0.99) << "\n";
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      auto& e = solved_error[k];
+      if (e.empty()) continue;
+      std::sort(e.begin(), e.end());
+      auto q = [&](double f) { return e[static_cast<std::size_t>(f * (e.size() - 1))]; };
+      std::cout << "after each solve, tracks " << (k ? "ever on a body" : "never on a body") << ": " << e.size()
+                << " track-solves, mean reprojection error px (virtual focal) median " << q(0.5) << ", 75 % " << q(0.75)
+                << ", 90 % " << q(0.9) << ", 99 % " << q(0.99) << "\n";
+    }
+    if (drop_on_body) std::cout << "features dropped on a body (the oracle): " << dropped_on_body << "\n";
 
     std::cout << sequence_dir << " (" << frames_kind << "), per frame; 'body' = within 2 px of a moving body\n";
     std::cout << "   t (s)  features  body %  tracked  body %  epipolar  body %    static  body %  keep-body %  keep-static %  body-majority frames  speed m/s  turn rad/s\n";

@@ -151,6 +151,7 @@ VioRunResult run_vio(const VioConfig& config, const FrameSource& frames, const I
     }
     last_t = frame.t;
     if (options.track_observer) options.track_observer(features, tracker);
+    if (options.feature_filter) options.feature_filter(features);
     feed_frame(estimator, features, imu, next_imu);
     tracker.remove_tracks(estimator.removed_outliers());
     const bool go_on = !options.observer || options.observer(estimator);

@@ -90,6 +90,8 @@ class Estimator {
 
   int keyframes() const { return keyframes_; }
   const FeatureManager& feature_manager() const { return features_; }
+  /// The window's body poses as the feature manager reads them.
+  WindowPoses window_poses() const;
   /// The ids of the tracks the latest frame's solve rejected (WindowOptions::outlier_reprojection_px),
   /// in order: they left the window, and the front end is to end them too (VINS-Fusion's
   /// featureTracker.removeOutliers), so that it detects anew where they were.
@@ -128,8 +130,6 @@ class Estimator {
   /// The gyroscope between consecutive window frames, in the camera frame, for the SfM; every
   /// frame after the first must have its pre-integration.
   std::vector<GyroInterval> gyro_intervals() const;
-  /// The window's body poses as the feature manager reads them.
-  WindowPoses window_poses() const;
   ReprojectionFactor::Observation observation(const TrackObservation& o) const;
   /// Brings factor_cache_ to the solvable tracks, in id order, reusing the factors still valid.
   void update_factor_cache();

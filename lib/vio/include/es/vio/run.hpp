@@ -78,10 +78,15 @@ using FrameObserver = std::function<bool(const Estimator& estimator)>;
 /// Called with each frame's features and the tracker that made them (offline analysis of tracks).
 using TrackObserver = std::function<void(const FeatureFrame& features, const FeatureTracker& tracker)>;
 
+/// Called after the track observer, before the estimator sees the frame: may drop features (an
+/// offline probe's oracle, e.g. every feature on a twin's moving body). The tracker keeps them.
+using FeatureFilter = std::function<void(FeatureFrame& features)>;
+
 struct RunOptions {
   ProgressCallback progress;
   FrameObserver observer;
   TrackObserver track_observer;
+  FeatureFilter feature_filter;
   double max_seconds = 0;       ///< only the frames of the first S seconds (0: all)
   /// A sweep's draw. Event frames: the frame clock starts this long after the first event (within
   /// one frame period). Images: the estimator starts at image `first_image` (rendered images have
