@@ -57,6 +57,9 @@ TrackerOptions changed_tracker() {
   t.equalize = true;
   t.anchor_refine_max_px = 1;
   t.predict_with_depth = true;
+  t.outlier_mask_px = 12;
+  t.outlier_mask_frames = 45;
+  t.outlier_mask_cluster = 3;
   return t;
 }
 
@@ -121,7 +124,7 @@ TEST(VioOptions, TheComponentsKeysAreTheSettingNames) {
       "quality_level", "block_size", "blur_sigma_px", "anchor_refine_max_px", "outlier_reprojection_px",
       "predict_with_depth", "track_min_observations", "track_start_margin", "compensate_rotation",
       "pixel_sigma_px", "reprojection_loss", "equalize", "keyframe_parallax_derotated",
-      "klt_predicted_levels", "klt_max_iterations"};
+      "klt_predicted_levels", "klt_max_iterations", "outlier_mask_px", "outlier_mask_frames", "outlier_mask_cluster"};
   EXPECT_EQ(vio_setting_keys(), names);
   std::size_t component_keys = 0;
   for (const auto* keys :

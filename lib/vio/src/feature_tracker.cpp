@@ -93,6 +93,14 @@ struct FeatureTracker::State {
   std::vector<Eigen::Vector2d> static_rejects;
   std::vector<StaticCheck> static_checks;
   std::vector<KltRecord> klt_records;
+  // Where the estimator rejected tracks (TrackerOptions::outlier_mask_px): closed to new corners
+  // up to and including frame `until`.
+  struct OutlierSpot {
+    cv::Point2f pixel;
+    int until = 0;
+  };
+  std::vector<OutlierSpot> outlier_spots;
+  std::vector<Eigen::Vector2d> closed_spots;  // this call's spots that closed their place
   TrackLosses losses;  // every track that ends, by the check that ended it
   double total_ms = 0;
   std::size_t calls = 0;
@@ -322,6 +330,7 @@ FeatureFrame FeatureTracker::track(Nanoseconds t, const cv::Mat& gray, const Eig
       }
     }
     if (options_.anchor_refine_max_px > 0 && !repeated) refine_against_anchors(pyramid, tracked, status);
+    move_outlier_spots(tracked, status, R_prev_cur);
     s.pixels = tracked;
     std::vector<Eigen::Vector2d> previous_normalized = s.normalized;
     s.keep(status);
@@ -484,6 +493,23 @@ void FeatureTracker::keep_longest_tracks_apart(const cv::Size& size) {
     if (radius > 0) cv::circle(mask_, centre, radius, cv::Scalar(0), cv::FILLED);
   }
   s.keep(keep);
+  const int spot_radius = static_cast<int>(std::ceil(options_.outlier_mask_px));
+  const double cluster_sq = 4 * options_.outlier_mask_px * options_.outlier_mask_px;
+  const auto clustered = [&](const State::OutlierSpot& spot) {
+    int n = 0;
+    for (const State::OutlierSpot& other : s.outlier_spots) {
+      const cv::Point2f d = other.pixel - spot.pixel;
+      n += other.until >= s.frame_index && static_cast<double>(d.dot(d)) <= cluster_sq;
+    }
+    return n >= options_.outlier_mask_cluster;
+  };
+  s.closed_spots.clear();
+  for (const State::OutlierSpot& spot : s.outlier_spots) {
+    if (spot.until < s.frame_index || spot_radius <= 0 || !clustered(spot)) continue;
+    cv::circle(mask_, cv::Point(static_cast<int>(std::lround(spot.pixel.x)), static_cast<int>(std::lround(spot.pixel.y))),
+               spot_radius, cv::Scalar(0), cv::FILLED);
+    s.closed_spots.emplace_back(spot.pixel.x, spot.pixel.y);
+  }
 }
 
 bool FeatureTracker::far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const {
@@ -555,8 +581,52 @@ void FeatureTracker::refine_against_anchors(const std::vector<cv::Mat>& pyramid,
 void FeatureTracker::remove_tracks(const std::vector<int>& ids) {
   State& s = *state_;
   std::vector<unsigned char> keep(s.ids.size(), 1);
-  for (std::size_t i = 0; i < s.ids.size(); ++i) keep[i] = std::find(ids.begin(), ids.end(), s.ids[i]) == ids.end();
+  for (std::size_t i = 0; i < s.ids.size(); ++i) {
+    keep[i] = std::find(ids.begin(), ids.end(), s.ids[i]) == ids.end();
+    // frame_index already counts the frame these tracks were last seen in.
+    if (!keep[i] && options_.outlier_mask_px > 0)
+      s.outlier_spots.push_back({s.pixels[i], s.frame_index - 1 + options_.outlier_mask_frames});
+  }
   s.keep(keep);
+}
+
+void FeatureTracker::move_outlier_spots(const std::vector<cv::Point2f>& tracked, const std::vector<unsigned char>& status,
+                                        const Eigen::Matrix3d* R_prev_cur) {
+  State& s = *state_;
+  if (s.outlier_spots.empty()) return;
+  // Spots of frames before this one (frame_index) that are still open move by the mean step of the
+  // kSpotNeighbours live tracks nearest to them (those at equal distance by index), by the turn
+  // alone when no track lives. The tracks nearest the rejected ones may be rejected too, so there
+  // is no bound on how far the neighbours are.
+  constexpr std::size_t kSpotNeighbours = 4;
+  std::vector<State::OutlierSpot> moved;
+  std::vector<std::pair<double, std::size_t>> by_distance;
+  for (const State::OutlierSpot& spot : s.outlier_spots) {
+    if (spot.until < s.frame_index) continue;
+    by_distance.clear();
+    for (std::size_t i = 0; i < status.size(); ++i) {
+      if (!status[i]) continue;
+      const cv::Point2f d = s.pixels[i] - spot.pixel;
+      by_distance.emplace_back(static_cast<double>(d.dot(d)), i);
+    }
+    const std::size_t n = std::min(kSpotNeighbours, by_distance.size());
+    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(n), by_distance.end());
+    cv::Point2f step(0, 0);
+    for (std::size_t j = 0; j < n; ++j) step += tracked[by_distance[j].second] - s.pixels[by_distance[j].second];
+    cv::Point2f to = spot.pixel;
+    if (n > 0) {
+      to += step * (1.0f / static_cast<float>(n));
+    } else if (R_prev_cur) {
+      const Eigen::Vector2d x = camera_.pixel_to_normalized(Eigen::Vector2d(spot.pixel.x, spot.pixel.y));
+      const Eigen::Vector3d b = R_prev_cur->transpose() * Eigen::Vector3d(x.x(), x.y(), 1.0);
+      if (b.z() <= 0.1) continue;
+      const Eigen::Vector2d p = camera_.project(b);
+      to = cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y()));
+    }
+    if (!std::isfinite(to.x) || !std::isfinite(to.y)) continue;
+    moved.push_back({to, spot.until});
+  }
+  s.outlier_spots = std::move(moved);
 }
 
 const TrackLosses& FeatureTracker::losses() const { return state_->losses; }
@@ -599,6 +669,7 @@ const std::vector<FeatureTracker::StaticCheck>& FeatureTracker::last_static_chec
   return state_->static_checks;
 }
 const std::vector<FeatureTracker::KltRecord>& FeatureTracker::last_klt_records() const { return state_->klt_records; }
+const std::vector<Eigen::Vector2d>& FeatureTracker::last_outlier_mask() const { return state_->closed_spots; }
 
 double FeatureTracker::mean_ms() const {
   return state_->calls == 0 ? 0.0 : state_->total_ms / static_cast<double>(state_->calls);

@@ -26,6 +26,9 @@ void TrackerOptions::read(const YAML::Node& map, const std::string& file) {
   option_keys::read(file, map, "equalize", equalize);
   read_non_negative(file, map, "anchor_refine_max_px", anchor_refine_max_px);
   option_keys::read(file, map, "predict_with_depth", predict_with_depth);
+  read_non_negative(file, map, "outlier_mask_px", outlier_mask_px);
+  read_positive(file, map, "outlier_mask_frames", outlier_mask_frames);
+  read_positive(file, map, "outlier_mask_cluster", outlier_mask_cluster);
 }
 
 void TrackerOptions::write(YAML::Node& map) const {
@@ -44,6 +47,9 @@ void TrackerOptions::write(YAML::Node& map) const {
   map["equalize"] = equalize;
   map["anchor_refine_max_px"] = anchor_refine_max_px;
   map["predict_with_depth"] = predict_with_depth;
+  map["outlier_mask_px"] = outlier_mask_px;
+  map["outlier_mask_frames"] = outlier_mask_frames;
+  map["outlier_mask_cluster"] = outlier_mask_cluster;
 }
 
 }  // namespace es::vio

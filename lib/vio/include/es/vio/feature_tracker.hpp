@@ -102,6 +102,9 @@ class FeatureTracker {
     bool kept;
   };
   const std::vector<KltRecord>& last_klt_records() const;
+  /// The last call's outlier spots that closed their place to new corners (raw pixels, their
+  /// centres; TrackerOptions::outlier_mask_px), in the order the rejections came.
+  const std::vector<Eigen::Vector2d>& last_outlier_mask() const;
 
  private:
   cv::Mat preprocess(const cv::Mat& gray) const;
@@ -113,6 +116,11 @@ class FeatureTracker {
   /// Keeps tracks at least min_dist apart, longest first, and leaves the free area in mask_.
   void keep_longest_tracks_apart(const cv::Size& size);
   bool far_from_all(const cv::Point2f& p, const std::vector<cv::Point2f>& others) const;
+  /// Moves the open outlier spots (TrackerOptions::outlier_mask_px) from the previous frame to
+  /// this one, with the live tracks' steps (`status`: found; `tracked`: their new places) or the
+  /// turn; closes those past their last frame.
+  void move_outlier_spots(const std::vector<cv::Point2f>& tracked, const std::vector<unsigned char>& status,
+                          const Eigen::Matrix3d* R_prev_cur);
   /// Anchored refinement (TrackerOptions::anchor_refine_max_px) of the `tracked` places whose
   /// status is set, against their tracks' first patches, in this frame's `pyramid`.
   void refine_against_anchors(const std::vector<cv::Mat>& pyramid, std::vector<cv::Point2f>& tracked,

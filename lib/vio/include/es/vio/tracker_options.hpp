@@ -73,6 +73,18 @@ struct TrackerOptions {
   /// to track().
   bool predict_with_depth = false;
 
+  /// Key outlier_mask_px (0 = off): where the estimator's solve rejected a track (removed_outliers),
+  /// no new corner is taken within this many px for `outlier_mask_frames` frames. What moves on its
+  /// own (a person in the view) is rejected again and again, and without the mask its strong
+  /// corners refill it at once; a rejection that is only noise lies alone and closes little. The
+  /// place follows the scene: each frame it moves as the tracks around it moved (the gyroscope's
+  /// turn when none is near). Existing tracks are not touched.
+  double outlier_mask_px = 0;
+  int outlier_mask_frames = 30;  ///< key outlier_mask_frames
+  /// Key outlier_mask_cluster: a spot closes its place only while at least this many open spots
+  /// (itself among them) lie within twice outlier_mask_px: what moves on its own is rejected in
+  /// clusters, noise one track at a time.
+  int outlier_mask_cluster = 1;
   /// The keys read() takes and write() writes.
   static const std::set<std::string>& keys();
   /// Applies those of this struct's keys that `map` holds, checking their ranges (an InputError
