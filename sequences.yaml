@@ -133,11 +133,21 @@ estimator:
   # (screen_compare.py), yaw x0.971 +- 0.059; the paper's position met in all 90 runs (dynamic_6dof
   # 0.569 -> 0.130 %, poster_6dof 0.084 -> 0.142). On event frames x1.069 +- 0.053, yaw x1.22: not
   # there. The commit that set it has the figures (git log -S on the key).
+  # On images only, the front end's outlier mask (outlier_mask_px 15, for 90 frames, where two
+  # rejected tracks lie within 30 px of each other): no new corner where the solve keeps rejecting
+  # tracks, what the person of dynamic_* makes, whose strong corners otherwise refill its place at
+  # once. Five frame-clock draws of the 10 twins: position x0.922 +- 0.049 (screen_compare.py),
+  # yaw x0.766 +- 0.075, dynamic_6dof 0.102 -> 0.034 deg/m; on seeds 1 and 2 of the dynamic twins
+  # x0.83 and x0.66, no restart. One restart in the 50 default-scene runs (dynamic_translation,
+  # draw 4), whose initialization had already carried the accelerometer bias to 2.3 m/s^2 without
+  # the mask. On event frames x0.95 +- 0.19, yaw x0.95 +- 0.44 on the dynamic twins: not there. The
+  # commit that set it has the figures (git log -S on the key).
   # Over the keys above for one frame kind.
   events: {sfm_gyro_bias: false, flow_back_max_px: 0.25, anchor_refine_max_px: 1, predict_with_depth: true,
            compensate_rotation: true, blur_sigma_px: 1.0, track_min_observations: 2, track_start_margin: 2,
            outlier_reprojection_px: 3}
-  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy, keyframe_parallax_derotated: true}
+  images: {outlier_reprojection_px: 5, reprojection_loss: cauchy, keyframe_parallax_derotated: true,
+           outlier_mask_px: 15, outlier_mask_frames: 90, outlier_mask_cluster: 2}
 
 evaluation:
   align: se3
