@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "es/io/catalog.hpp"
 #include "es/vio/feature_tracker.hpp"
+#include "es/vio/vio_config.hpp"
 #include "tracker_test_images.hpp"
 
 namespace {
@@ -122,6 +124,16 @@ TEST(OutlierMask, TheKeysAreReadAndCheckedAndWrittenBack) {
   EXPECT_ANY_THROW(options.read(YAML::Load("{outlier_mask_px: -1}"), "mask.yaml"));
   EXPECT_ANY_THROW(options.read(YAML::Load("{outlier_mask_frames: 0}"), "mask.yaml"));
   EXPECT_ANY_THROW(options.read(YAML::Load("{outlier_mask_cluster: 0}"), "mask.yaml"));
+}
+
+TEST(OutlierMask, TheCatalogClosesPlacesOnImagesOnly) {
+  // sequences.yaml's estimator `images:` map; event frames showed no gain worth keeping.
+  const es::io::Catalog& catalog = es::io::Catalog::load_default();
+  const TrackerOptions images = make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "images").tracker;
+  EXPECT_EQ(images.outlier_mask_px, 15.0);
+  EXPECT_EQ(images.outlier_mask_frames, 90);
+  EXPECT_EQ(images.outlier_mask_cluster, 2);
+  EXPECT_EQ(make_vio_config(catalog, "DAVIS240C", YAML::Node(), "", "events").tracker.outlier_mask_px, 0.0);
 }
 
 }  // namespace
