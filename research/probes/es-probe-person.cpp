@@ -176,16 +176,20 @@ int main(int argc, char** argv) {
     if (draw >= draws)
       throw es::InputError("--draw", "expected a draw below --draws (" + std::to_string(draws) + "), got " + std::to_string(draw));
     es::vio::set_draw(options, draw, draws, 0, settings.accumulator.frame_rate_hz);
+    // The track observer's ray cast: the ids of this frame's features on a body (in id order, as
+    // the features come), and every id ever seen on one.
+    std::vector<int> on_body_now;
+    std::set<int> ever_on_body;
     std::size_t dropped_on_body = 0;
     if (drop_on_body)
       options.feature_filter = [&](es::vio::FeatureFrame& features) {
-        const double t = es::to_seconds(features.t);
-        const auto state = motion.state(t);
-        es::sim::Renderer::Frame frame;
-        renderer.prepare(state.R, state.p, frame, t + config.start_s);
         auto& f = features.features;
         const std::size_t before = f.size();
-        f.erase(std::remove_if(f.begin(), f.end(), [&](const auto& o) { return near_body(frame, o.pixel); }), f.end());
+        f.erase(std::remove_if(f.begin(), f.end(),
+                               [&](const auto& o) {
+                                 return std::binary_search(on_body_now.begin(), on_body_now.end(), o.id);
+                               }),
+                f.end());
         dropped_on_body += before - f.size();
       };
     options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
@@ -199,8 +203,13 @@ int main(int argc, char** argv) {
       Bin& b = bins[k];
       ++b.frames;
       int body = 0;
+      on_body_now.clear();
       for (const auto& f : features.features) {
         const bool moving = on_body(f.pixel);
+        if (moving) {
+          on_body_now.push_back(f.id);
+          ever_on_body.insert(f.id);
+        }
         body += moving;
         b.features += 1;
         b.on_body += moving;
@@ -348,19 +357,8 @@ int main(int argc, char** argv) {
     };
     // After each solve: every solvable track's mean reprojection error (px at the virtual focal
     // length, as outlier_reprojection_px), for tracks ever seen on a body and the others.
-    std::set<int> ever_on_body;
     std::vector<double> solved_error[2], region_error[2], region_count[2];
     const double region_px = 70;
-    const auto observe_tracks = options.track_observer;
-    options.track_observer = [&](const es::vio::FeatureFrame& features, const es::vio::FeatureTracker& tracker) {
-      observe_tracks(features, tracker);
-      const double t = es::to_seconds(features.t);
-      const auto state = motion.state(t);
-      es::sim::Renderer::Frame frame;
-      renderer.prepare(state.R, state.p, frame, t + config.start_s);
-      for (const auto& f : features.features)
-        if (near_body(frame, f.pixel)) ever_on_body.insert(f.id);
-    };
     options.observer = [&](const es::vio::Estimator& estimator) {
       if (!estimator.initialized()) return true;
       const es::vio::FeatureManager& manager = estimator.feature_manager();
@@ -389,25 +387,22 @@ int main(int argc, char** argv) {
     };
     const es::vio::VioRunResult result = es::vio::run(es::vio::load_run(settings, sequence_dir), options);
     if (!estimate_file.empty()) es::io::write_tum(estimate_file, result.camera_trajectory);
+    using es::probe::quantile;
     for (int k = 0; k < 2; ++k) {
-      for (auto* v : {&region_error[k], &region_count[k]}) {
-        auto& e = *v;
-        if (e.empty()) continue;
-        std::sort(e.begin(), e.end());
-        auto q = [&](double f) { return e[static_cast<std::size_t>(f * (e.size() - 1))]; };
+      for (const auto* v : {&region_error[k], &region_count[k]}) {
+        if (v->empty()) continue;
         std::cout << (v == &region_error[k] ? "region median error" : "region count") << (k ? " body" : " static")
-                  << ": 10 % " << q(0.1) << ", 25 % " << q(0.25) << ", median " << q(0.5) << ", 75 % " << q(0.75)
-                  << ", 90 % " << q(0.9) << ", 99 % " << q(0.99) << "\n";
+                  << ": 10 % " << quantile(*v, 0.1) << ", 25 % " << quantile(*v, 0.25) << ", median "
+                  << quantile(*v, 0.5) << ", 75 % " << quantile(*v, 0.75) << ", 90 % " << quantile(*v, 0.9)
+                  << ", 99 % " << quantile(*v, 0.99) << "\n";
       }
     }
     for (int k = 0; k < 2; ++k) {
-      auto& e = solved_error[k];
+      const auto& e = solved_error[k];
       if (e.empty()) continue;
-      std::sort(e.begin(), e.end());
-      auto q = [&](double f) { return e[static_cast<std::size_t>(f * (e.size() - 1))]; };
       std::cout << "after each solve, tracks " << (k ? "ever on a body" : "never on a body") << ": " << e.size()
-                << " track-solves, mean reprojection error px (virtual focal) median " << q(0.5) << ", 75 % " << q(0.75)
-                << ", 90 % " << q(0.9) << ", 99 % " << q(0.99) << "\n";
+                << " track-solves, mean reprojection error px (virtual focal) median " << quantile(e, 0.5) << ", 75 % "
+                << quantile(e, 0.75) << ", 90 % " << quantile(e, 0.9) << ", 99 % " << quantile(e, 0.99) << "\n";
     }
     if (drop_on_body) std::cout << "features dropped on a body (the oracle): " << dropped_on_body << "\n";
 
@@ -441,7 +436,6 @@ int main(int argc, char** argv) {
       all.frames_body_majority += b.frames_body_majority, all.speed += b.speed, all.turn += b.turn;
     }
     row("all", all);
-    using es::probe::quantile;
     for (int k_body = 0; k_body < 2; ++k_body) {
       std::cout << std::setprecision(2) << (k_body ? "static-scene check, on a body: " : "static-scene check, static:    ")
                 << off[k_body].size() << " checks, off px median " << quantile(off[k_body], 0.5) << ", 90 % "
