@@ -77,8 +77,8 @@ struct TrackerOptions {
   /// no new corner is taken within this many px for `outlier_mask_frames` frames. What moves on its
   /// own (a person in the view) is rejected again and again, and without the mask its strong
   /// corners refill it at once; a rejection that is only noise lies alone and closes little. The
-  /// place follows the scene: each frame it moves as the tracks around it moved (the gyroscope's
-  /// turn when none is near). Existing tracks are not touched.
+  /// place follows the scene: each frame it moves by the mean step of the four live tracks nearest
+  /// to it (the gyroscope's turn when no track lives). Existing tracks are not touched.
   double outlier_mask_px = 0;
   int outlier_mask_frames = 30;  ///< key outlier_mask_frames
   /// Key outlier_mask_cluster: a spot closes its place only while at least this many open spots
